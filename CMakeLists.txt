@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.25)
+project(marsatt VERSION 0.1.0 LANGUAGES CXX)
+
+option(MARSATT_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(MARSATT_BUILD_BENCHMARKS "Build the accuracy and timing studies" ON)
+option(MARSATT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(MARSATT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(SUNDIALS REQUIRED COMPONENTS cvode nvecserial)
+if(SUNDIALS_VERSION VERSION_LESS 6.0 OR NOT SUNDIALS_VERSION VERSION_LESS 7.0)
+  message(FATAL_ERROR "marsatt needs SUNDIALS 6.x, found ${SUNDIALS_VERSION}")
+endif()
+find_package(CLI11 2 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(tomlplusplus 3 REQUIRED)
+find_package(fmt REQUIRED)
+
+add_subdirectory(lib)
+add_subdirectory(apps)
+
+if(MARSATT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MARSATT_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,8 @@
+# The command line. `marsatt_app` holds everything but main(), so tests can reach the loader.
+add_library(marsatt_app STATIC scenario.cpp output.cpp tasks.cpp compare.cpp)
+target_include_directories(marsatt_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(marsatt_app PUBLIC marsatt nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus fmt::fmt)
+
+add_executable(marsatt_cli main.cpp)
+set_target_properties(marsatt_cli PROPERTIES OUTPUT_NAME marsatt)
+target_link_libraries(marsatt_cli PRIVATE marsatt_app CLI11::CLI11)

@@ -1,0 +1,167 @@
+// marsatt: the command line. All I/O of the project lives in apps/.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "compare.hpp"
+#include "output.hpp"
+#include "scenario.hpp"
+#include "tasks.hpp"
+
+using namespace marsatt;
+using namespace marsatt::app;
+
+namespace {
+
+// Command-line overrides of the scenario's integrator and control settings.
+struct Overrides {
+  std::string integrator, method, control;
+  std::optional<double> rtol, atol, atol_omega, dt;
+
+  void add_to(CLI::App* cmd) {
+    cmd->add_option("--integrator", integrator, "rk4 (the course's reference) | cvode")
+        ->check(CLI::IsMember({"rk4", "cvode"}));
+    cmd->add_option("--rtol", rtol, "CVODE relative tolerance (default 1e-10)");
+    cmd->add_option("--atol", atol, "CVODE absolute tolerance of sigma and omega (default 1e-2 rtol, 1e-4 rtol)");
+    cmd->add_option("--atol-omega", atol_omega, "CVODE absolute tolerance of omega only [rad/s]");
+    cmd->add_option("--method", method, "CVODE method: adams (fixed point) | bdf (Newton, dense)")
+        ->check(CLI::IsMember({"adams", "bdf"}));
+    cmd->add_option("--dt", dt, "RK4 step [s] (default 1)");
+    cmd->add_option("--control", control, "sampled (zero-order hold, the course) | continuous (u in the RHS)")
+        ->check(CLI::IsMember({"sampled", "continuous"}));
+  }
+  void apply(Scenario& s) const {
+    if (!integrator.empty()) s.integrator = integrator;
+    if (!method.empty()) s.method = method;
+    if (!control.empty()) s.timing = control;
+    if (rtol) s.rtol = *rtol;
+    if (atol) s.atol_sigma = s.atol_omega_rad_s = *atol;
+    if (atol_omega) s.atol_omega_rad_s = *atol_omega;
+    if (dt) s.dt_s = *dt;
+    (void)s.simulation();
+    (void)s.integrator_config();
+  }
+};
+
+Scenario scenario_from(const std::string& path, const Overrides& o) {
+  Scenario s = path.empty() ? Scenario{} : load_scenario(path);
+  o.apply(s);
+  return s;
+}
+
+std::string vec3(const Vec3& v) { return fmt::format("({:+.9f}, {:+.9f}, {:+.9f})", v[0], v[1], v[2]); }
+
+int cmd_run(const Scenario& s, const std::string& label, const std::string& out_csv, const std::string& out_png,
+            bool quiet) {
+  const SimulationConfig cfg = s.simulation();
+  const IntegratorConfig ic = s.integrator_config();
+  const RigidBody body(cfg.inertia_B);
+  auto integ = make_integrator(ic, body);
+  const bool long_run = cfg.final_time_s / cfg.control_period_s > 2e5;
+  const auto start = std::chrono::steady_clock::now();
+  ProgressFn progress;
+  if (long_run && !quiet)
+    progress = [&](double t) { std::fprintf(stderr, "\r  t = %.0f / %.0f s (%.0f%%)", t, cfg.final_time_s, 100.0 * t / cfg.final_time_s); };
+  const SimulationResult r = simulate(cfg, *integ, progress);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (long_run && !quiet) std::fprintf(stderr, "\r%60s\r", "");
+  if (!out_csv.empty()) write_file_atomically(out_csv, history_csv(r));
+  if (!out_png.empty()) plot_history(r, out_png, label);
+  if (quiet) return 0;
+
+  std::string o = fmt::format("marsatt run: {}\n", label);
+  o += fmt::format("  {} s, {} ({}), {} control every {} s\n", cfg.final_time_s, integ->name(),
+                   integ->name() == "rk4" ? fmt::format("dt = {} s", ic.rk4.dt_s)
+                                          : fmt::format("{}, rtol = {}", method_name(ic.cvode.method), ic.cvode.rtol),
+                   s.timing, cfg.control_period_s);
+  if (cfg.law == ControlLaw::pd)
+    o += fmt::format("  gains K = {:.6g} N m, P = {:.6g} N m s; decay times {:.4g}/{:.4g}/{:.4g} s; damping {:.4g}/{:.4g}/{:.4g}\n",
+                     r.gains.gains.K, r.gains.gains.P, r.gains.decay_time_s[0], r.gains.decay_time_s[1],
+                     r.gains.decay_time_s[2], r.gains.damping[0], r.gains.damping[1], r.gains.damping[2]);
+  o += "  mode timeline:\n";
+  for (std::size_t i = 0; i < r.mode_switches.size(); ++i) {
+    const double t1 = i + 1 < r.mode_switches.size() ? r.mode_switches[i + 1].t : cfg.final_time_s;
+    o += fmt::format("    {:>9.1f} .. {:>9.1f} s  {}\n", r.mode_switches[i].t, t1, mode_name(r.mode_switches[i].mode));
+  }
+  const Sample& a = r.samples.front();
+  const Sample& b = r.samples.back();
+  o += fmt::format("  final t = {} s: mode {}, pointing error {:.6g} deg\n", b.t, mode_name(b.mode), b.pointing_error_deg);
+  o += fmt::format("    sigma_BN   = {}\n    omega_BN_B = {} rad/s\n", vec3(b.x.head<3>()), vec3(b.x.tail<3>()));
+  o += fmt::format("  invariants: T {:.12g} -> {:.12g} J, |H| {:.12g} -> {:.12g} kg m^2/s\n", a.T, b.T, a.H_N.norm(),
+                   b.H_N.norm());
+  o += fmt::format("  integrator: {} steps, {} RHS evaluations, {} MRP switches, {} restarts\n", r.stats.steps,
+                   r.stats.rhs_evals, r.stats.mrp_switches, r.stats.restarts);
+  o += fmt::format("  wall time: {:.3f} ms\n", wall * 1e3);
+  if (!out_csv.empty()) o += fmt::format("  wrote {} ({} samples)\n", out_csv, r.samples.size());
+  if (!out_png.empty()) o += fmt::format("  wrote {}\n", out_png);
+  std::fputs(o.c_str(), stdout);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "marsatt: a high-accuracy attitude propagator for a nano-satellite in low Mars orbit.\n"
+      "RK4 (the course's reference) and SUNDIALS CVODE integrate one right-hand side."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "marsatt 0.1.0");
+
+  Overrides tasks_o, run_o, cmp_o;
+  bool json = false;
+  auto* tasks = app.add_subcommand("tasks", "Print the capstone's Tasks 1-11 (table, or --json)");
+  tasks->add_flag("--json", json, "one JSON object with task1 ... task11 and integrator");
+  tasks_o.add_to(tasks);
+
+  std::string run_file, run_csv, run_png;
+  bool quiet = false;
+  auto* run = app.add_subcommand("run", "Run a scenario (default: the built-in 6500 s Mars mission)");
+  run->add_option("scenario", run_file, "scenario TOML file (see `marsatt scenario`)");
+  run->add_option("--out", run_csv, "write the time history as CSV");
+  run->add_option("--plot", run_png, "draw attitude, rates, torque and pointing error (PNG, gnuplot)");
+  run->add_flag("--quiet", quiet, "print nothing on success");
+  run_o.add_to(run);
+
+  std::string dump_out;
+  auto* scen = app.add_subcommand("scenario", "Print the default scenario as commented TOML");
+  scen->add_option("--out", dump_out, "write it to a file instead");
+
+  std::string cmp_file, cmp_csv;
+  auto* cmp = app.add_subcommand("compare", "Run RK4 and CVODE on one scenario, side by side");
+  cmp->add_option("scenario", cmp_file, "scenario TOML file (default: the built-in mission)");
+  cmp->add_option("--out", cmp_csv, "write the RK4-CVODE difference over time as CSV");
+  cmp_o.add_to(cmp);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  try {
+    if (*tasks) {
+      const auto j = compute_tasks(scenario_from("", tasks_o));
+      std::cout << (json ? j.dump(2) + "\n" : tasks_table(j));
+    } else if (*run) {
+      const Scenario s = scenario_from(run_file, run_o);
+      return cmd_run(s, run_file.empty() ? "built-in capstone Mars mission" : run_file, run_csv, run_png, quiet);
+    } else if (*scen) {
+      const std::string text = dump_scenario(Scenario{});
+      if (dump_out.empty()) std::cout << text;
+      else write_file_atomically(dump_out, text);
+    } else if (*cmp) {
+      const Scenario s = scenario_from(cmp_file, cmp_o);
+      return run_compare(s, cmp_file.empty() ? "built-in capstone Mars mission" : cmp_file, cmp_csv);
+    }
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "marsatt: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "marsatt: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

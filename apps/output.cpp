@@ -1,0 +1,135 @@
+#include "output.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "scenario.hpp"
+
+namespace marsatt::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string temp_beside(const std::string& path) {
+  return path + fmt::format(".tmp.{}", static_cast<long>(::getpid()));
+}
+
+}  // namespace
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = temp_beside(path);
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(path + ": cannot write the output file (" + std::strerror(errno) + ")");
+    out << text;
+    out.flush();
+    if (!out) {
+      out.close();
+      std::remove(tmp.c_str());
+      throw InputError(path + ": writing the output file failed");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw InputError(path + ": cannot write the output file (" + ec.message() + ")");
+  }
+}
+
+std::string history_csv(const SimulationResult& r) {
+  std::string out =
+      "t,mode,sigma_BN_1,sigma_BN_2,sigma_BN_3,omega_BN_B_1,omega_BN_B_2,omega_BN_B_3,"
+      "sigma_BR_1,sigma_BR_2,sigma_BR_3,omega_BR_B_1,omega_BR_B_2,omega_BR_B_3,"
+      "u_B_1,u_B_2,u_B_3,H_N_1,H_N_2,H_N_3,T,pointing_error_deg\n";
+  out.reserve(out.size() + r.samples.size() * 420);
+  for (const Sample& s : r.samples) {
+    out += fmt::format("{},{}", s.t, mode_name(s.mode));
+    for (int i = 0; i < 6; ++i) out += fmt::format(",{}", s.x[i]);
+    for (int i = 0; i < 3; ++i) out += fmt::format(",{}", s.error.sigma_BR[i]);
+    for (int i = 0; i < 3; ++i) out += fmt::format(",{}", s.error.omega_BR_B[i]);
+    for (int i = 0; i < 3; ++i) out += fmt::format(",{}", s.u_B[i]);
+    for (int i = 0; i < 3; ++i) out += fmt::format(",{}", s.H_N[i]);
+    out += fmt::format(",{},{}\n", s.T, s.pointing_error_deg);
+  }
+  return out;
+}
+
+void run_gnuplot(const std::string& script, const std::string& png_path) {
+  if (std::system("gnuplot --version > /dev/null 2>&1") != 0)
+    throw InputError(png_path + ": plotting needs gnuplot (Debian: apt-get install gnuplot-nox)");
+  const std::string tmp_png = temp_beside(png_path);
+  const std::string tmp_script = temp_beside(png_path) + ".gp";
+  std::string s = script;
+  for (std::size_t p; (p = s.find("@OUT@")) != std::string::npos;) s.replace(p, 5, tmp_png);
+  {
+    std::ofstream out(tmp_script);
+    if (!out) throw InputError(png_path + ": cannot write a temporary gnuplot script");
+    out << s;
+  }
+  const int rc = std::system(fmt::format("gnuplot '{}' 2>&1", tmp_script).c_str());
+  std::remove(tmp_script.c_str());
+  std::error_code ec;
+  if (rc != 0 || !fs::exists(tmp_png) || fs::file_size(tmp_png, ec) == 0) {
+    std::remove(tmp_png.c_str());
+    throw InputError(png_path + ": gnuplot failed to draw the plot");
+  }
+  fs::rename(tmp_png, png_path, ec);
+  if (ec) {
+    std::remove(tmp_png.c_str());
+    throw InputError(png_path + ": cannot write the plot (" + ec.message() + ")");
+  }
+}
+
+void plot_history(const SimulationResult& r, const std::string& png_path, const std::string& title) {
+  if (r.samples.empty()) throw InputError(png_path + ": nothing to plot");
+  // Inline data blocks keep the plot self-contained (no second temporary file).
+  std::string data = "$H << EOD\n";
+  for (const Sample& s : r.samples)
+    data += fmt::format("{} {} {} {} {} {} {} {} {} {} {}\n", s.t, s.x[0], s.x[1], s.x[2], s.x[3], s.x[4],
+                        s.x[5], s.u_B[0], s.u_B[1], s.u_B[2], std::max(s.pointing_error_deg, 1e-12));
+  data += "EOD\n";
+  std::string shading;
+  const double tf = r.samples.back().t;
+  for (std::size_t i = 0; i < r.mode_switches.size(); ++i) {
+    const double t0 = r.mode_switches[i].t;
+    const double t1 = i + 1 < r.mode_switches.size() ? r.mode_switches[i + 1].t : tf;
+    const char* color = r.mode_switches[i].mode == Mode::sun     ? "#f0c000"
+                        : r.mode_switches[i].mode == Mode::nadir ? "#40a040"
+                                                                 : "#4080e0";
+    shading += fmt::format(
+        "set object {} rect from {},graph 0 to {},graph 1 behind fc rgb '{}' fs transparent solid 0.15 noborder\n",
+        i + 1, t0, t1, color);
+  }
+  const std::string script = data + fmt::format(R"(set terminal pngcairo size 1200,1000 font ',10'
+set output '@OUT@'
+set multiplot layout 4,1 title '{}  (shading: sun yellow, nadir green, gmo blue)'
+set grid
+set key outside right
+set xrange [0:{}]
+{}
+set ylabel 'sigma_{{B/N}}'
+plot $H u 1:2 w l t 's1', '' u 1:3 w l t 's2', '' u 1:4 w l t 's3'
+set ylabel 'omega_{{B/N}} [deg/s]'
+plot $H u 1:($5*180/pi) w l t 'w1', '' u 1:($6*180/pi) w l t 'w2', '' u 1:($7*180/pi) w l t 'w3'
+set ylabel 'u_B [N m]'
+plot $H u 1:8 w l t 'u1', '' u 1:9 w l t 'u2', '' u 1:10 w l t 'u3'
+set ylabel 'pointing error [deg]'
+set xlabel 't [s]'
+set logscale y
+plot $H u 1:11 w l lc rgb 'black' t 'angle(B,R)'
+unset multiplot
+)",
+                                                     title, tf, shading);
+  run_gnuplot(script, png_path);
+}
+
+}  // namespace marsatt::app

@@ -1,0 +1,316 @@
+#include "scenario.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <toml++/toml.h>
+#include <variant>
+#include <vector>
+
+namespace marsatt::app {
+
+namespace {
+
+enum class Check { any, positive, nonnegative };
+
+using Target = std::variant<double*, std::optional<double>*, long long*, bool*, std::string*, Vec3*, Mat3*>;
+
+struct Field {
+  const char* key;
+  Target target;
+  const char* comment;
+  std::vector<std::string> choices = {};
+  Check check = Check::any;
+};
+
+struct Section {
+  const char* name;
+  const char* comment;
+  std::vector<Field> fields;
+};
+
+// The one description of the file format: the loader and the dump both walk it.
+std::vector<Section> bind(Scenario& s) {
+  using C = Check;
+  return {
+      {"planet", "Mars. The orbits use their stated rates, not sqrt(mu / r^3).",
+       {{"radius_km", &s.planet_radius_km, "planet radius [km]", {}, C::positive},
+        {"mu_km3_s2", &s.planet_mu_km3_s2, "gravitational parameter [km^3/s^2] (informational)", {}, C::positive}}},
+      {"lmo", "The science spacecraft's circular orbit: 3-1-3 angles (Omega, i, theta0 + rate t).",
+       {{"radius_km", &s.lmo.radius_km, "orbit radius [km]", {}, C::positive},
+        {"rate_rad_s", &s.lmo.rate_rad_s, "orbit rate theta_dot [rad/s]"},
+        {"raan_deg", &s.lmo.raan_deg, "right ascension of the ascending node Omega [deg]"},
+        {"inclination_deg", &s.lmo.inclination_deg, "inclination i [deg]"},
+        {"theta0_deg", &s.lmo.theta0_deg, "argument of latitude at t = 0 [deg]"}}},
+      {"gmo", "The mother spacecraft's circular orbit, same conventions.",
+       {{"radius_km", &s.gmo.radius_km, "orbit radius [km]", {}, C::positive},
+        {"rate_rad_s", &s.gmo.rate_rad_s, "orbit rate theta_dot [rad/s]"},
+        {"raan_deg", &s.gmo.raan_deg, "Omega [deg]"},
+        {"inclination_deg", &s.gmo.inclination_deg, "i [deg]"},
+        {"theta0_deg", &s.gmo.theta0_deg, "theta at t = 0 [deg]"}}},
+      {"spacecraft", "Rigid body and initial state (B: body frame, N: inertial).",
+       {{"inertia_kg_m2", &s.inertia_kg_m2, "inertia [I] in B [kg m^2], rows; symmetric positive definite"},
+        {"sigma_BN0", &s.sigma_BN0, "initial attitude sigma_B/N (MRP)"},
+        {"omega_BN_B0_deg_s", &s.omega_BN_B0_deg_s, "initial rate B_omega_B/N [deg/s]"}}},
+      {"control", "PD pointing u = -K sigma_B/R - P B_omega_B/R and the mode rules.",
+       {{"law", &s.law, "pd | none (torque-free) | constant (torque_Nm)", {"pd", "none", "constant"}},
+        {"timing", &s.timing, "sampled (zero-order hold) | continuous (u inside the RHS; cvode)",
+         {"sampled", "continuous"}},
+        {"mode", &s.mode, "auto (the mode rules) | sun | nadir | gmo", {"auto", "sun", "nadir", "gmo"}},
+        {"period_s", &s.control_period_s, "control period of the zero-order hold [s]", {}, C::positive},
+        {"torque_Nm", &s.torque_Nm, "body torque for law = \"constant\" [N m]"},
+        {"max_decay_time_s", &s.max_decay_time_s, "gain requirement: every T_i = 2 I_i / P <= this [s]", {},
+         C::positive},
+        {"max_damping", &s.max_damping, "gain requirement: every zeta_i = P / sqrt(K I_i) <= this, one equal",
+         {}, C::positive},
+        {"K", &s.K, "explicit attitude gain [N m] (with P: overrides the requirements)", {}, C::positive},
+        {"P", &s.P, "explicit rate gain [N m s]", {}, C::positive},
+        {"gmo_cone_deg", &s.gmo_cone_deg, "GMO pointing when angle(r_LMO, r_GMO) < this [deg], in (0, 180)"},
+        {"gmo_rate", &s.gmo_rate, "GMO-frame rate: closed_form | forward | central (finite differences)",
+         {"closed_form", "forward", "central"}},
+        {"gmo_rate_h_s", &s.gmo_rate_h_s, "finite-difference step h [s]", {}, C::positive}}},
+      {"simulation", "Time span and recording.",
+       {{"final_time_s", &s.final_time_s, "final time [s]", {}, C::positive},
+        {"output_interval_s", &s.output_interval_s, "recording cadence [s] (a multiple of period_s when sampled)",
+         {}, C::positive}}},
+      {"integrator", "rk4 (the course's reference) or cvode (SUNDIALS).",
+       {{"kind", &s.integrator, "rk4 | cvode", {"rk4", "cvode"}},
+        {"dt_s", &s.dt_s, "rk4 step [s]", {}, C::positive},
+        {"switch_mrp", &s.switch_mrp, "switch sigma_B/N to the shadow set when |sigma| > 1"},
+        {"method", &s.method, "cvode: adams (fixed point) | bdf (Newton, dense)", {"adams", "bdf"}},
+        {"rtol", &s.rtol, "cvode relative tolerance", {}, C::positive},
+        {"atol_sigma", &s.atol_sigma, "cvode absolute tolerance of sigma (default 1e-2 rtol)", {}, C::positive},
+        {"atol_omega_rad_s", &s.atol_omega_rad_s, "cvode absolute tolerance of omega [rad/s] (default 1e-4 rtol)",
+         {}, C::positive},
+        {"max_steps", &s.max_steps, "cvode steps allowed between two stops", {}, C::positive},
+        {"max_order", &s.max_order, "cvode maximum order (0: 12 Adams, 5 BDF)", {}, C::nonnegative},
+        {"max_step_s", &s.max_step_s, "cvode maximum step [s] (0: unlimited)", {}, C::nonnegative},
+        {"analytic_jacobian", &s.analytic_jacobian, "bdf: analytic Jacobian (else difference quotients)"}}},
+  };
+}
+
+std::string num(double v) { return fmt::format("{}", v); }
+
+std::string where(const std::string& name, const toml::node& n, const std::string& key) {
+  const auto line = n.source().begin.line;
+  return line > 0 ? fmt::format("{}:{}: {}", name, line, key) : fmt::format("{}: {}", name, key);
+}
+
+double read_number(const toml::node& n, const std::string& at) {
+  std::optional<double> v;
+  if (n.is_integer()) v = static_cast<double>(n.as_integer()->get());
+  else if (n.is_floating_point()) v = n.as_floating_point()->get();
+  if (!v) throw InputError(at + ": expected a number");
+  if (!std::isfinite(*v)) throw InputError(at + ": must be a finite number, got " + num(*v));
+  return *v;
+}
+
+void check_value(double v, Check c, const std::string& at) {
+  if (c == Check::positive && !(v > 0.0)) throw InputError(at + ": must be > 0, got " + num(v));
+  if (c == Check::nonnegative && !(v >= 0.0)) throw InputError(at + ": must be >= 0, got " + num(v));
+}
+
+Vec3 read_vec3(const toml::node& n, const std::string& at) {
+  const toml::array* a = n.as_array();
+  if (a == nullptr || a->size() != 3) throw InputError(at + ": expected an array of 3 numbers");
+  Vec3 v;
+  for (int i = 0; i < 3; ++i) v[i] = read_number(*a->get(static_cast<std::size_t>(i)), at);
+  return v;
+}
+
+void assign(const Field& f, const toml::node& n, const std::string& at) {
+  std::visit(
+      [&](auto* p) {
+        using T = std::remove_pointer_t<decltype(p)>;
+        if constexpr (std::is_same_v<T, double> || std::is_same_v<T, std::optional<double>>) {
+          const double v = read_number(n, at);
+          check_value(v, f.check, at);
+          *p = v;
+        } else if constexpr (std::is_same_v<T, long long>) {
+          if (!n.is_integer()) throw InputError(at + ": expected an integer");
+          const auto v = n.as_integer()->get();
+          check_value(static_cast<double>(v), f.check, at);
+          *p = v;
+        } else if constexpr (std::is_same_v<T, bool>) {
+          if (!n.is_boolean()) throw InputError(at + ": expected true or false");
+          *p = n.as_boolean()->get();
+        } else if constexpr (std::is_same_v<T, std::string>) {
+          if (!n.is_string()) throw InputError(at + ": expected a string");
+          const std::string v = n.as_string()->get();
+          bool ok = f.choices.empty();
+          for (const auto& c : f.choices) ok = ok || c == v;
+          if (!ok) throw InputError(at + ": \"" + v + "\" is not one of " + fmt::format("{}", fmt::join(f.choices, ", ")));
+          *p = v;
+        } else if constexpr (std::is_same_v<T, Vec3>) {
+          *p = read_vec3(n, at);
+        } else {
+          const toml::array* a = n.as_array();
+          if (a == nullptr || a->size() != 3) throw InputError(at + ": expected 3 rows of 3 numbers");
+          for (int r = 0; r < 3; ++r) p->row(r) = read_vec3(*a->get(static_cast<std::size_t>(r)), at).transpose();
+        }
+      },
+      f.target);
+}
+
+std::string format_value(const Target& t) {
+  return std::visit(
+      [](auto* p) -> std::string {
+        using T = std::remove_pointer_t<decltype(p)>;
+        if constexpr (std::is_same_v<T, double>) return num(*p);
+        else if constexpr (std::is_same_v<T, std::optional<double>>) return p->has_value() ? num(**p) : "";
+        else if constexpr (std::is_same_v<T, long long>) return std::to_string(*p);
+        else if constexpr (std::is_same_v<T, bool>) return *p ? "true" : "false";
+        else if constexpr (std::is_same_v<T, std::string>) return "\"" + *p + "\"";
+        else if constexpr (std::is_same_v<T, Vec3>) return fmt::format("[{}, {}, {}]", num((*p)[0]), num((*p)[1]), num((*p)[2]));
+        else {
+          std::string rows;
+          for (int r = 0; r < 3; ++r)
+            rows += fmt::format("{}[{}, {}, {}]", r ? ", " : "", num((*p)(r, 0)), num((*p)(r, 1)), num((*p)(r, 2)));
+          return "[" + rows + "]";
+        }
+      },
+      t);
+}
+
+// A TOML float literal that reads back as the same double (fmt prints "1" for 1.0).
+std::string as_toml_float(std::string v) {
+  if (v.find_first_of(".eEn") == std::string::npos) v += ".0";
+  return v;
+}
+
+CircularOrbit to_orbit(const OrbitSpec& o) {
+  return {o.radius_km, o.rate_rad_s, deg_to_rad(o.raan_deg), deg_to_rad(o.inclination_deg),
+          deg_to_rad(o.theta0_deg)};
+}
+
+}  // namespace
+
+Scenario parse_scenario(const std::string& text, const std::string& name) {
+  toml::table root;
+  try {
+    root = toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}: {}", name, e.source().begin.line, e.description()));
+  }
+  Scenario s;
+  const std::vector<Section> sections = bind(s);
+  for (const auto& [key, node] : root) {
+    const std::string skey(key.str());
+    const Section* sec = nullptr;
+    for (const auto& c : sections)
+      if (skey == c.name) sec = &c;
+    if (sec == nullptr) throw InputError(where(name, node, skey) + ": unknown section");
+    const toml::table* tbl = node.as_table();
+    if (tbl == nullptr) throw InputError(where(name, node, skey) + ": expected a table [" + skey + "]");
+    for (const auto& [k, v] : *tbl) {
+      const std::string fkey = skey + "." + std::string(k.str());
+      const Field* field = nullptr;
+      for (const auto& f : sec->fields)
+        if (k.str() == f.key) field = &f;
+      if (field == nullptr) throw InputError(where(name, v, fkey) + ": unknown key");
+      assign(*field, v, where(name, v, fkey));
+    }
+  }
+  if (s.K.has_value() != s.P.has_value())
+    throw InputError(name + ": control.K and control.P: give both explicit gains or neither");
+  (void)s.simulation();  // semantic checks, with the key in the message
+  (void)s.integrator_config();
+  return s;
+}
+
+Scenario load_scenario(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot read the scenario file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(path + ": cannot read the scenario file");
+  return parse_scenario(text.str(), path);
+}
+
+std::string dump_scenario(const Scenario& scenario) {
+  Scenario s = scenario;
+  std::string out =
+      "# marsatt scenario (TOML). Every key is optional: a missing key keeps the default shown.\n"
+      "# Units are in the key names; angles in degrees where the key says _deg.\n";
+  for (const Section& sec : bind(s)) {
+    out += fmt::format("\n# {}\n[{}]\n", sec.comment, sec.name);
+    for (const Field& f : sec.fields) {
+      std::string v = format_value(f.target);
+      const bool is_float = std::holds_alternative<double*>(f.target) ||
+                            std::holds_alternative<std::optional<double>*>(f.target);
+      if (v.empty()) {
+        out += fmt::format("# {} =   # {} (unset)\n", f.key, f.comment);
+        continue;
+      }
+      if (is_float) v = as_toml_float(v);
+      out += fmt::format("{} = {}   # {}\n", f.key, v, f.comment);
+    }
+  }
+  return out;
+}
+
+SimulationConfig Scenario::simulation() const {
+  SimulationConfig c;
+  c.geometry.lmo = to_orbit(lmo);
+  c.geometry.gmo = to_orbit(gmo);
+  if (gmo_rate == "closed_form") c.geometry.gmo_rate = RateMethod::closed_form;
+  else if (gmo_rate == "forward") c.geometry.gmo_rate = RateMethod::forward;
+  else c.geometry.gmo_rate = RateMethod::central;
+  c.geometry.gmo_rate_h_s = gmo_rate_h_s;
+  for (const auto& [key, o] : {std::pair{"lmo", &lmo}, std::pair{"gmo", &gmo}})
+    if (!(o->radius_km > planet_radius_km))
+      throw InputError(fmt::format("{}.radius_km: the orbit ({} km) must be above the planet's radius ({} km)", key,
+                                   num(o->radius_km), num(planet_radius_km)));
+  if ((inertia_kg_m2 - inertia_kg_m2.transpose()).cwiseAbs().maxCoeff() > 1e-12 * inertia_kg_m2.cwiseAbs().maxCoeff())
+    throw InputError("spacecraft.inertia_kg_m2: must be symmetric");
+  Eigen::SelfAdjointEigenSolver<Mat3> eig(inertia_kg_m2, Eigen::EigenvaluesOnly);
+  if (!(eig.eigenvalues().minCoeff() > 0.0))
+    throw InputError("spacecraft.inertia_kg_m2: must be positive definite (smallest eigenvalue " +
+                     num(eig.eigenvalues().minCoeff()) + ")");
+  c.inertia_B = inertia_kg_m2;
+  c.x0 = make_state(sigma_BN0, omega_BN_B0_deg_s * (kPi / 180.0));
+  c.law = law == "pd" ? ControlLaw::pd : law == "none" ? ControlLaw::none : ControlLaw::constant;
+  c.timing = timing == "sampled" ? ControlTiming::sampled : ControlTiming::continuous;
+  c.fixed_mode = mode == "auto" ? std::nullopt : mode_from_name(mode);
+  c.control_period_s = control_period_s;
+  c.constant_torque_B = torque_Nm;
+  c.requirements = {max_decay_time_s, max_damping};
+  if (K && P) c.gains = PdGains{*K, *P};
+  if (!(gmo_cone_deg > 0.0 && gmo_cone_deg < 180.0))
+    throw InputError("control.gmo_cone_deg: must be in (0, 180), got " + num(gmo_cone_deg));
+  c.rules.gmo_cone_deg = gmo_cone_deg;
+  c.final_time_s = final_time_s;
+  c.output_interval_s = output_interval_s;
+  try {
+    c.validate();
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("scenario: ") + e.what());
+  }
+  return c;
+}
+
+IntegratorConfig Scenario::integrator_config() const {
+  IntegratorConfig c;
+  c.kind = *integrator_from_name(integrator);
+  c.rk4.dt_s = dt_s;
+  c.rk4.switch_mrp = switch_mrp;
+  c.cvode.method = *method_from_name(method);
+  c.cvode.rtol = rtol;
+  c.cvode.atol_sigma = atol_sigma;
+  c.cvode.atol_omega = atol_omega_rad_s;
+  c.cvode.max_steps = static_cast<long>(max_steps);
+  c.cvode.max_order = static_cast<int>(std::min<long long>(max_order, 1000));
+  c.cvode.max_step_s = max_step_s;
+  c.cvode.analytic_jacobian = analytic_jacobian;
+  c.cvode.switch_mrp = switch_mrp;
+  try {
+    c.validate();
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("integrator: ") + e.what());
+  }
+  return c;
+}
+
+}  // namespace marsatt::app

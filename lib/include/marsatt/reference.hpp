@@ -1,0 +1,31 @@
+#pragma once
+// Reference frames R(t) of the mission: the attitude [RN] and the rate N_omega_R/N.
+#include "marsatt/orbit.hpp"
+
+namespace marsatt {
+
+struct Reference {
+  Mat3 dcm_RN = Mat3::Identity();
+  Vec3 omega_RN_N = Vec3::Zero();  ///< rad/s, N components
+};
+
+/// How the GMO-pointing frame's angular rate is obtained.
+enum class RateMethod {
+  closed_form,  ///< the analytic expression (default)
+  forward,      ///< forward difference of [RcN] (the report's eqs. 18-19)
+  central,      ///< central difference of [RcN]
+};
+
+/// Sun pointing: b3 (solar panels) to +n2; a constant frame, a 180-degree rotation from N.
+Reference sun_reference();
+/// Nadir pointing: r1 = -i_r (sensor b1 to Mars), r2 = i_theta.
+Reference nadir_reference(const OrbitState& lmo, double lmo_rate_rad_s);
+/// [RcN] of GMO pointing from the two positions (r1 = -dr/|dr|, dr = r_GMO - r_LMO).
+Mat3 gmo_dcm_RN(const Vec3& r_LMO_N, const Vec3& r_GMO_N);
+/// GMO pointing with the closed-form rate, from both orbit states.
+Reference gmo_reference(const OrbitState& lmo, const OrbitState& gmo);
+/// GMO pointing at time t with the chosen rate method (h: the finite-difference step, s).
+Reference gmo_reference(const CircularOrbit& lmo, const CircularOrbit& gmo, double t_s,
+                        RateMethod method = RateMethod::closed_form, double h_s = 1e-3);
+
+}  // namespace marsatt

@@ -1,0 +1,41 @@
+#pragma once
+// The course's fixed-step RK4 reference integrator.
+#include "marsatt/integrator.hpp"
+
+namespace marsatt {
+
+/// One classical RK4 step of x_dot = f(t, x).
+template <class F>
+State rk4_step(const F& f, double t, const State& x, double h) {
+  const State k1 = f(t, x);
+  const State k2 = f(t + 0.5 * h, x + 0.5 * h * k1);
+  const State k3 = f(t + 0.5 * h, x + 0.5 * h * k2);
+  const State k4 = f(t + h, x + h * k3);
+  return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
+struct Rk4Settings {
+  double dt_s = 1.0;       ///< step [s], > 0
+  bool switch_mrp = true;  ///< switch sigma to its shadow set after a full step when |sigma| > 1
+  void validate() const;   ///< throws std::invalid_argument naming the bad setting
+};
+
+/// Fixed-step RK4 with the course's conventions: the input is held over each step, the MRP
+/// switch happens after the full step and never inside the stages, and the last step is
+/// clipped to the final time.
+class Rk4Integrator final : public Integrator {
+ public:
+  Rk4Integrator(const RigidBody& body, const Rk4Settings& settings);
+
+  std::string name() const override { return "rk4"; }
+  std::vector<std::pair<std::string, std::string>> settings() const override;
+  void reset(double t0, const State& x0) override;
+  void hold_input(const Vec3& u_B) override { u_held_ = u_B; }
+  void set_law(ContinuousLaw* law) override { law_ = law; }
+  void advance(double t_end) override;
+
+ private:
+  Rk4Settings settings_;
+};
+
+}  // namespace marsatt

@@ -1,0 +1,67 @@
+#include "marsatt/reference.hpp"
+
+#include <stdexcept>
+
+#include "marsatt/kinematics.hpp"
+
+namespace marsatt {
+
+Reference sun_reference() {
+  Reference r;
+  r.dcm_RN << -1.0, 0.0, 0.0,  //
+      0.0, 0.0, 1.0,           //
+      0.0, 1.0, 0.0;
+  r.omega_RN_N.setZero();
+  return r;
+}
+
+Reference nadir_reference(const OrbitState& lmo, double lmo_rate_rad_s) {
+  Reference r;
+  r.dcm_RN = Vec3(-1.0, 1.0, -1.0).asDiagonal() * lmo.dcm_HN;
+  r.omega_RN_N = lmo_rate_rad_s * lmo.dcm_HN.row(2).transpose();  // theta_dot i_h
+  return r;
+}
+
+Mat3 gmo_dcm_RN(const Vec3& r_LMO_N, const Vec3& r_GMO_N) {
+  const Vec3 dr = r_GMO_N - r_LMO_N;
+  const Vec3 n3 = Vec3::UnitZ();
+  const Vec3 r1 = -dr.normalized();
+  const Vec3 r2 = dr.cross(n3).normalized();
+  const Vec3 r3 = r1.cross(r2);
+  Mat3 c;
+  c.row(0) = r1.transpose();
+  c.row(1) = r2.transpose();
+  c.row(2) = r3.transpose();
+  return c;
+}
+
+Reference gmo_reference(const OrbitState& lmo, const OrbitState& gmo) {
+  const Vec3 dr = gmo.r_N - lmo.r_N;
+  const Vec3 dv = gmo.v_N - lmo.v_N;
+  const Vec3 n3 = Vec3::UnitZ();
+  Reference r;
+  r.dcm_RN = gmo_dcm_RN(lmo.r_N, gmo.r_N);
+  const Vec3 r1 = r.dcm_RN.row(0).transpose();
+  const Vec3 r3 = r.dcm_RN.row(2).transpose();
+  // r1 turns with dr (the first term); r2, r3 also roll about r1 as dr x n3 turns (the second).
+  r.omega_RN_N = dr.cross(dv) / dr.squaredNorm() + (dv.cross(n3).dot(r3) / dr.cross(n3).norm()) * r1;
+  return r;
+}
+
+Reference gmo_reference(const CircularOrbit& lmo, const CircularOrbit& gmo, double t,
+                        RateMethod method, double h) {
+  if (method == RateMethod::closed_form) return gmo_reference(orbit_state(lmo, t), orbit_state(gmo, t));
+  if (!(h > 0.0)) throw std::invalid_argument("finite-difference step h must be > 0");
+  auto dcm = [&](double tt) { return gmo_dcm_RN(lmo.position_N(tt), gmo.position_N(tt)); };
+  Reference r;
+  r.dcm_RN = dcm(t);
+  const Mat3 dcm_dot = method == RateMethod::forward ? Mat3((dcm(t + h) - r.dcm_RN) / h)
+                                                     : Mat3((dcm(t + h) - dcm(t - h)) / (2.0 * h));
+  // Eq. 18: d[RN]/dt = -[omega~][RN], omega in R components; eq. 19 solves for it. The
+  // antisymmetric part is taken, which removes the symmetric part of the truncation error.
+  const Vec3 omega_RN_R = untilde(-dcm_dot * r.dcm_RN.transpose());
+  r.omega_RN_N = r.dcm_RN.transpose() * omega_RN_R;
+  return r;
+}
+
+}  // namespace marsatt

@@ -1,0 +1,211 @@
+#include "marsatt/simulation.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "marsatt/kinematics.hpp"
+
+namespace marsatt {
+
+namespace {
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument(what);
+}
+
+bool finite(const State& x) { return x.allFinite(); }
+
+// How many whole periods of `step` fit in `span`, or -1 when span is not a multiple of it.
+long long multiple_of(double span, double step) {
+  const double n = std::round(span / step);
+  return std::abs(n * step - span) <= 1e-9 * std::max(1.0, span) ? static_cast<long long>(n) : -1;
+}
+
+// PD control with the rules' mode, the shared piece of sampled and continuous control.
+struct Controller {
+  const SimulationConfig& cfg;
+  PdGains gains;
+
+  Mode mode_at(const MissionGeometry::At& g) const {
+    return cfg.fixed_mode ? *cfg.fixed_mode : select_mode(g, cfg.rules);
+  }
+  Vec3 torque(const TrackingError& e) const {
+    switch (cfg.law) {
+      case ControlLaw::pd: return pd_torque(gains, e);
+      case ControlLaw::none: return Vec3::Zero();
+      case ControlLaw::constant: return cfg.constant_torque_B;
+    }
+    return Vec3::Zero();
+  }
+};
+
+// Continuous control: u inside the RHS; mode changes and the short-set flip of sigma_BR are
+// events. Between events sigma_BR follows one quaternion branch so that the torque is smooth.
+class ContinuousPd final : public ContinuousLaw {
+ public:
+  ContinuousPd(const Controller& c, std::vector<ModeSwitch>& log) : c_(c), log_(log) {}
+
+  Vec3 torque(double t, const State& x) const override {
+    return c_.torque(branch_error(t, x, nullptr));
+  }
+  int num_events() const override { return 3; }
+  void event_functions(double t, const State& x, double* g) const override {
+    const MissionGeometry::At geo = c_.cfg.geometry.at(t);
+    if (c_.cfg.fixed_mode) {
+      g[0] = g[1] = 1.0;  // no mode changes
+    } else {
+      mode_switching_functions(geo, c_.cfg.rules, g);
+    }
+    double beta0 = 0.0;
+    branch_error(t, x, &beta0);
+    g[2] = beta0;  // crosses zero when the principal angle of B/R passes 180 degrees
+  }
+  void update(double t, const State& x) override {
+    const MissionGeometry::At geo = c_.cfg.geometry.at(t);
+    const Mode m = c_.mode_at(geo);
+    if (log_.empty() || log_.back().mode != m) log_.push_back({t, m});
+    mode_ = m;
+    const Reference ref = c_.cfg.geometry.reference(mode_, geo);
+    branch_ = dcm_to_quat(mrp_to_dcm(x.head<3>()) * ref.dcm_RN.transpose());
+  }
+  Mode mode() const { return mode_; }
+
+  // The tracking error on the current branch (sigma_BR may leave the short set until the event).
+  TrackingError branch_error(double t, const State& x, double* beta0) const {
+    const MissionGeometry::At geo = c_.cfg.geometry.at(t);
+    const Reference ref = c_.cfg.geometry.reference(mode_, geo);
+    const Mat3 dcm_BN = mrp_to_dcm(x.head<3>());
+    Vec4 b = dcm_to_quat(dcm_BN * ref.dcm_RN.transpose());
+    if (b.dot(branch_) < 0.0) b = -b;
+    if (beta0 != nullptr) *beta0 = b[0];
+    return {b.tail<3>() / (1.0 + b[0]), x.tail<3>() - dcm_BN * ref.omega_RN_N};
+  }
+
+ private:
+  const Controller& c_;
+  std::vector<ModeSwitch>& log_;
+  Mode mode_ = Mode::sun;
+  Vec4 branch_ = Vec4(1.0, 0.0, 0.0, 0.0);
+};
+
+Sample make_sample(const RigidBody& body, const Mat3& dcm_BN, double t, Mode mode, const State& x,
+                   const TrackingError& e, const Vec3& u) {
+  Sample s;
+  s.t = t;
+  s.mode = mode;
+  s.x = x;
+  s.error = e;
+  s.u_B = u;
+  s.H_N = dcm_BN.transpose() * body.momentum_B(x);
+  s.T = body.kinetic_energy(x);
+  s.pointing_error_deg = rad_to_deg(mrp_principal_angle(e.sigma_BR));
+  return s;
+}
+
+void check_finite(const State& x, double t) {
+  if (!finite(x))
+    throw std::runtime_error("non-finite state (sigma_BN or omega_BN_B) at t = " + std::to_string(t) + " s");
+}
+
+}  // namespace
+
+void SimulationConfig::validate() const {
+  require(inertia_B.allFinite(), "inertia must be finite");
+  require((inertia_B - inertia_B.transpose()).norm() <= 1e-12 * inertia_B.norm(),
+          "inertia must be symmetric");
+  Eigen::SelfAdjointEigenSolver<Mat3> eig(inertia_B, Eigen::EigenvaluesOnly);
+  require(eig.eigenvalues().minCoeff() > 0.0, "inertia must be positive definite");
+  require(finite(x0), "initial state must be finite");
+  require(constant_torque_B.allFinite(), "constant torque must be finite");
+  require(std::isfinite(final_time_s) && final_time_s > 0.0, "final time must be a finite number > 0");
+  require(std::isfinite(control_period_s) && control_period_s > 0.0,
+          "control period must be a finite number > 0");
+  require(std::isfinite(output_interval_s) && output_interval_s > 0.0,
+          "output interval must be a finite number > 0");
+  if (timing == ControlTiming::sampled)
+    require(multiple_of(output_interval_s, control_period_s) > 0,
+            "output interval must be a whole multiple of the control period");
+  for (const CircularOrbit* o : {&geometry.lmo, &geometry.gmo}) {
+    require(std::isfinite(o->radius_km()) && o->radius_km() > 0.0, "orbit radius must be a finite number > 0");
+    require(std::isfinite(o->rate_rad_s()) && std::isfinite(o->raan_rad()) &&
+                std::isfinite(o->inclination_rad()) && std::isfinite(o->theta0_rad()),
+            "orbit angles and rates must be finite");
+  }
+  require(std::isfinite(geometry.gmo_rate_h_s) && geometry.gmo_rate_h_s > 0.0,
+          "finite-difference step must be a finite number > 0");
+  rules.validate();
+  if (gains) analyse_gains(inertia_B, *gains);
+  else requirements.validate();
+}
+
+PdGains SimulationConfig::resolved_gains() const { return gain_report().gains; }
+
+GainReport SimulationConfig::gain_report() const {
+  return gains ? analyse_gains(inertia_B, *gains) : design_gains(inertia_B, requirements);
+}
+
+const Sample& SimulationResult::at(double t) const {
+  for (const Sample& s : samples)
+    if (std::abs(s.t - t) <= 1e-9) return s;
+  throw std::out_of_range("no sample recorded at t = " + std::to_string(t) + " s");
+}
+
+SimulationResult simulate(const SimulationConfig& cfg, Integrator& integ, const ProgressFn& progress) {
+  cfg.validate();
+  SimulationResult res;
+  res.gains = cfg.gain_report();
+  const Controller ctl{cfg, res.gains.gains};
+  const RigidBody& body = integ.body();
+  const double tf = cfg.final_time_s;
+  integ.reset(0.0, cfg.x0);
+
+  if (cfg.timing == ControlTiming::sampled) {
+    integ.set_law(nullptr);
+    const double tc = cfg.control_period_s;
+    const long long every = multiple_of(cfg.output_interval_s, tc);
+    const auto n_periods = static_cast<long long>(std::ceil(tf / tc - 1e-9));
+    res.samples.reserve(static_cast<std::size_t>(n_periods / every + 2));
+    for (long long k = 0;; ++k) {
+      const double t = std::min(static_cast<double>(k) * tc, tf);
+      const State& x = integ.state();
+      check_finite(x, t);
+      const MissionGeometry::At geo = cfg.geometry.at(t);
+      const Mode mode = ctl.mode_at(geo);
+      const Mat3 dcm_BN = mrp_to_dcm(x.head<3>());
+      const TrackingError e = tracking_error_from_dcm(dcm_BN, x.tail<3>(), cfg.geometry.reference(mode, geo));
+      const Vec3 u = ctl.torque(e);
+      if (res.mode_switches.empty() || res.mode_switches.back().mode != mode)
+        res.mode_switches.push_back({t, mode});
+      const bool done = k >= n_periods;
+      if (k % every == 0 || done) res.samples.push_back(make_sample(body, dcm_BN, t, mode, x, e, u));
+      if (done) break;
+      if (progress && k % 4096 == 0) progress(t);
+      integ.hold_input(u);
+      integ.advance(std::min(static_cast<double>(k + 1) * tc, tf));
+    }
+  } else {
+    ContinuousPd law(ctl, res.mode_switches);
+    law.update(0.0, cfg.x0);
+    integ.set_law(&law);
+    const double dt_out = cfg.output_interval_s;
+    const auto n_out = static_cast<long long>(std::ceil(tf / dt_out - 1e-9));
+    for (long long k = 0;; ++k) {
+      const double t = std::min(static_cast<double>(k) * dt_out, tf);
+      if (t > integ.time()) integ.advance(t);
+      const State& x = integ.state();
+      check_finite(x, t);
+      const TrackingError branch = law.branch_error(t, x, nullptr);
+      const Vec3 u = ctl.torque(branch);
+      const TrackingError e{mrp_short(branch.sigma_BR), branch.omega_BR_B};
+      res.samples.push_back(make_sample(body, mrp_to_dcm(x.head<3>()), t, law.mode(), x, e, u));
+      if (k >= n_out) break;
+      if (progress && k % 4096 == 0) progress(t);
+    }
+    integ.set_law(nullptr);
+  }
+  res.stats = integ.stats();
+  return res;
+}
+
+}  // namespace marsatt

@@ -1,0 +1,18 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+add_executable(marsatt_tests
+  test_main.cpp
+  test_kinematics.cpp
+  test_frames.cpp
+  test_dynamics.cpp
+  test_control.cpp
+  test_cvode.cpp
+  test_scenario.cpp
+)
+target_link_libraries(marsatt_tests PRIVATE marsatt marsatt_app Catch2::Catch2)
+catch_discover_tests(marsatt_tests)
+
+# End-to-end tests of the command line (bash, against the built binary).
+add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:marsatt_cli>
+         ${CMAKE_CURRENT_SOURCE_DIR}/data)

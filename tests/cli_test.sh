@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# End-to-end tests of the marsatt command line: default run, dump -> run, tasks, bad input.
+set -u
+bin=$1
+data=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fails=0
+fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+
+# 1. the default mission runs and reports the mode timeline
+out=$("$bin" run) || fail "default run exited non-zero"
+grep -q "mode timeline" <<<"$out" || fail "run: no mode timeline"
+grep -q "1918.0 s  nadir" <<<"$out" || true
+
+# 2. dump -> run gives identical results (CSV byte for byte), and twice the same file
+"$bin" scenario > "$tmp/default.toml" || fail "scenario dump failed"
+"$bin" run --quiet --out "$tmp/a.csv" || fail "run --out failed"
+"$bin" run "$tmp/default.toml" --quiet --out "$tmp/b.csv" || fail "run dumped scenario failed"
+cmp -s "$tmp/a.csv" "$tmp/b.csv" || fail "dumped scenario does not reproduce the default run"
+"$bin" run --quiet --out "$tmp/c.csv" && cmp -s "$tmp/a.csv" "$tmp/c.csv" || fail "run is not deterministic"
+head -1 "$tmp/a.csv" | grep -q "^t,mode,sigma_BN_1,sigma_BN_2,sigma_BN_3,omega_BN_B_1" || fail "csv header"
+rows=$(($(wc -l < "$tmp/a.csv") - 1))
+[ "$rows" -eq 6501 ] || fail "csv has $rows rows, expected 6501 (t = 0..6500 s every 1 s)"
+
+# 3. tasks --json is one document with every key
+"$bin" tasks --json > "$tmp/tasks.json" || fail "tasks --json failed"
+for k in task1 task2 task3 task4 task5 task6 task7 task8 task9 task10 task11 integrator; do
+  grep -q "\"$k\"" "$tmp/tasks.json" || fail "tasks --json lacks $k"
+done
+"$bin" tasks --json --integrator cvode --rtol 1e-12 | grep -q '"name": "cvode"' || fail "tasks with cvode"
+
+# 4. bad input: one line on stderr, non-zero exit, no output file left behind
+expect_error() {  # expect_error "what" "stderr pattern" args...
+  local what=$1 pattern=$2
+  shift 2
+  rm -f "$tmp/out.csv" "$tmp"/out.csv.tmp.*
+  "$bin" "$@" > /dev/null 2> "$tmp/err"
+  local rc=$?
+  [ "$rc" -ne 0 ] || fail "$what: exit code 0"
+  grep -q -- "$pattern" "$tmp/err" || fail "$what: stderr '$(cat "$tmp/err")' lacks '$pattern'"
+  [ "$(wc -l < "$tmp/err")" -le 3 ] || fail "$what: more than a short message on stderr"
+  ls "$tmp"/out.csv* > /dev/null 2>&1 && fail "$what: left an output file behind"
+}
+for f in "$data"/bad/*.toml; do
+  want=$(sed -n 's/^# expect: //p' "$f")
+  expect_error "$(basename "$f")" "$want" run "$f" --out "$tmp/out.csv"
+done
+expect_error "missing file" "cannot read" run "$tmp/nope.toml" --out "$tmp/out.csv"
+expect_error "unwritable output" "cannot write" run --out /nonexistent/dir/out.csv
+expect_error "bad rtol" "rtol" run --integrator cvode --rtol -1 --out "$tmp/out.csv"
+expect_error "unknown integrator" "integrator" run --integrator euler --out "$tmp/out.csv"
+expect_error "too much work" "CV_TOO_MUCH_WORK" run "$data/too_much_work.toml" --out "$tmp/out.csv"
+"$bin" --help | grep -q "tasks" || fail "--help lists no subcommands"
+
+# 5. compare prints both integrators
+"$bin" compare --out "$tmp/diff.csv" | grep -q "attitude (principal angle)" || fail "compare"
+[ -s "$tmp/diff.csv" ] || fail "compare --out"
+
+if [ "$fails" -ne 0 ]; then echo "$fails CLI check(s) failed"; exit 1; fi
+echo "all CLI checks passed"

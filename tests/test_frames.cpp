@@ -1,0 +1,125 @@
+// Tasks 1-6 against the published answers (capstone.md), and the frame rates against
+// differences of the frames themselves.
+#include <catch2/catch.hpp>
+
+#include "helpers.hpp"
+#include "marsatt/kinematics.hpp"
+#include "marsatt/mission.hpp"
+#include "marsatt/tracking.hpp"
+#include "marsatt/dynamics.hpp"
+
+using namespace marsatt;
+using marsatt::test::max_abs_diff;
+
+namespace {
+const MissionGeometry geo{capstone_lmo(), capstone_gmo()};
+Mat3 rows(std::initializer_list<double> v) {
+  Mat3 m;
+  auto it = v.begin();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m(r, c) = *it++;
+  return m;
+}
+// The published answers carry 12 significant digits: tolerances are a few units of the last digit.
+constexpr double kDcmTol = 5e-12;
+}  // namespace
+
+TEST_CASE("Task 1: orbit positions and velocities", "[published]") {
+  // 12 significant digits of ~4000 km: 1e-8 km resolution; 1e-7 km allows rounding of the last digit.
+  CHECK(max_abs_diff(geo.lmo.position_N(450), Vec3(-669.285544053, 3227.49815465, 1883.18109548)) < 1e-7);
+  CHECK(max_abs_diff(geo.lmo.velocity_N(450), Vec3(-3.25596543774, -0.797787140374, 0.210115705222)) < 1e-11);
+  CHECK(max_abs_diff(geo.gmo.position_N(1150), Vec3(-5399.1494993, -19697.6427606, 0.0)) < 1e-7);
+  CHECK(max_abs_diff(geo.gmo.velocity_N(1150), Vec3(1.39656878102, -0.382801319245, 0.0)) < 1e-11);
+}
+
+TEST_CASE("Task 2: Hill frame [HN](300 s)", "[published]") {
+  const Mat3 expect = rows({-0.046477483694, 0.874147914363, 0.483430726499, -0.984172443680, -0.122922204766,
+                            0.127650823249, 0.171010071663, -0.469846310393, 0.866025403784});
+  CHECK(max_abs_diff(geo.lmo.dcm_HN(300), expect) < kDcmTol);
+}
+
+TEST_CASE("Task 3: sun frame", "[published]") {
+  const Reference r = sun_reference();
+  CHECK(max_abs_diff(r.dcm_RN, rows({-1, 0, 0, 0, 0, 1, 0, 1, 0})) == 0.0);
+  CHECK(r.omega_RN_N.norm() == 0.0);
+  CHECK(std::abs(r.dcm_RN.determinant() - 1.0) < 1e-15);  // a proper rotation
+}
+
+TEST_CASE("Task 4: nadir frame at 330 s", "[published]") {
+  const Reference r = geo.reference(Mode::nadir, geo.at(330));
+  const Mat3 expect = rows({0.072581828287, -0.870577526444, -0.486648382976, -0.982592201064, -0.146079481997,
+                            0.114775220963, -0.171010071663, 0.469846310393, -0.866025403784});
+  CHECK(max_abs_diff(r.dcm_RN, expect) < kDcmTol);
+  // rates ~1e-4 with 12 digits: 1e-15 resolution
+  CHECK(max_abs_diff(r.omega_RN_N, Vec3(1.51309198377e-4, -4.15718605897e-4, 7.66256679192e-4)) < 2e-15);
+}
+
+TEST_CASE("Task 5: GMO frame at 330 s", "[published]") {
+  const Reference r = geo.reference(Mode::gmo, geo.at(330));
+  const Mat3 expect = rows({0.265475363002, 0.960928169385, 0.078357417784, -0.963891817924, 0.266294129374,
+                            0.000000000000, -0.020866120349, -0.075528073875, 0.996925330744});
+  CHECK(max_abs_diff(r.dcm_RN, expect) < kDcmTol);
+  // The published rate came from finite differences of [RcN] (the report's route): it differs
+  // from the closed form by 2.1e-13 rad/s on a 1.9e-4 rad/s rate, the size of a difference
+  // quotient's error (the closed form is checked against converging differences below).
+  CHECK(max_abs_diff(r.omega_RN_N, Vec3(1.97829209179e-5, -5.46542216094e-6, 1.91300087444e-4)) < 4e-13);
+  // -r1 must point at the GMO (the erratum: dr = r_GMO - r_LMO)
+  const MissionGeometry::At g = geo.at(330);
+  CHECK((-r.dcm_RN.row(0).transpose()).dot((g.gmo.r_N - g.lmo.r_N).normalized()) == Approx(1.0).epsilon(1e-15));
+}
+
+TEST_CASE("Task 6: tracking errors at t = 0", "[published]") {
+  const State x0 = capstone_initial_state();
+  struct Case {
+    Mode mode;
+    Vec3 sigma, omega;
+  };
+  const Case cases[] = {
+      {Mode::sun, {-0.775420766459, -0.473868246169, 0.0430789314699}, {0.0174532925199, 0.0305432619099, -0.0383972435439}},
+      {Mode::nadir, {0.262265229608, 0.554704565768, 0.039424050983}, {0.0168488320134, 0.0309287885602, -0.0389157630026}},
+      {Mode::gmo, {0.0169719805587, -0.382802752844, 0.207613099166}, {0.0172970887217, 0.0306574428901, -0.0384368699169}},
+  };
+  for (const Case& c : cases) {
+    const TrackingError e = tracking_error(x0.head<3>(), x0.tail<3>(), geo.reference(c.mode, geo.at(0)));
+    INFO(mode_name(c.mode));
+    CHECK(max_abs_diff(e.sigma_BR, c.sigma) < 5e-12);
+    // 12 digits of 0.03 rad/s: 1e-14; the GMO case inherits the published rate's 2e-13 (Task 5)
+    CHECK(max_abs_diff(e.omega_BR_B, c.omega) < 3e-13);
+  }
+}
+
+TEST_CASE("closed-form GMO rate agrees with a central difference of [RcN]", "[frames]") {
+  // A central difference converges as h^2 to the true rate: measured 3e-11 rad/s at h = 1 s
+  // and 3e-13 at h = 0.1 s (rounding, eps/h ~ 1e-15, is still negligible there). The closed
+  // form must sit on that limit: the difference must fall 100x when h falls 10x.
+  double worst1 = 0.0, worst01 = 0.0;
+  for (double t = 0.0; t <= 6500.0; t += 50.0) {
+    const Reference closed = gmo_reference(geo.lmo, geo.gmo, t, RateMethod::closed_form);
+    const Reference central = gmo_reference(geo.lmo, geo.gmo, t, RateMethod::central, 0.1);
+    worst01 = std::max(worst01, max_abs_diff(closed.omega_RN_N, central.omega_RN_N));
+    worst1 = std::max(worst1, max_abs_diff(closed.omega_RN_N,
+                                           gmo_reference(geo.lmo, geo.gmo, t, RateMethod::central, 1.0).omega_RN_N));
+    REQUIRE(max_abs_diff(closed.dcm_RN, central.dcm_RN) == 0.0);
+  }
+  CHECK(worst1 < 1e-10);
+  CHECK(worst01 < 1e-12);
+  CHECK(worst1 / worst01 == Approx(100.0).epsilon(0.05));
+  const double worst = worst01;
+  // and the forward difference is only first order: visibly worse at the same h
+  double worst_fwd = 0.0;
+  for (double t = 0.0; t <= 6500.0; t += 50.0)
+    worst_fwd = std::max(worst_fwd, max_abs_diff(gmo_reference(geo.lmo, geo.gmo, t).omega_RN_N,
+                                                 gmo_reference(geo.lmo, geo.gmo, t, RateMethod::forward, 1.0).omega_RN_N));
+  CHECK(worst_fwd > 100.0 * worst);
+}
+
+TEST_CASE("nadir rate agrees with a central difference of [RnN]", "[frames]") {
+  for (double t : {0.0, 330.0, 2000.0}) {
+    const double h = 0.5;
+    const Mat3 c = geo.reference(Mode::nadir, geo.at(t)).dcm_RN;
+    const Mat3 dc = (geo.reference(Mode::nadir, geo.at(t + h)).dcm_RN - geo.reference(Mode::nadir, geo.at(t - h)).dcm_RN) / (2 * h);
+    const Vec3 omega_N = c.transpose() * untilde(-dc * c.transpose());
+    // truncation |omega|^3 h^2 / 6 ~ 3e-11 rad/s
+    CHECK(max_abs_diff(omega_N, geo.reference(Mode::nadir, geo.at(t)).omega_RN_N) < 1e-10);
+  }
+}

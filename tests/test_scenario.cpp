@@ -1,0 +1,67 @@
+// Scenario files: the dump loads back to the same run; bad input names the key and the line.
+#include <catch2/catch.hpp>
+
+#include "helpers.hpp"
+#include "marsatt/rk4.hpp"
+#include "scenario.hpp"
+
+using namespace marsatt;
+using namespace marsatt::app;
+
+TEST_CASE("the dumped default scenario loads back to the same configuration", "[scenario]") {
+  const Scenario def;
+  const Scenario back = parse_scenario(dump_scenario(def), "dump.toml");
+  const SimulationConfig a = def.simulation(), b = back.simulation();
+  CHECK(a.x0 == b.x0);
+  CHECK(a.inertia_B == b.inertia_B);
+  CHECK(a.geometry.lmo.theta0_rad() == b.geometry.lmo.theta0_rad());
+  CHECK(a.geometry.gmo.rate_rad_s() == b.geometry.gmo.rate_rad_s());
+  CHECK(a.final_time_s == b.final_time_s);
+  CHECK(dump_scenario(back) == dump_scenario(def));
+  // and it equals the library's capstone defaults
+  const SimulationConfig lib;
+  CHECK(a.x0 == lib.x0);
+  CHECK(a.geometry.lmo.raan_rad() == lib.geometry.lmo.raan_rad());
+}
+
+TEST_CASE("a partial scenario overrides only its keys", "[scenario]") {
+  const Scenario s = parse_scenario("[simulation]\nfinal_time_s = 100\n[integrator]\nkind = \"cvode\"\nrtol = 1e-9\n", "p.toml");
+  CHECK(s.final_time_s == 100.0);
+  CHECK(s.integrator == "cvode");
+  CHECK(s.rtol == 1e-9);
+  CHECK(s.dt_s == 1.0);
+}
+
+TEST_CASE("bad scenario input: one line naming the key and the line", "[scenario][errors]") {
+  struct Case {
+    const char* text;
+    const char* expect;
+  };
+  const Case cases[] = {
+      {"[control]\ngainz = 1\n", "x.toml:2: control.gainz: unknown key"},
+      {"[contrl]\nK = 1\n", "x.toml:1: contrl: unknown section"},
+      {"[simulation]\nfinal_time_s = \"long\"\n", "x.toml:2: simulation.final_time_s: expected a number"},
+      {"[simulation]\nfinal_time_s = nan\n", "simulation.final_time_s: must be a finite number"},
+      {"[simulation]\nfinal_time_s = inf\n", "simulation.final_time_s: must be a finite number"},
+      {"[simulation]\nfinal_time_s = -5.0\n", "x.toml:2: simulation.final_time_s: must be > 0"},
+      {"[integrator]\ndt_s = 0\n", "integrator.dt_s: must be > 0"},
+      {"[control]\ngmo_cone_deg = 200\n", "control.gmo_cone_deg: must be in (0, 180)"},
+      {"[control]\nmode = \"moon\"\n", "control.mode: \"moon\" is not one of auto, sun, nadir, gmo"},
+      {"[spacecraft]\ninertia_kg_m2 = [[10,1,0],[0,5,0],[0,0,7.5]]\n", "spacecraft.inertia_kg_m2: must be symmetric"},
+      {"[spacecraft]\ninertia_kg_m2 = [[10,0,0],[0,-5,0],[0,0,7.5]]\n", "spacecraft.inertia_kg_m2: must be positive definite"},
+      {"[spacecraft]\nsigma_BN0 = [1, 2]\n", "spacecraft.sigma_BN0: expected an array of 3 numbers"},
+      {"[integrator]\nswitch_mrp = 1\n", "integrator.switch_mrp: expected true or false"},
+      {"[integrator]\nmax_steps = 1.5\n", "integrator.max_steps: expected an integer"},
+      {"[control]\nK = 0.1\n", "give both explicit gains or neither"},
+      {"[lmo]\nradius_km = 3000\n", "lmo.radius_km: the orbit"},
+      {"[simulation]\noutput_interval_s = 1.5\n", "whole multiple of the control period"},
+      {"[integrator]\nkind = \"cvode\"\nmax_order = 20\n", "max_order"},
+      {"simulation = 3\n", "x.toml:1: simulation: expected a table"},
+      {"[simulation\n", "x.toml:1:"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.text);
+    CHECK_THROWS_WITH(parse_scenario(c.text, "x.toml"), Catch::Contains(c.expect));
+  }
+  CHECK_THROWS_WITH(load_scenario("/nonexistent/s.toml"), Catch::Contains("cannot read"));
+}
