@@ -114,6 +114,7 @@ set output '@OUT@'
 set multiplot layout 4,1 title '{}  (shading: sun yellow, nadir green, gmo blue)'
 set grid
 set key outside right
+set lmargin 12
 set xrange [0:{}]
 {}
 set ylabel 'sigma_{{B/N}}'
@@ -125,6 +126,7 @@ plot $H u 1:8 w l t 'u1', '' u 1:9 w l t 'u2', '' u 1:10 w l t 'u3'
 set ylabel 'pointing error [deg]'
 set xlabel 't [s]'
 set logscale y
+set format y '%g'
 plot $H u 1:11 w l lc rgb 'black' t 'angle(B,R)'
 unset multiplot
 )",

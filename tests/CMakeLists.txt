@@ -9,6 +9,7 @@ add_executable(marsatt_tests
   test_control.cpp
   test_cvode.cpp
   test_scenario.cpp
+  test_euler_poinsot.cpp
 )
 target_link_libraries(marsatt_tests PRIVATE marsatt marsatt_app Catch2::Catch2)
 catch_discover_tests(marsatt_tests)
