@@ -9,3 +9,18 @@ if(MARSATT_BUILD_TESTS)
   # A quick pass of each benchmark under CTest: it must run, nothing about its speed is asserted.
   add_test(NAME bench_timing_quick COMMAND bench_timing --benchmark_min_time=0.001)
 endif()
+
+# The studies: each writes CSV, a PNG and a Markdown fragment into docs/results (--out DIR).
+foreach(study conservation work_precision reference_rate)
+  add_executable(study_${study} ${study}.cpp)
+  target_link_libraries(study_${study} PRIVATE marsatt marsatt_app)
+  target_compile_definitions(study_${study} PRIVATE MARSATT_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+  if(MARSATT_BUILD_TESTS)
+    add_test(NAME study_${study}_quick COMMAND study_${study} --quick --out ${CMAKE_CURRENT_BINARY_DIR}/quick)
+    set_tests_properties(study_${study}_quick PROPERTIES FIXTURES_REQUIRED quickdir)
+  endif()
+endforeach()
+if(MARSATT_BUILD_TESTS)
+  add_test(NAME study_quick_dir COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/quick)
+  set_tests_properties(study_quick_dir PROPERTIES FIXTURES_SETUP quickdir)
+endif()

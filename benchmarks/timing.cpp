@@ -7,6 +7,7 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include "marsatt/cvode.hpp"
+#include "marsatt/euler_poinsot.hpp"
 #include "marsatt/rk4.hpp"
 #include "marsatt/simulation.hpp"
 
@@ -143,6 +144,18 @@ void BM_Mission(benchmark::State& st) {
   st.counters["rhs_evals"] = static_cast<double>(rhs);
 }
 BENCHMARK(BM_Mission)->Arg(0)->Arg(10)->Arg(12)->Unit(benchmark::kMillisecond);
+
+// One evaluation of the exact Euler-Poinsot state (elliptic functions and integrals).
+void BM_ExactSolution(benchmark::State& st) {
+  const EulerPoinsot ep(capstone_inertia(), capstone_initial_state());
+  double t = 0.0;
+  for (auto _ : st) {
+    t += 1.0;
+    State x = ep.state(t);
+    benchmark::DoNotOptimize(x);
+  }
+}
+BENCHMARK(BM_ExactSolution);
 
 }  // namespace
 

@@ -1,0 +1,118 @@
+// Conservation study, torque-free: energy, |H| and N_H errors, and attitude and omega errors
+// against the exact Euler-Poinsot solution, over time, for RK4 and CVODE.
+#include <cmath>
+#include <vector>
+
+#include "marsatt/euler_poinsot.hpp"
+#include "marsatt/integrators.hpp"
+#include "marsatt/kinematics.hpp"
+#include "study.hpp"
+
+using namespace marsatt;
+using namespace marsatt::study;
+
+namespace {
+struct Case {
+  IntegratorConfig ic;
+  double setting;
+};
+}  // namespace
+
+int main(int argc, char** argv) try {
+  const Args args = parse_args(argc, argv, "conservation: torque-free invariants and errors against the exact solution");
+  const Mat3 inertia = capstone_inertia();
+  const State x0 = capstone_initial_state();
+  const RigidBody body(inertia);
+  const EulerPoinsot exact(inertia, x0);
+  const double T0 = body.kinetic_energy(x0);
+  const Vec3 H0 = body.momentum_N(x0);
+
+  std::vector<Case> cases;
+  for (double dt : {0.25, 0.5, 1.0, 2.0}) {
+    IntegratorConfig ic;
+    ic.rk4.dt_s = dt;
+    cases.push_back({ic, dt});
+  }
+  for (double rtol : {1e-8, 1e-10, 1e-12}) {
+    IntegratorConfig ic;
+    ic.kind = IntegratorKind::cvode;
+    ic.cvode.rtol = rtol;
+    cases.push_back({ic, rtol});
+  }
+  const std::vector<double> horizons = args.quick ? std::vector<double>{650.0} : std::vector<double>{6500.0, 1e5};
+
+  std::string summary =
+      "integrator,setting,horizon_s,rel_energy_error,rel_H_error,H_N_error,attitude_error_rad,omega_error_rad_s,"
+      "rhs_evals,steps,wall_s\n";
+  std::string series = "integrator,setting,horizon_s,t,rel_energy_error,rel_H_error,attitude_error_rad\n";
+  std::string md = "| integrator | setting | horizon [s] | rel. energy error | rel. \\|H\\| error | attitude error [rad] | omega error [rad/s] | RHS evals | wall [s] |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (double tf : horizons) {
+    const double dt_out = tf / 650.0;  // 650 samples per run
+    for (const Case& c : cases) {
+      auto integ = make_integrator(c.ic, body);
+      integ->reset(0.0, x0);
+      double e_T = 0, e_H = 0, e_HN = 0, e_att = 0, e_w = 0;
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int k = 1; k <= 650; ++k) {
+        const double t = k == 650 ? tf : k * dt_out;
+        integ->advance(t);
+        const State& x = integ->state();
+        const State xe = exact.state(t);
+        const double rT = std::abs(body.kinetic_energy(x) - T0) / T0;
+        const double rH = std::abs(body.momentum_N(x).norm() - H0.norm()) / H0.norm();
+        e_T = std::max(e_T, rT);
+        e_H = std::max(e_H, rH);
+        e_HN = std::max(e_HN, (body.momentum_N(x) - H0).norm() / H0.norm());
+        const double att = mrp_principal_angle(sub_mrp(x.head<3>(), xe.head<3>()));
+        e_att = std::max(e_att, att);
+        e_w = std::max(e_w, (x.tail<3>() - xe.tail<3>()).norm());
+        series += fmt::format("{},{},{},{},{},{},{}\n", integ->name(), g(c.setting), g(tf), g(t), g(rT), g(rH), g(att));
+      }
+      const double wall = seconds_since(t0);
+      const IntegratorStats& s = integ->stats();
+      summary += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", integ->name(), g(c.setting), g(tf), g(e_T), g(e_H),
+                             g(e_HN), g(e_att), g(e_w), s.rhs_evals, s.steps, g(wall));
+      md += fmt::format("| {} | {} | {} | {:.3g} | {:.3g} | {:.3g} | {:.3g} | {} | {:.4f} |\n", integ->name(),
+                        c.ic.kind == IntegratorKind::rk4 ? fmt::format("dt = {} s", c.setting) : fmt::format("rtol = {}", c.setting),
+                        g(tf), e_T, e_H, e_att, e_w, s.rhs_evals, wall);
+      progress(fmt::format("{} {} to {} s: attitude error {:.3g} rad, energy {:.3g}", integ->name(), g(c.setting), g(tf), e_att, e_T));
+    }
+  }
+  write(args, "conservation.csv", summary);
+  write(args, "conservation_series.csv", series);
+  const double tf = horizons.front();
+  std::string plots;
+  for (const char* col : {"5", "7"}) {
+    plots += "plot ";
+    bool first = true;
+    for (const Case& c : cases) {
+      const std::string name = c.ic.kind == IntegratorKind::rk4 ? "rk4" : "cvode";
+      plots += fmt::format("{}'{}/conservation_series.csv' skip 1 u (strcol(1) eq '{}' && $2 == {} && $3 == {} ? $4 : 1/0):(${} > 0 ? ${} : 1/0) w l t '{} {}'",
+                           first ? "" : ", ", args.out_dir, name, g(c.setting), g(tf), col, col, name, g(c.setting));
+      first = false;
+    }
+    plots += "\n";
+  }
+  plot(args, "conservation.png", fmt::format(R"(set terminal pngcairo size 1100,900 font ',10'
+set output '@OUT@'
+set datafile separator ','
+set multiplot layout 2,1 title 'Torque-free, {} s: errors against the exact Euler-Poinsot solution'
+set logscale y
+set format y '%g'
+set grid
+set key outside right
+set ylabel 'relative energy error'
+{}
+set ylabel 'attitude error [rad]'
+set xlabel 't [s]'
+{}
+unset multiplot
+)", g(tf), plots.substr(0, plots.find('\n')), plots.substr(plots.find('\n') + 1)));
+  write(args, "conservation.md", "### Conservation (torque-free)\n\nMaximum over each run of the error against the exact solution, "
+        "sampled 650 times per run (`build/benchmarks/study_conservation`). Machine: " + machine() + ".\n\n" + md +
+        "\n![conservation](results/conservation.png)\n");
+  return 0;
+} catch (const std::exception& e) {
+  std::fprintf(stderr, "conservation: error: %s\n", e.what());
+  return 1;
+}

@@ -1,0 +1,87 @@
+// Reference-rate numerics: the GMO frame's rate by forward and central differences of [RcN]
+// against the closed form, and their effect on closed-loop GMO pointing for RK4 and CVODE.
+#include <cmath>
+#include <vector>
+
+#include "marsatt/integrators.hpp"
+#include "marsatt/kinematics.hpp"
+#include "marsatt/simulation.hpp"
+#include "study.hpp"
+
+using namespace marsatt;
+using namespace marsatt::study;
+
+int main(int argc, char** argv) try {
+  const Args args = parse_args(argc, argv, "reference_rate: finite-difference GMO-frame rates against the closed form");
+  const MissionGeometry geo{capstone_lmo(), capstone_gmo()};
+  std::vector<double> hs;
+  for (double e = -8.0; e <= 1.0 + 1e-9; e += args.quick ? 1.0 : 0.5) hs.push_back(std::pow(10.0, e));
+  const double dt_sample = args.quick ? 100.0 : 10.0;
+
+  std::string csv = "method,h_s,max_abs_error_rad_s\n";
+  for (const auto& [name, method] : {std::pair{"forward", RateMethod::forward}, std::pair{"central", RateMethod::central}})
+    for (double h : hs) {
+      double e = 0.0;
+      for (double t = 0.0; t <= 6500.0; t += dt_sample)
+        e = std::max(e, (gmo_reference(geo.lmo, geo.gmo, t, method, h).omega_RN_N -
+                         gmo_reference(geo.lmo, geo.gmo, t).omega_RN_N).cwiseAbs().maxCoeff());
+      csv += fmt::format("{},{},{}\n", name, g(h), g(e));
+    }
+  write(args, "reference_rate.csv", csv);
+  plot(args, "reference_rate.png", fmt::format(R"(set terminal pngcairo size 900,600 font ',10'
+set output '@OUT@'
+set datafile separator ','
+set title 'GMO-frame rate: finite differences against the closed form (max over the 6500 s mission)'
+set logscale xy
+set format xy '%g'
+set grid
+set xlabel 'h [s]'
+set ylabel 'max |error| [rad/s]'
+plot '{0}/reference_rate.csv' skip 1 u (strcol(1) eq 'forward' ? $2 : 1/0):3 w lp pt 7 t 'forward (O(h) + O(eps/h))', \
+     '' skip 1 u (strcol(1) eq 'central' ? $2 : 1/0):3 w lp pt 5 t 'central (O(h^2) + O(eps/h))'
+)", args.out_dir));
+
+  // Closed loop: GMO pointing alone for 400 s (Task 10), each rate method, RK4 and CVODE.
+  SimulationConfig cfg;
+  cfg.fixed_mode = Mode::gmo;
+  cfg.final_time_s = 400.0;
+  cfg.output_interval_s = 400.0;
+  const RigidBody body(cfg.inertia_B);
+  std::vector<std::pair<std::string, double>> methods = {{"closed_form", 0.0}};
+  for (double h : args.quick ? std::vector<double>{1e-3, 1.0} : std::vector<double>{1e-7, 1e-5, 1e-3, 1e-1, 1.0, 10.0}) {
+    methods.push_back({"forward", h});
+    methods.push_back({"central", h});
+  }
+  std::string loop = "method,h_s,integrator,sigma_diff_400,rhs_evals\n";
+  std::string md = "| rate method | h [s] | integrator | \\|Δσ(400 s)\\| vs closed form | RHS evals |\n|---|---|---|---|---|\n";
+  for (IntegratorKind kind : {IntegratorKind::rk4, IntegratorKind::cvode}) {
+    IntegratorConfig ic;
+    ic.kind = kind;
+    ic.cvode.rtol = 1e-12;
+    auto integ = make_integrator(ic, body);
+    Vec3 sigma_closed = Vec3::Zero();
+    for (const auto& [name, h] : methods) {
+      SimulationConfig c = cfg;
+      c.geometry.gmo_rate = name == "closed_form" ? RateMethod::closed_form
+                            : name == "forward"   ? RateMethod::forward
+                                                  : RateMethod::central;
+      c.geometry.gmo_rate_h_s = h > 0 ? h : 1e-3;
+      const SimulationResult r = simulate(c, *integ);
+      const Vec3 s = r.samples.back().x.head<3>();
+      if (name == "closed_form") sigma_closed = s;
+      const double d = (s - sigma_closed).cwiseAbs().maxCoeff();
+      loop += fmt::format("{},{},{},{},{}\n", name, g(h), integ->name(), g(d), r.stats.rhs_evals);
+      md += fmt::format("| {} | {} | {} | {:.3g} | {} |\n", name, h > 0 ? g(h) : "-", integ->name(), d, r.stats.rhs_evals);
+    }
+    progress(fmt::format("closed loop with {} done", integ->name()));
+  }
+  write(args, "reference_rate_closed_loop.csv", loop);
+  write(args, "reference_rate.md", fmt::format("### Reference-rate numerics (GMO frame)\n\nMaximum error of the "
+        "finite-difference rate over the mission, sampled every {} s (`build/benchmarks/study_reference_rate`); "
+        "the closed-loop table runs GMO pointing alone for 400 s (Task 10) with each rate. Machine: {}.\n\n"
+        "![reference rate](results/reference_rate.png)\n\n{}", g(dt_sample), machine(), md));
+  return 0;
+} catch (const std::exception& e) {
+  std::fprintf(stderr, "reference_rate: error: %s\n", e.what());
+  return 1;
+}
