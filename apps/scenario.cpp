@@ -85,6 +85,8 @@ std::vector<Section> bind(Scenario& s) {
         {"atol_omega_rad_s", &s.atol_omega_rad_s, "cvode absolute tolerance of omega [rad/s] (default 1e-4 rtol)",
          {}, C::positive},
         {"max_steps", &s.max_steps, "cvode steps allowed between two stops", {}, C::positive},
+        {"max_total_steps", &s.max_total_steps, "cvode steps allowed in the whole run (bounds the wall time)", {},
+         C::positive},
         {"max_order", &s.max_order, "cvode maximum order (0: 12 Adams, 5 BDF)", {}, C::nonnegative},
         {"max_step_s", &s.max_step_s, "cvode maximum step [s] (0: unlimited)", {}, C::nonnegative},
         {"analytic_jacobian", &s.analytic_jacobian, "bdf: analytic Jacobian (else difference quotients)"}}},
@@ -301,6 +303,7 @@ IntegratorConfig Scenario::integrator_config() const {
   c.cvode.atol_sigma = atol_sigma;
   c.cvode.atol_omega = atol_omega_rad_s;
   c.cvode.max_steps = static_cast<long>(max_steps);
+  c.cvode.max_total_steps = max_total_steps;
   c.cvode.max_order = static_cast<int>(std::min<long long>(max_order, 1000));
   c.cvode.max_step_s = max_step_s;
   c.cvode.analytic_jacobian = analytic_jacobian;
@@ -310,6 +313,9 @@ IntegratorConfig Scenario::integrator_config() const {
   } catch (const std::invalid_argument& e) {
     throw InputError(std::string("integrator: ") + e.what());
   }
+  // ~100 ns per RK4 step: 1e9 steps is a couple of minutes; refuse more rather than hang.
+  if (c.kind == IntegratorKind::rk4 && final_time_s / std::min(dt_s, control_period_s) > 1e9)
+    throw InputError("integrator.dt_s: more than 1e9 RK4 steps to the final time; raise dt_s or shorten the run");
   return c;
 }
 

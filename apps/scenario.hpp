@@ -59,6 +59,7 @@ struct Scenario {
   std::optional<double> atol_sigma;
   std::optional<double> atol_omega_rad_s;
   long long max_steps = 100000;
+  long long max_total_steps = 10000000;
   long long max_order = 0;
   double max_step_s = 0.0;
   bool analytic_jacobian = true;

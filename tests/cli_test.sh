@@ -19,6 +19,11 @@ grep -q "1918.0 s  nadir" <<<"$out" || true
 "$bin" run "$tmp/default.toml" --quiet --out "$tmp/b.csv" || fail "run dumped scenario failed"
 cmp -s "$tmp/a.csv" "$tmp/b.csv" || fail "dumped scenario does not reproduce the default run"
 "$bin" run --quiet --out "$tmp/c.csv" && cmp -s "$tmp/a.csv" "$tmp/c.csv" || fail "run is not deterministic"
+"$bin" run --quiet --integrator cvode --out "$tmp/d.csv" && "$bin" run --quiet --integrator cvode --out "$tmp/e.csv" \
+  && cmp -s "$tmp/d.csv" "$tmp/e.csv" || fail "cvode run is not deterministic"
+"$bin" run --quiet --control continuous --integrator cvode --out "$tmp/f.csv" \
+  && "$bin" run --quiet --control continuous --integrator cvode --out "$tmp/g.csv" \
+  && cmp -s "$tmp/f.csv" "$tmp/g.csv" || fail "continuous-control run is not deterministic"
 head -1 "$tmp/a.csv" | grep -q "^t,mode,sigma_BN_1,sigma_BN_2,sigma_BN_3,omega_BN_B_1" || fail "csv header"
 rows=$(($(wc -l < "$tmp/a.csv") - 1))
 [ "$rows" -eq 6501 ] || fail "csv has $rows rows, expected 6501 (t = 0..6500 s every 1 s)"

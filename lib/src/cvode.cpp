@@ -59,6 +59,7 @@ void CvodeSettings::validate() const {
   for (auto [name, v] : {std::pair{"atol_sigma", atol_sigma}, std::pair{"atol_omega", atol_omega}})
     if (v && !(std::isfinite(*v) && *v > 0.0)) bad(std::string("cvode ") + name + " must be a finite number > 0");
   if (max_steps < 1) bad("cvode max_steps must be >= 1");
+  if (max_total_steps < 1) bad("cvode max_total_steps must be >= 1");
   const int order_limit = method == CvodeMethod::adams ? 12 : 5;
   if (max_order < 0 || max_order > order_limit)
     bad("cvode max_order must be in 1.." + std::to_string(order_limit) + " for " +
@@ -245,6 +246,7 @@ std::vector<std::pair<std::string, std::string>> CvodeIntegrator::settings() con
           {"atol_sigma", number(settings_.atol_sigma_value())},
           {"atol_omega", number(settings_.atol_omega_value())},
           {"max_steps", std::to_string(settings_.max_steps)},
+          {"max_total_steps", std::to_string(settings_.max_total_steps)},
           {"max_order", std::to_string(settings_.max_order)},
           {"max_step_s", number(settings_.max_step_s)},
           {"analytic_jacobian", settings_.analytic_jacobian ? "true" : "false"},
@@ -305,6 +307,12 @@ void CvodeIntegrator::advance(double t_end) {
       throw CvodeError(CVodeGetReturnFlagName(flag), t_ret, "CVode");
     }
     x_ = m.y_map();
+    m.publish_stats();
+    if (stats_.steps > settings_.max_total_steps) {
+      m.needs_restart = true;
+      throw CvodeError("CV_TOO_MUCH_WORK", t_ret,
+                       "run (more than max_total_steps = " + std::to_string(settings_.max_total_steps) + " steps)");
+    }
     if (flag == CV_ROOT_RETURN) {
       t_ = t_ret;
       std::vector<int> found(static_cast<std::size_t>(m.n_roots), 0);

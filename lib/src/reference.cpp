@@ -1,5 +1,6 @@
 #include "marsatt/reference.hpp"
 
+#include <limits>
 #include <stdexcept>
 
 #include "marsatt/kinematics.hpp"
@@ -25,6 +26,9 @@ Reference nadir_reference(const OrbitState& lmo, double lmo_rate_rad_s) {
 Mat3 gmo_dcm_RN(const Vec3& r_LMO_N, const Vec3& r_GMO_N) {
   const Vec3 dr = r_GMO_N - r_LMO_N;
   const Vec3 n3 = Vec3::UnitZ();
+  // Undefined when the spacecraft coincide or dr is along n3: NaN, which the driver reports
+  // (Eigen's normalized() would silently return a zero vector).
+  if (dr.norm() == 0.0 || dr.cross(n3).norm() == 0.0) return Mat3::Constant(std::numeric_limits<double>::quiet_NaN());
   const Vec3 r1 = -dr.normalized();
   const Vec3 r2 = dr.cross(n3).normalized();
   const Vec3 r3 = r1.cross(r2);

@@ -1,6 +1,7 @@
 #include "marsatt/simulation.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -103,10 +104,27 @@ Sample make_sample(const RigidBody& body, const Mat3& dcm_BN, double t, Mode mod
   return s;
 }
 
-void check_finite(const State& x, double t) {
-  if (!finite(x))
-    throw std::runtime_error("non-finite state (sigma_BN or omega_BN_B) at t = " + std::to_string(t) + " s");
+std::string at_time(double t) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, " at t = %.17g s", t);
+  return buf;
 }
+
+// A NaN or Inf must stop the run, naming the quantity, never travel on silently.
+void check_finite(const State& x, double t) {
+  if (!x.head<3>().allFinite()) throw std::runtime_error("non-finite attitude sigma_BN" + at_time(t));
+  if (!x.tail<3>().allFinite()) throw std::runtime_error("non-finite rate omega_BN_B" + at_time(t));
+}
+void check_finite(const Reference& r, const Vec3& u, double t) {
+  if (!r.dcm_RN.allFinite()) throw std::runtime_error("non-finite reference attitude dcm_RN" + at_time(t));
+  if (!r.omega_RN_N.allFinite()) throw std::runtime_error("non-finite reference rate omega_RN_N" + at_time(t));
+  if (!u.allFinite()) throw std::runtime_error("non-finite control torque u_B" + at_time(t));
+}
+
+// Bounds that keep every accepted run finite in time and memory.
+constexpr double kMaxControlPeriods = 1e8;  // ~10 s of RK4, ~5 min of CVODE per 1e7
+constexpr double kMaxSamples = 1e7;         // ~2.3 GB of samples at most
+constexpr double kMaxInertiaCondition = 1e10;
 
 }  // namespace
 
@@ -116,6 +134,8 @@ void SimulationConfig::validate() const {
           "inertia must be symmetric");
   Eigen::SelfAdjointEigenSolver<Mat3> eig(inertia_B, Eigen::EigenvaluesOnly);
   require(eig.eigenvalues().minCoeff() > 0.0, "inertia must be positive definite");
+  require(eig.eigenvalues().maxCoeff() <= kMaxInertiaCondition * eig.eigenvalues().minCoeff(),
+          "inertia is nearly singular (condition number above 1e10)");
   require(finite(x0), "initial state must be finite");
   require(constant_torque_B.allFinite(), "constant torque must be finite");
   require(std::isfinite(final_time_s) && final_time_s > 0.0, "final time must be a finite number > 0");
@@ -126,6 +146,10 @@ void SimulationConfig::validate() const {
   if (timing == ControlTiming::sampled)
     require(multiple_of(output_interval_s, control_period_s) > 0,
             "output interval must be a whole multiple of the control period");
+  require(final_time_s / control_period_s <= kMaxControlPeriods,
+          "final time / control period exceeds 1e8 control periods: raise the control period or shorten the run");
+  require(final_time_s / output_interval_s <= kMaxSamples,
+          "final time / output interval exceeds 1e7 recorded samples: raise the output interval");
   for (const CircularOrbit* o : {&geometry.lmo, &geometry.gmo}) {
     require(std::isfinite(o->radius_km()) && o->radius_km() > 0.0, "orbit radius must be a finite number > 0");
     require(std::isfinite(o->rate_rad_s()) && std::isfinite(o->raan_rad()) &&
@@ -173,8 +197,10 @@ SimulationResult simulate(const SimulationConfig& cfg, Integrator& integ, const 
       const MissionGeometry::At geo = cfg.geometry.at(t);
       const Mode mode = ctl.mode_at(geo);
       const Mat3 dcm_BN = mrp_to_dcm(x.head<3>());
-      const TrackingError e = tracking_error_from_dcm(dcm_BN, x.tail<3>(), cfg.geometry.reference(mode, geo));
+      const Reference ref = cfg.geometry.reference(mode, geo);
+      const TrackingError e = tracking_error_from_dcm(dcm_BN, x.tail<3>(), ref);
       const Vec3 u = ctl.torque(e);
+      check_finite(ref, u, t);
       if (res.mode_switches.empty() || res.mode_switches.back().mode != mode)
         res.mode_switches.push_back({t, mode});
       const bool done = k >= n_periods;
@@ -197,6 +223,7 @@ SimulationResult simulate(const SimulationConfig& cfg, Integrator& integ, const 
       check_finite(x, t);
       const TrackingError branch = law.branch_error(t, x, nullptr);
       const Vec3 u = ctl.torque(branch);
+      if (!u.allFinite()) throw std::runtime_error("non-finite control torque u_B" + at_time(t));
       const TrackingError e{mrp_short(branch.sigma_BR), branch.omega_BR_B};
       res.samples.push_back(make_sample(body, mrp_to_dcm(x.head<3>()), t, law.mode(), x, e, u));
       if (k >= n_out) break;

@@ -25,6 +25,7 @@ struct CvodeSettings {
   std::optional<double> atol_sigma;
   std::optional<double> atol_omega;  ///< rad/s
   long max_steps = 100000;           ///< per call to CVode (one advance between stops)
+  long long max_total_steps = 10000000;  ///< per run (since reset): bounds the wall time (~20 s)
   int max_order = 0;                 ///< 0: the method's maximum (12 Adams, 5 BDF)
   double max_step_s = 0.0;           ///< 0: unlimited
   bool analytic_jacobian = true;     ///< BDF only; with a continuous law CVODE's difference quotient is used
