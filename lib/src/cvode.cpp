@@ -8,6 +8,7 @@
 #include <sunnonlinsol/sunnonlinsol_newton.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <exception>
 #include <string>
 #include <vector>
@@ -25,8 +26,16 @@ std::string number(double v) {
   return buf;
 }
 
+// CVodeGetReturnFlagName returns a malloc'd string that the caller owns (found by LeakSanitizer).
+std::string flag_name(int flag) {
+  char* name = CVodeGetReturnFlagName(flag);
+  std::string s = name != nullptr ? name : "unknown flag";
+  std::free(name);
+  return s;
+}
+
 void check_flag(int flag, const char* where, double t = 0.0) {
-  if (flag < 0) throw CvodeError(CVodeGetReturnFlagName(flag), t, where);
+  if (flag < 0) throw CvodeError(flag_name(flag), t, where);
 }
 
 template <class T>
@@ -304,7 +313,7 @@ void CvodeIntegrator::advance(double t_end) {
     m.rethrow_latched();
     if (flag < 0) {
       m.needs_restart = true;
-      throw CvodeError(CVodeGetReturnFlagName(flag), t_ret, "CVode");
+      throw CvodeError(flag_name(flag), t_ret, "CVode");
     }
     x_ = m.y_map();
     m.publish_stats();
