@@ -72,14 +72,18 @@ EulerPoinsot::EulerPoinsot(const Mat3& inertia_B, const State& x0) {
   n_ = -Ia * Ia * A_ * A_ * k_ * k_ / D0;
   psi_coeff_ = H_ * (T2 * Ia - H2) / (Ia * D0 * lambda_);
   Pi_complete_ = std::comp_ellint_3(k_, n_);
+  Pi_at_u0_ = Pi_of_amplitude(amplitude(u0_));
 
   // The angular-momentum frame from the initial attitude: [B'H](0) with psi = 0.
   Mat3 perm = Mat3::Zero();  // [B'P]: rows pick x, y, a
   perm(0, x_) = perm(1, y_) = perm(2, a_) = 1.0;
-  const Vec3 h = I_.cwiseProduct(w) / H_;
-  const Mat3 bh0 = rot3(std::atan2(h[x_], h[y_])) * rot1(std::acos(std::clamp(h[a_], -1.0, 1.0)));
-  const Mat3 dcm_PN0 = V_.transpose() * mrp_to_dcm(x0.head<3>());
-  dcm_HN_ = bh0.transpose() * perm * dcm_PN0;
+  dcm_BBp_ = V_ * perm.transpose();
+  const Mat3 bh0 = nutation_spin(I_.cwiseProduct(w) / H_);
+  dcm_HN_ = bh0.transpose() * dcm_BBp_.transpose() * mrp_to_dcm(x0.head<3>());
+}
+
+Mat3 EulerPoinsot::nutation_spin(const Vec3& h) const {
+  return rot3(std::atan2(h[x_], h[y_])) * rot1(std::acos(std::clamp(h[a_], -1.0, 1.0)));
 }
 
 double EulerPoinsot::omega_period_s() const { return 4.0 * K_ / std::abs(lambda_); }
@@ -115,11 +119,8 @@ Vec3 EulerPoinsot::omega_B(double t) const { return V_ * omega_P(u0_ + lambda_ *
 Mat3 EulerPoinsot::dcm_BN(double t) const {
   const double u = u0_ + lambda_ * t;
   const Vec3 h = I_.cwiseProduct(omega_P(u)) / H_;
-  const double psi = psi_rate_ * t + psi_coeff_ * (Pi_of_amplitude(amplitude(u)) - Pi_of_amplitude(amplitude(u0_)));
-  const Mat3 bh = rot3(std::atan2(h[x_], h[y_])) * rot1(std::acos(std::clamp(h[a_], -1.0, 1.0))) * rot3(psi);
-  Mat3 perm = Mat3::Zero();
-  perm(0, x_) = perm(1, y_) = perm(2, a_) = 1.0;
-  return V_ * perm.transpose() * bh * dcm_HN_;
+  const double psi = psi_rate_ * t + psi_coeff_ * (Pi_of_amplitude(amplitude(u)) - Pi_at_u0_);
+  return dcm_BBp_ * nutation_spin(h) * rot3(psi) * dcm_HN_;
 }
 
 State EulerPoinsot::state(double t) const { return make_state(dcm_to_mrp(dcm_BN(t)), omega_B(t)); }

@@ -35,7 +35,10 @@ class EulerPoinsot {
   double A_, B_, C_, k_, lambda_, u0_, sign_a_;
   double psi_rate_, psi_coeff_, n_;  // psi = psi_rate t + psi_coeff [Pi(n; am u) - Pi(n; am u0)]
   double K_, Pi_complete_;
-  Mat3 dcm_HN_;  // inertial -> angular-momentum frame (h3 along H)
+  Mat3 dcm_HN_;      // inertial -> angular-momentum frame (h3 along H)
+  Mat3 dcm_BBp_;     // [BB'] = [BP][PB']: body from the permuted principal frame (x, y, a)
+  double Pi_at_u0_;  // Pi(n; am(u0), k), the precession integral's lower limit
+  Mat3 nutation_spin(const Vec3& h) const;  // M3(phi) M1(theta) from h in principal axes
   double amplitude(double u) const;
   double Pi_of_amplitude(double phi) const;
 };
