@@ -95,6 +95,14 @@ std::vector<Section> bind(Scenario& s) {
 
 std::string num(double v) { return fmt::format("{}", v); }
 
+// A TOML float literal that reads back as the same double: fmt prints "1" for 1.0 and "-0" for
+// -0.0, which TOML reads as integers (and -0 as +0), so those get a ".0".
+std::string toml_float(double v) {
+  std::string s = num(v);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
 std::string where(const std::string& name, const toml::node& n, const std::string& key) {
   const auto line = n.source().begin.line;
   return line > 0 ? fmt::format("{}:{}: {}", name, line, key) : fmt::format("{}: {}", name, key);
@@ -160,26 +168,21 @@ std::string format_value(const Target& t) {
   return std::visit(
       [](auto* p) -> std::string {
         using T = std::remove_pointer_t<decltype(p)>;
-        if constexpr (std::is_same_v<T, double>) return num(*p);
-        else if constexpr (std::is_same_v<T, std::optional<double>>) return p->has_value() ? num(**p) : "";
+        if constexpr (std::is_same_v<T, double>) return toml_float(*p);
+        else if constexpr (std::is_same_v<T, std::optional<double>>) return p->has_value() ? toml_float(**p) : "";
         else if constexpr (std::is_same_v<T, long long>) return std::to_string(*p);
         else if constexpr (std::is_same_v<T, bool>) return *p ? "true" : "false";
         else if constexpr (std::is_same_v<T, std::string>) return "\"" + *p + "\"";
-        else if constexpr (std::is_same_v<T, Vec3>) return fmt::format("[{}, {}, {}]", num((*p)[0]), num((*p)[1]), num((*p)[2]));
+        else if constexpr (std::is_same_v<T, Vec3>) return fmt::format("[{}, {}, {}]", toml_float((*p)[0]), toml_float((*p)[1]), toml_float((*p)[2]));
         else {
           std::string rows;
           for (int r = 0; r < 3; ++r)
-            rows += fmt::format("{}[{}, {}, {}]", r ? ", " : "", num((*p)(r, 0)), num((*p)(r, 1)), num((*p)(r, 2)));
+            rows += fmt::format("{}[{}, {}, {}]", r ? ", " : "", toml_float((*p)(r, 0)), toml_float((*p)(r, 1)),
+                            toml_float((*p)(r, 2)));
           return "[" + rows + "]";
         }
       },
       t);
-}
-
-// A TOML float literal that reads back as the same double (fmt prints "1" for 1.0).
-std::string as_toml_float(std::string v) {
-  if (v.find_first_of(".eEn") == std::string::npos) v += ".0";
-  return v;
 }
 
 CircularOrbit to_orbit(const OrbitSpec& o) {
@@ -239,14 +242,11 @@ std::string dump_scenario(const Scenario& scenario) {
   for (const Section& sec : bind(s)) {
     out += fmt::format("\n# {}\n[{}]\n", sec.comment, sec.name);
     for (const Field& f : sec.fields) {
-      std::string v = format_value(f.target);
-      const bool is_float = std::holds_alternative<double*>(f.target) ||
-                            std::holds_alternative<std::optional<double>*>(f.target);
+      const std::string v = format_value(f.target);
       if (v.empty()) {
         out += fmt::format("# {} =   # {} (unset)\n", f.key, f.comment);
         continue;
       }
-      if (is_float) v = as_toml_float(v);
       out += fmt::format("{} = {}   # {}\n", f.key, v, f.comment);
     }
   }

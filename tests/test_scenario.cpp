@@ -1,5 +1,6 @@
 // Scenario files: the dump loads back to the same run; bad input names the key and the line.
 #include <catch2/catch.hpp>
+#include <cmath>
 
 #include "helpers.hpp"
 #include "marsatt/rk4.hpp"
@@ -22,6 +23,21 @@ TEST_CASE("the dumped default scenario loads back to the same configuration", "[
   const SimulationConfig lib;
   CHECK(a.x0 == lib.x0);
   CHECK(a.geometry.lmo.raan_rad() == lib.geometry.lmo.raan_rad());
+}
+
+TEST_CASE("dump -> load keeps every double bit for bit, -0.0 and integral values included", "[scenario]") {
+  // Found by the fuzzer: -0e4 dumped as "-0", which TOML reads as the integer 0, so the reloaded
+  // scenario dumped differently (and a run could print +0 where the file said -0).
+  Scenario s;
+  s.omega_BN_B0_deg_s = Vec3(1e5, -0.0, 2e4);
+  s.sigma_BN0 = Vec3(0.5, -0.0, 1.0);
+  s.final_time_s = 100.0;
+  const std::string dumped = dump_scenario(s);
+  const Scenario back = parse_scenario(dumped, "dump.toml");
+  CHECK(std::signbit(back.omega_BN_B0_deg_s[1]));
+  CHECK(std::signbit(back.sigma_BN0[1]));
+  CHECK(back.omega_BN_B0_deg_s == s.omega_BN_B0_deg_s);
+  CHECK(dump_scenario(back) == dumped);
 }
 
 TEST_CASE("a partial scenario overrides only its keys", "[scenario]") {
