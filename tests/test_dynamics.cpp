@@ -121,3 +121,33 @@ TEST_CASE("analytic Jacobian against central differences", "[dynamics]") {
     CHECK(max_abs_diff(col, j.col(c)) < 1e-10);
   }
 }
+
+TEST_CASE("the right-hand side is Euler's equations and the MRP kinematics, any inertia", "[dynamics]") {
+  // Written out component by component here, independently of the library's vector form; the
+  // diagonal inertia takes the principal-axis path, the rotated one the general path.
+  const State x = make_state(Vec3(0.3, -0.2, 0.5), Vec3(0.02, -0.03, 0.01));
+  const Vec3 u(0.01, -0.01, 0.02);
+  const Vec3 s = x.head<3>(), w = x.tail<3>();
+  const double ss = s.squaredNorm(), sw = s.dot(w);
+  Vec3 sigma_dot;
+  sigma_dot << (1 - ss) * w[0] + 2 * (s[1] * w[2] - s[2] * w[1]) + 2 * sw * s[0],
+      (1 - ss) * w[1] + 2 * (s[2] * w[0] - s[0] * w[2]) + 2 * sw * s[1],
+      (1 - ss) * w[2] + 2 * (s[0] * w[1] - s[1] * w[0]) + 2 * sw * s[2];
+  sigma_dot *= 0.25;
+  const double I1 = 10, I2 = 5, I3 = 7.5;
+  const Vec3 omega_dot((u[0] - (I3 - I2) * w[1] * w[2]) / I1, (u[1] - (I1 - I3) * w[2] * w[0]) / I2,
+                       (u[2] - (I2 - I1) * w[0] * w[1]) / I3);
+  const State principal = body.derivative(x, u);
+  // a few ulps of |x_dot| ~ 1e-2 apart: the two forms round differently
+  CHECK(max_abs_diff(principal.head<3>(), sigma_dot) < 1e-17);
+  CHECK(max_abs_diff(principal.tail<3>(), omega_dot) < 1e-17);
+
+  // The same body in axes turned by [C]: I' = C I C^T, omega' = C omega, u' = C u, and the
+  // rate rotates with them (the MRP part uses the rotated rate as it is).
+  const Mat3 C = mrp_to_dcm(Vec3(0.1, 0.2, -0.3));
+  const RigidBody turned(C * capstone_inertia() * C.transpose());
+  const State xt = make_state(s, C * w);
+  const State general = turned.derivative(xt, C * u);
+  // [I]^-1 of a full matrix: conditioning 2, so a few ulps more than above
+  CHECK(max_abs_diff(general.tail<3>(), C * omega_dot) < 1e-16);
+}

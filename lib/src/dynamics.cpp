@@ -4,7 +4,10 @@
 
 namespace marsatt {
 
-RigidBody::RigidBody(const Mat3& inertia_B) : inertia_(inertia_B), inertia_inv_(inertia_B.inverse()) {}
+RigidBody::RigidBody(const Mat3& inertia_B)
+    : inertia_(inertia_B),
+      inertia_inv_(inertia_B.inverse()),
+      diagonal_(inertia_B.isDiagonal(0.0) && inertia_inv_.isDiagonal(0.0)) {}
 
 Mat6 RigidBody::jacobian(const State& x) const {
   const Vec3 s = x.head<3>();

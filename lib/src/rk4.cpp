@@ -32,8 +32,19 @@ void Rk4Integrator::reset(double t0, const State& x0) {
 
 void Rk4Integrator::advance(double t_end) {
   if (t_end < t_) throw std::invalid_argument("rk4: cannot advance backwards in time");
+  // The held input is the common case: its right-hand side skips the law test at every stage
+  // and inlines (the same arithmetic as rhs(), so the same bits).
+  if (law_ == nullptr) {
+    const Vec3 u = u_held_;
+    steps_to(t_end, [this, &u](double, const State& x) { return body_.derivative(x, u); });
+  } else {
+    steps_to(t_end, [this](double t, const State& x) { return rhs(t, x); });
+  }
+}
+
+template <class F>
+void Rk4Integrator::steps_to(double t_end, const F& f) {
   const double dt = settings_.dt_s;
-  auto f = [this](double t, const State& x) { return rhs(t, x); };
   while (t_ < t_end) {
     // Clip the last step to the final time; a remainder within rounding of dt is a full step.
     const double remaining = t_end - t_;

@@ -18,7 +18,14 @@ class RigidBody {
     const Vec3 w = x.tail<3>();
     State xdot;
     xdot.head<3>() = 0.25 * ((1.0 - s.squaredNorm()) * w + 2.0 * s.cross(w) + 2.0 * s.dot(w) * s);
-    xdot.tail<3>() = inertia_inv_ * (u_B - w.cross(inertia_ * w));
+    if (diagonal_) {
+      // Principal axes: the products with the zero off-diagonal entries dropped. The same
+      // entries of [I] and [I]^-1 as the full products, so the same bits (up to the sign of 0).
+      const Vec3 Iw = inertia_.diagonal().cwiseProduct(w);
+      xdot.tail<3>() = inertia_inv_.diagonal().cwiseProduct(u_B - w.cross(Iw));
+    } else {
+      xdot.tail<3>() = inertia_inv_ * (u_B - w.cross(inertia_ * w));
+    }
     return xdot;
   }
 
@@ -34,6 +41,7 @@ class RigidBody {
  private:
   Mat3 inertia_;
   Mat3 inertia_inv_;
+  bool diagonal_;  // [I] (and so [I]^-1) is diagonal: the body axes are principal axes
 };
 
 /// The capstone's inertia diag(10, 5, 7.5) kg m^2.

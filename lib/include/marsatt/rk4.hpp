@@ -35,6 +35,8 @@ class Rk4Integrator final : public Integrator {
   void advance(double t_end) override;
 
  private:
+  template <class F>
+  void steps_to(double t_end, const F& f);
   Rk4Settings settings_;
 };
 
