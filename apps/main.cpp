@@ -20,10 +20,12 @@ namespace {
 struct Overrides {
   std::string integrator, method, control;
   std::optional<double> rtol, atol, atol_omega, dt;
+  bool runs_both = false;  // compare runs RK4 and CVODE: every option applies, none chooses
 
   void add_to(CLI::App* cmd) {
-    cmd->add_option("--integrator", integrator, "rk4 (the course's reference) | cvode")
-        ->check(CLI::IsMember({"rk4", "cvode"}));
+    if (!runs_both)
+      cmd->add_option("--integrator", integrator, "rk4 (the course's reference) | cvode")
+          ->check(CLI::IsMember({"rk4", "cvode"}));
     cmd->add_option("--rtol", rtol, "CVODE relative tolerance (default 1e-10)");
     cmd->add_option("--atol", atol, "CVODE absolute tolerance of sigma and omega (default 1e-2 rtol, 1e-4 rtol)");
     cmd->add_option("--atol-omega", atol_omega, "CVODE absolute tolerance of omega only [rad/s]");
@@ -41,6 +43,20 @@ struct Overrides {
     if (atol) s.atol_sigma = s.atol_omega_rad_s = *atol;
     if (atol_omega) s.atol_omega_rad_s = *atol_omega;
     if (dt) s.dt_s = *dt;
+    // An option the chosen integrator ignores is a mistake to report, not to drop silently
+    // (a user who typed --rtol 1e-12 believes the run was at 1e-12).
+    auto only_for = [](bool given, const char* opt, const char* kind, const std::string& actual) {
+      if (given)
+        throw InputError(fmt::format("{}: applies to --integrator {} only (this run uses {})", opt, kind, actual));
+    };
+    if (!runs_both && s.integrator == "rk4") {
+      only_for(rtol.has_value(), "--rtol", "cvode", s.integrator);
+      only_for(atol.has_value(), "--atol", "cvode", s.integrator);
+      only_for(atol_omega.has_value(), "--atol-omega", "cvode", s.integrator);
+      only_for(!method.empty(), "--method", "cvode", s.integrator);
+    } else if (!runs_both) {
+      only_for(dt.has_value(), "--dt", "rk4", s.integrator);
+    }
     (void)s.simulation();
     (void)s.integrator_config();
   }
@@ -133,12 +149,15 @@ int main(int argc, char** argv) {
   auto* cmp = app.add_subcommand("compare", "Run RK4 and CVODE on one scenario, side by side");
   cmp->add_option("scenario", cmp_file, "scenario TOML file (default: the built-in mission)");
   cmp->add_option("--out", cmp_csv, "write the RK4-CVODE difference over time as CSV");
+  cmp_o.runs_both = true;
   cmp_o.add_to(cmp);
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);  // --help, --version
+    std::fprintf(stderr, "marsatt: error: %s (see marsatt --help)\n", e.what());
+    return 2;
   }
 
   try {

@@ -54,7 +54,11 @@ done
 expect_error "missing file" "cannot read" run "$tmp/nope.toml" --out "$tmp/out.csv"
 expect_error "unwritable output" "cannot write" run --out /nonexistent/dir/out.csv
 expect_error "bad rtol" "rtol" run --integrator cvode --rtol -1 --out "$tmp/out.csv"
-expect_error "unknown integrator" "integrator" run --integrator euler --out "$tmp/out.csv"
+expect_error "unknown integrator" "marsatt: error: --integrator" run --integrator euler --out "$tmp/out.csv"
+expect_error "unknown option" "marsatt: error: .*--frobnicate" run --frobnicate --out "$tmp/out.csv"
+expect_error "rtol with rk4" "--rtol: applies to --integrator cvode only" run --rtol 1e-12 --out "$tmp/out.csv"
+expect_error "dt with cvode" "--dt: applies to --integrator rk4 only" run --integrator cvode --dt 0.5 --out "$tmp/out.csv"
+expect_error "no subcommand" "marsatt: error: A subcommand is required"
 expect_error "too much work" "CV_TOO_MUCH_WORK" run "$data/too_much_work.toml" --out "$tmp/out.csv"
 "$bin" --help | grep -q "tasks" || fail "--help lists no subcommands"
 

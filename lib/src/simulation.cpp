@@ -48,7 +48,7 @@ class ContinuousPd final : public ContinuousLaw {
   ContinuousPd(const Controller& c, std::vector<ModeSwitch>& log) : c_(c), log_(log) {}
 
   Vec3 torque(double t, const State& x) const override {
-    return c_.torque(branch_error(t, x, nullptr));
+    return c_.torque(branch_error(c_.cfg.geometry.at(t), x, nullptr));
   }
   int num_events() const override { return 3; }
   void event_functions(double t, const State& x, double* g) const override {
@@ -59,7 +59,7 @@ class ContinuousPd final : public ContinuousLaw {
       mode_switching_functions(geo, c_.cfg.rules, g);
     }
     double beta0 = 0.0;
-    branch_error(t, x, &beta0);
+    branch_error(geo, x, &beta0);
     g[2] = beta0;  // crosses zero when the principal angle of B/R passes 180 degrees
   }
   void update(double t, const State& x) override {
@@ -73,8 +73,7 @@ class ContinuousPd final : public ContinuousLaw {
   Mode mode() const { return mode_; }
 
   // The tracking error on the current branch (sigma_BR may leave the short set until the event).
-  TrackingError branch_error(double t, const State& x, double* beta0) const {
-    const MissionGeometry::At geo = c_.cfg.geometry.at(t);
+  TrackingError branch_error(const MissionGeometry::At& geo, const State& x, double* beta0) const {
     const Reference ref = c_.cfg.geometry.reference(mode_, geo);
     const Mat3 dcm_BN = mrp_to_dcm(x.head<3>());
     Vec4 b = dcm_to_quat(dcm_BN * ref.dcm_RN.transpose());
@@ -221,7 +220,7 @@ SimulationResult simulate(const SimulationConfig& cfg, Integrator& integ, const 
       if (t > integ.time()) integ.advance(t);
       const State& x = integ.state();
       check_finite(x, t);
-      const TrackingError branch = law.branch_error(t, x, nullptr);
+      const TrackingError branch = law.branch_error(cfg.geometry.at(t), x, nullptr);
       const Vec3 u = ctl.torque(branch);
       if (!u.allFinite()) throw std::runtime_error("non-finite control torque u_B" + at_time(t));
       const TrackingError e{mrp_short(branch.sigma_BR), branch.omega_BR_B};
