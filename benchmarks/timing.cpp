@@ -145,6 +145,22 @@ void BM_Mission(benchmark::State& st) {
 }
 BENCHMARK(BM_Mission)->Arg(0)->Arg(10)->Arg(12)->Unit(benchmark::kMillisecond);
 
+// The RK4 mission again, recording every N s (1: every step, as above; 6500: start and end only):
+// how much of the mission's cost is the recording rather than the control loop and RK4.
+void BM_MissionRk4Recording(benchmark::State& st) {
+  SimulationConfig cfg;
+  cfg.output_interval_s = static_cast<double>(st.range(0));
+  Rk4Integrator integ(body, Rk4Settings{});
+  std::size_t samples = 0;
+  for (auto _ : st) {
+    SimulationResult r = simulate(cfg, integ);
+    samples = r.samples.size();
+    benchmark::DoNotOptimize(r);
+  }
+  st.counters["samples"] = static_cast<double>(samples);
+}
+BENCHMARK(BM_MissionRk4Recording)->Arg(1)->Arg(10)->Arg(6500)->Unit(benchmark::kMillisecond);
+
 // One evaluation of the exact Euler-Poinsot state (elliptic functions and integrals).
 void BM_ExactSolution(benchmark::State& st) {
   const EulerPoinsot ep(capstone_inertia(), capstone_initial_state());

@@ -12,6 +12,9 @@ add_executable(marsatt_tests
   test_euler_poinsot.cpp
 )
 target_link_libraries(marsatt_tests PRIVATE marsatt marsatt_app Catch2::Catch2)
+# GCC 12 with the sanitizers warns about std::regex inside Catch2's own main (a known false
+# positive of -Wmaybe-uninitialized in libstdc++), not about our code.
+set_source_files_properties(test_main.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 catch_discover_tests(marsatt_tests)
 
 # End-to-end tests of the command line (bash, against the built binary).

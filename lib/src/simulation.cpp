@@ -189,6 +189,7 @@ SimulationResult simulate(const SimulationConfig& cfg, Integrator& integ, const 
     const long long every = multiple_of(cfg.output_interval_s, tc);
     const auto n_periods = static_cast<long long>(std::ceil(tf / tc - 1e-9));
     res.samples.reserve(static_cast<std::size_t>(n_periods / every + 2));
+    long long until_sample = 0;  // control periods to the next recorded sample (no division per step)
     for (long long k = 0;; ++k) {
       const double t = std::min(static_cast<double>(k) * tc, tf);
       const State& x = integ.state();
@@ -203,7 +204,11 @@ SimulationResult simulate(const SimulationConfig& cfg, Integrator& integ, const 
       if (res.mode_switches.empty() || res.mode_switches.back().mode != mode)
         res.mode_switches.push_back({t, mode});
       const bool done = k >= n_periods;
-      if (k % every == 0 || done) res.samples.push_back(make_sample(body, dcm_BN, t, mode, x, e, u));
+      if (until_sample == 0 || done) {
+        res.samples.push_back(make_sample(body, dcm_BN, t, mode, x, e, u));
+        until_sample = every;
+      }
+      --until_sample;
       if (done) break;
       if (progress && k % 4096 == 0) progress(t);
       integ.hold_input(u);
