@@ -37,16 +37,24 @@ Reference MissionGeometry::reference(Mode mode, const At& g) const {
   throw std::logic_error("unknown mode");
 }
 
-void mode_switching_functions(const MissionGeometry::At& g, const ModeRules& rules, double* out) {
+namespace {
+double validated_cos_cone(const ModeRules& rules) {
+  rules.validate();
+  return std::cos(deg_to_rad(rules.gmo_cone_deg));
+}
+}  // namespace
+
+ModeSelector::ModeSelector(const ModeRules& rules) : cos_cone_(validated_cos_cone(rules)) {}
+
+void ModeSelector::switching_functions(const MissionGeometry::At& g, double* out) const {
   const double r_lmo = g.lmo.r_N.norm();
   out[0] = g.lmo.r_N.y() / r_lmo;
-  out[1] = g.lmo.r_N.dot(g.gmo.r_N) / (r_lmo * g.gmo.r_N.norm()) -
-           std::cos(deg_to_rad(rules.gmo_cone_deg));
+  out[1] = g.lmo.r_N.dot(g.gmo.r_N) / (r_lmo * g.gmo.r_N.norm()) - cos_cone_;
 }
 
-Mode select_mode(const MissionGeometry::At& g, const ModeRules& rules) {
+Mode ModeSelector::select(const MissionGeometry::At& g) const {
   double f[2];
-  mode_switching_functions(g, rules, f);
+  switching_functions(g, f);
   if (f[0] > 0.0) return Mode::sun;
   if (f[1] > 0.0) return Mode::gmo;
   return Mode::nadir;

@@ -27,9 +27,10 @@ long long multiple_of(double span, double step) {
 struct Controller {
   const SimulationConfig& cfg;
   PdGains gains;
+  ModeSelector modes{cfg.rules};
 
   Mode mode_at(const MissionGeometry::At& g) const {
-    return cfg.fixed_mode ? *cfg.fixed_mode : select_mode(g, cfg.rules);
+    return cfg.fixed_mode ? *cfg.fixed_mode : modes.select(g);
   }
   Vec3 torque(const TrackingError& e) const {
     switch (cfg.law) {
@@ -56,7 +57,7 @@ class ContinuousPd final : public ContinuousLaw {
     if (c_.cfg.fixed_mode) {
       g[0] = g[1] = 1.0;  // no mode changes
     } else {
-      mode_switching_functions(geo, c_.cfg.rules, g);
+      c_.modes.switching_functions(geo, g);
     }
     double beta0 = 0.0;
     branch_error(geo, x, &beta0);

@@ -35,11 +35,18 @@ struct MissionGeometry {
   Reference reference(Mode mode, const At& g) const;
 };
 
-/// The mode the rules select: sunlit (r_LMO . n2 > 0) -> sun; else inside the GMO cone -> gmo;
-/// else nadir.
-Mode select_mode(const MissionGeometry::At& g, const ModeRules& rules);
-/// The two signed switching functions: g0 = r_LMO . n2 / |r_LMO| (sunlit when > 0) and
-/// g1 = cos(angle(r_LMO, r_GMO)) - cos(cone) (inside the cone when > 0).
-void mode_switching_functions(const MissionGeometry::At& g, const ModeRules& rules, double* out);
+/// The mode rules, ready to evaluate (cos of the cone computed once).
+class ModeSelector {
+ public:
+  explicit ModeSelector(const ModeRules& rules);  ///< validates the rules
+  /// sunlit (r_LMO . n2 > 0) -> sun; else inside the GMO cone -> gmo; else nadir.
+  Mode select(const MissionGeometry::At& g) const;
+  /// The two signed switching functions: g0 = r_LMO . n2 / |r_LMO| (sunlit when > 0) and
+  /// g1 = cos(angle(r_LMO, r_GMO)) - cos(cone) (inside the cone when > 0).
+  void switching_functions(const MissionGeometry::At& g, double* out) const;
+
+ private:
+  double cos_cone_;
+};
 
 }  // namespace marsatt
