@@ -44,6 +44,7 @@ int run_compare(const Scenario& scenario, const std::string& label, const std::s
   const SimulationConfig cfg = scenario.simulation();
   const IntegratorConfig ic = scenario.integrator_config();
   const Timed rk = timed_run(cfg, ic, IntegratorKind::rk4);
+  warn_if_unresolved(rk.result.stats);
   const Timed cv = timed_run(cfg, ic, IntegratorKind::cvode);
   const auto& a = rk.result.samples;
   const auto& b = cv.result.samples;

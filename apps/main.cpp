@@ -84,6 +84,7 @@ int cmd_run(const Scenario& s, const std::string& label, const std::string& out_
   const SimulationResult r = simulate(cfg, *integ, progress);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (long_run && !quiet) std::fprintf(stderr, "\r%60s\r", "");
+  warn_if_unresolved(r.stats);
   if (!out_csv.empty()) write_file_atomically(out_csv, history_csv(r));
   if (!out_png.empty()) plot_history(r, out_png, label);
   if (quiet) return 0;
@@ -110,6 +111,8 @@ int cmd_run(const Scenario& s, const std::string& label, const std::string& out_
                    b.H_N.norm());
   o += fmt::format("  integrator: {} steps, {} RHS evaluations, {} MRP switches, {} restarts\n", r.stats.steps,
                    r.stats.rhs_evals, r.stats.mrp_switches, r.stats.restarts);
+  if (integ->name() == "rk4")
+    o += fmt::format("  largest rotation in one RK4 step: {:.3g} rad (max |omega| dt)\n", r.stats.max_step_rotation_rad);
   o += fmt::format("  wall time: {:.3f} ms\n", wall * 1e3);
   if (!out_csv.empty()) o += fmt::format("  wrote {} ({} samples)\n", out_csv, r.samples.size());
   if (!out_png.empty()) o += fmt::format("  wrote {}\n", out_png);
@@ -138,7 +141,7 @@ int main(int argc, char** argv) {
   run->add_option("scenario", run_file, "scenario TOML file (see `marsatt scenario`)");
   run->add_option("--out", run_csv, "write the time history as CSV");
   run->add_option("--plot", run_png, "draw attitude, rates, torque and pointing error (PNG, gnuplot)");
-  run->add_flag("--quiet", quiet, "print nothing on success");
+  run->add_flag("--quiet", quiet, "print no summary (warnings still go to stderr)");
   run_o.add_to(run);
 
   std::string dump_out;
@@ -163,6 +166,9 @@ int main(int argc, char** argv) {
   try {
     if (*tasks) {
       const auto j = compute_tasks(scenario_from("", tasks_o));
+      IntegratorStats stats;
+      stats.max_step_rotation_rad = j["integrator"]["statistics"]["max_step_rotation_rad"].get<double>();
+      warn_if_unresolved(stats);
       std::cout << (json ? j.dump(2) + "\n" : tasks_table(j));
     } else if (*run) {
       const Scenario s = scenario_from(run_file, run_o);

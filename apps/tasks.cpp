@@ -27,6 +27,7 @@ void add_stats(IntegratorStats& sum, const IntegratorStats& s) {
   sum.root_events += s.root_events;
   sum.mrp_switches += s.mrp_switches;
   sum.restarts += s.restarts;
+  sum.max_step_rotation_rad = std::max(sum.max_step_rotation_rad, s.max_step_rotation_rad);
 }
 
 }  // namespace
@@ -117,7 +118,8 @@ json compute_tasks(const Scenario& scenario) {
                          {"error_test_failures", total.error_test_failures},
                          {"root_events", total.root_events},
                          {"mrp_switches", total.mrp_switches},
-                         {"restarts", total.restarts}}}};
+                         {"restarts", total.restarts},
+                         {"max_step_rotation_rad", total.max_step_rotation_rad}}}};
   return out;
 }
 

@@ -62,6 +62,12 @@ expect_error "no subcommand" "marsatt: error: A subcommand is required"
 expect_error "too much work" "CV_TOO_MUCH_WORK" run "$data/too_much_work.toml" --out "$tmp/out.csv"
 "$bin" --help | grep -q "tasks" || fail "--help lists no subcommands"
 
+# 4b. an RK4 step that does not resolve the motion is reported, a normal run is not
+"$bin" run "$data/fast_spin.toml" --quiet 2> "$tmp/err" || fail "fast spin run failed"
+grep -q "warning: RK4 turned the body by up to 1.75 rad" "$tmp/err" || fail "fast spin: no warning ($(cat "$tmp/err"))"
+"$bin" run --quiet 2> "$tmp/err" || fail "default run failed"
+[ ! -s "$tmp/err" ] || fail "default run printed on stderr: $(cat "$tmp/err")"
+
 # 5. compare prints both integrators
 "$bin" compare --out "$tmp/diff.csv" | grep -q "attitude (principal angle)" || fail "compare"
 [ -s "$tmp/diff.csv" ] || fail "compare --out"

@@ -151,3 +151,18 @@ TEST_CASE("the right-hand side is Euler's equations and the MRP kinematics, any 
   // [I]^-1 of a full matrix: conditioning 2, so a few ulps more than above
   CHECK(max_abs_diff(general.tail<3>(), C * omega_dot) < 1e-16);
 }
+
+TEST_CASE("RK4 reports the largest rotation per step, max |omega| dt", "[rk4]") {
+  // A spin about a principal axis keeps omega constant (Euler's equations), so the figure is
+  // exactly |omega| dt; a tumbling body gives the largest |omega| at a step start times dt.
+  Rk4Integrator rk(body, {0.5});
+  rk.reset(0.0, make_state(Vec3(0.1, 0.0, 0.0), Vec3(0.2, 0.0, 0.0)));
+  rk.advance(100.0);
+  CHECK(rk.stats().max_step_rotation_rad == Approx(0.1).epsilon(1e-14));
+  rk.reset(0.0, capstone_initial_state());
+  CHECK(rk.stats().max_step_rotation_rad == 0.0);  // reset clears it
+  rk.advance(10.0);
+  // |omega| of the capstone's initial state is 0.0521 rad/s; torque-free, it stays within the
+  // energy-momentum bounds, so the per-step figure at dt = 0.5 s is ~0.026 rad
+  CHECK(rk.stats().max_step_rotation_rad == Approx(0.5 * capstone_initial_state().tail<3>().norm()).epsilon(1e-2));
+}

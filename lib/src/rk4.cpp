@@ -28,6 +28,7 @@ void Rk4Integrator::reset(double t0, const State& x0) {
   t_ = t0;
   x_ = x0;
   stats_ = {};
+  max_rate_squared_ = 0.0;
 }
 
 void Rk4Integrator::advance(double t_end) {
@@ -50,6 +51,7 @@ void Rk4Integrator::steps_to(double t_end, const F& f) {
     const double remaining = t_end - t_;
     const bool last = remaining <= dt * (1.0 + 1e-12);
     const double h = last ? remaining : dt;
+    max_rate_squared_ = std::max(max_rate_squared_, x_.tail<3>().squaredNorm());
     x_ = rk4_step(f, t_, x_, h);
     t_ = last ? t_end : t_ + h;
     ++stats_.steps;
@@ -60,6 +62,7 @@ void Rk4Integrator::steps_to(double t_end, const F& f) {
     }
     if (law_ != nullptr) law_->update(t_, x_);
   }
+  stats_.max_step_rotation_rad = std::sqrt(max_rate_squared_) * dt;
 }
 
 }  // namespace marsatt

@@ -30,7 +30,16 @@ struct IntegratorStats {
   long long root_events = 0;   ///< located events of any kind (MRP switches, law events)
   long long mrp_switches = 0;  ///< shadow-set switches of sigma_BN
   long long restarts = 0;      ///< re-initialisations after a discontinuity (not counting reset)
+  /// RK4: the largest angle the body turns in one step, max |omega| h at the step starts [rad].
+  /// It measures whether dt resolves the motion (see kRk4StepRotationWarning). CVODE: 0, its
+  /// steps are error-controlled.
+  double max_step_rotation_rad = 0.0;
 };
+
+/// Above this rotation per RK4 step the step error of a tumbling body passes ~1e-5 rad over a
+/// few hundred seconds (measured with `marsatt compare`: 0.17 rad/step -> 3e-6 rad, 0.52 -> 2e-4,
+/// 1.75 -> 4e-2 over 600 s); front ends warn about it.
+inline constexpr double kRk4StepRotationWarning = 0.25;
 
 class Integrator {
  public:

@@ -38,6 +38,7 @@ class Rk4Integrator final : public Integrator {
   template <class F>
   void steps_to(double t_end, const F& f);
   Rk4Settings settings_;
+  double max_rate_squared_ = 0.0;  // max |omega|^2 at the step starts since reset
 };
 
 }  // namespace marsatt
