@@ -18,13 +18,14 @@ struct Timed {
   std::string name;
 };
 
-Timed timed_run(const SimulationConfig& cfg, IntegratorConfig ic, IntegratorKind kind) {
-  ic.kind = kind;
-  try {
-    ic.validate();
-  } catch (const std::invalid_argument& e) {
-    throw InputError(std::string("integrator: ") + e.what());
-  }
+// The scenario's integrator settings for one kind, validated (the error names the key).
+IntegratorConfig config_for(Scenario scenario, const char* kind) {
+  scenario.integrator = kind;
+  return scenario.integrator_config();
+}
+
+Timed timed_run(const SimulationConfig& cfg, const IntegratorConfig& ic) {
+  const IntegratorKind kind = ic.kind;
   const RigidBody body(cfg.inertia_B);
   auto integ = make_integrator(ic, body);
   const auto t0 = std::chrono::steady_clock::now();
@@ -42,10 +43,11 @@ double rel(double a, double b) { return (b - a) / std::abs(a); }
 
 int run_compare(const Scenario& scenario, const std::string& label, const std::string& csv_path) {
   const SimulationConfig cfg = scenario.simulation();
-  const IntegratorConfig ic = scenario.integrator_config();
-  const Timed rk = timed_run(cfg, ic, IntegratorKind::rk4);
+  const IntegratorConfig rk4_config = config_for(scenario, "rk4");  // both checked before either runs
+  const IntegratorConfig cvode_config = config_for(scenario, "cvode");
+  const Timed rk = timed_run(cfg, rk4_config);
   warn_if_unresolved(rk.result.stats);
-  const Timed cv = timed_run(cfg, ic, IntegratorKind::cvode);
+  const Timed cv = timed_run(cfg, cvode_config);
   const auto& a = rk.result.samples;
   const auto& b = cv.result.samples;
   double max_angle = 0.0, max_domega = 0.0;

@@ -36,13 +36,19 @@ struct Overrides {
         ->check(CLI::IsMember({"sampled", "continuous"}));
   }
   void apply(Scenario& s) const {
-    if (!integrator.empty()) s.integrator = integrator;
-    if (!method.empty()) s.method = method;
-    if (!control.empty()) s.timing = control;
-    if (rtol) s.rtol = *rtol;
-    if (atol) s.atol_sigma = s.atol_omega_rad_s = *atol;
-    if (atol_omega) s.atol_omega_rad_s = *atol_omega;
-    if (dt) s.dt_s = *dt;
+    // A value from the command line replaces the file's: its line no longer says where it came from.
+    auto set = [&s](auto& field, const auto& value, const char* key) {
+      field = value;
+      s.key_lines.erase(key);
+    };
+    if (!integrator.empty()) set(s.integrator, integrator, "integrator.kind");
+    if (!method.empty()) set(s.method, method, "integrator.method");
+    if (!control.empty()) set(s.timing, control, "control.timing");
+    if (rtol) set(s.rtol, *rtol, "integrator.rtol");
+    if (atol) set(s.atol_sigma, *atol, "integrator.atol_sigma");
+    if (atol) set(s.atol_omega_rad_s, *atol, "integrator.atol_omega_rad_s");
+    if (atol_omega) set(s.atol_omega_rad_s, *atol_omega, "integrator.atol_omega_rad_s");
+    if (dt) set(s.dt_s, *dt, "integrator.dt_s");
     // An option the chosen integrator ignores is a mistake to report, not to drop silently
     // (a user who typed --rtol 1e-12 believes the run was at 1e-12).
     auto only_for = [](bool given, const char* opt, const char* kind, const std::string& actual) {

@@ -4,10 +4,13 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <toml++/toml.h>
 #include <variant>
 #include <vector>
+
+#include "marsatt/errors.hpp"
 
 namespace marsatt::app {
 
@@ -185,6 +188,35 @@ std::string format_value(const Target& t) {
       t);
 }
 
+// The scenario key that sets each library setting an InvalidSetting names.
+std::string key_of_setting(const std::string& setting) {
+  static const std::map<std::string, std::string> keys = {
+      {"inertia_B", "spacecraft.inertia_kg_m2"},
+      {"x0", "spacecraft.omega_BN_B0_deg_s"},
+      {"constant_torque_B", "control.torque_Nm"},
+      {"final_time_s", "simulation.final_time_s"},
+      {"control_period_s", "control.period_s"},
+      {"output_interval_s", "simulation.output_interval_s"},
+      {"lmo", "lmo"},
+      {"gmo", "gmo"},
+      {"gmo_rate_h_s", "control.gmo_rate_h_s"},
+      {"gmo_cone_deg", "control.gmo_cone_deg"},
+      {"gains", "control.K"},
+      {"max_decay_time_s", "control.max_decay_time_s"},
+      {"max_damping", "control.max_damping"},
+      {"rk4.dt_s", "integrator.dt_s"},
+      {"cvode.rtol", "integrator.rtol"},
+      {"cvode.atol_sigma", "integrator.atol_sigma"},
+      {"cvode.atol_omega", "integrator.atol_omega_rad_s"},
+      {"cvode.max_steps", "integrator.max_steps"},
+      {"cvode.max_total_steps", "integrator.max_total_steps"},
+      {"cvode.max_order", "integrator.max_order"},
+      {"cvode.max_step_s", "integrator.max_step_s"},
+  };
+  const auto k = keys.find(setting);
+  return k != keys.end() ? k->second : "scenario";
+}
+
 CircularOrbit to_orbit(const OrbitSpec& o) {
   return {o.radius_km, o.rate_rad_s, deg_to_rad(o.raan_deg), deg_to_rad(o.inclination_deg),
           deg_to_rad(o.theta0_deg)};
@@ -200,6 +232,7 @@ Scenario parse_scenario(const std::string& text, const std::string& name) {
     throw InputError(fmt::format("{}:{}: {}", name, e.source().begin.line, e.description()));
   }
   Scenario s;
+  s.source = name;
   const std::vector<Section> sections = bind(s);
   for (const auto& [key, node] : root) {
     const std::string skey(key.str());
@@ -216,10 +249,11 @@ Scenario parse_scenario(const std::string& text, const std::string& name) {
         if (k.str() == f.key) field = &f;
       if (field == nullptr) throw InputError(where(name, v, fkey) + ": unknown key");
       assign(*field, v, where(name, v, fkey));
+      s.key_lines[fkey] = static_cast<long>(v.source().begin.line);
     }
   }
   if (s.K.has_value() != s.P.has_value())
-    throw InputError(name + ": control.K and control.P: give both explicit gains or neither");
+    throw s.error(s.K ? "control.K" : "control.P", "give both explicit gains K and P, or neither");
   (void)s.simulation();  // semantic checks, with the key in the message
   (void)s.integrator_config();
   return s;
@@ -263,14 +297,14 @@ SimulationConfig Scenario::simulation() const {
   c.geometry.gmo_rate_h_s = gmo_rate_h_s;
   for (const auto& [key, o] : {std::pair{"lmo", &lmo}, std::pair{"gmo", &gmo}})
     if (!(o->radius_km > planet_radius_km))
-      throw InputError(fmt::format("{}.radius_km: the orbit ({} km) must be above the planet's radius ({} km)", key,
-                                   num(o->radius_km), num(planet_radius_km)));
+      throw error(std::string(key) + ".radius_km", fmt::format("the orbit ({} km) must be above the planet's radius ({} km)",
+                                                               num(o->radius_km), num(planet_radius_km)));
   if ((inertia_kg_m2 - inertia_kg_m2.transpose()).cwiseAbs().maxCoeff() > 1e-12 * inertia_kg_m2.cwiseAbs().maxCoeff())
-    throw InputError("spacecraft.inertia_kg_m2: must be symmetric");
+    throw error("spacecraft.inertia_kg_m2", "must be symmetric");
   Eigen::SelfAdjointEigenSolver<Mat3> eig(inertia_kg_m2, Eigen::EigenvaluesOnly);
   if (!(eig.eigenvalues().minCoeff() > 0.0))
-    throw InputError("spacecraft.inertia_kg_m2: must be positive definite (smallest eigenvalue " +
-                     num(eig.eigenvalues().minCoeff()) + ")");
+    throw error("spacecraft.inertia_kg_m2",
+                "must be positive definite (smallest eigenvalue " + num(eig.eigenvalues().minCoeff()) + ")");
   c.inertia_B = inertia_kg_m2;
   c.x0 = make_state(sigma_BN0, omega_BN_B0_deg_s * (kPi / 180.0));
   c.law = law == "pd" ? ControlLaw::pd : law == "none" ? ControlLaw::none : ControlLaw::constant;
@@ -281,14 +315,14 @@ SimulationConfig Scenario::simulation() const {
   c.requirements = {max_decay_time_s, max_damping};
   if (K && P) c.gains = PdGains{*K, *P};
   if (!(gmo_cone_deg > 0.0 && gmo_cone_deg < 180.0))
-    throw InputError("control.gmo_cone_deg: must be in (0, 180), got " + num(gmo_cone_deg));
+    throw error("control.gmo_cone_deg", "must be in (0, 180), got " + num(gmo_cone_deg));
   c.rules.gmo_cone_deg = gmo_cone_deg;
   c.final_time_s = final_time_s;
   c.output_interval_s = output_interval_s;
   try {
     c.validate();
-  } catch (const std::invalid_argument& e) {
-    throw InputError(std::string("scenario: ") + e.what());
+  } catch (const InvalidSetting& e) {
+    throw error(key_of_setting(e.setting()), e.what());
   }
   return c;
 }
@@ -310,13 +344,20 @@ IntegratorConfig Scenario::integrator_config() const {
   c.cvode.switch_mrp = switch_mrp;
   try {
     c.validate();
-  } catch (const std::invalid_argument& e) {
-    throw InputError(std::string("integrator: ") + e.what());
+  } catch (const InvalidSetting& e) {
+    throw error(key_of_setting(e.setting()), e.what());
   }
   // ~100 ns per RK4 step: 1e9 steps is a couple of minutes; refuse more rather than hang.
   if (c.kind == IntegratorKind::rk4 && final_time_s / std::min(dt_s, control_period_s) > 1e9)
-    throw InputError("integrator.dt_s: more than 1e9 RK4 steps to the final time; raise dt_s or shorten the run");
+    throw error("integrator.dt_s", "more than 1e9 RK4 steps to the final time; raise dt_s or shorten the run");
   return c;
+}
+
+InputError Scenario::error(const std::string& key, const std::string& what) const {
+  const auto line = key_lines.find(key);
+  if (line != key_lines.end() && !source.empty())
+    return InputError(fmt::format("{}:{}: {}: {}", source, line->second, key, what));
+  return InputError(fmt::format("{}: {}", key, what));
 }
 
 }  // namespace marsatt::app

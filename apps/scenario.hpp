@@ -1,5 +1,6 @@
 #pragma once
 // Scenario files: the TOML-level description of a run, its loader and its commented dump.
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -64,9 +65,17 @@ struct Scenario {
   double max_step_s = 0.0;
   bool analytic_jacobian = true;
 
-  /// The library's configuration; throws InputError naming the key when a value is invalid.
+  /// Where the values came from, for messages (not part of the scenario itself): the file name
+  /// and the line of each key the file set ("section.key" -> line).
+  std::string source;
+  std::map<std::string, long> key_lines;
+
+  /// The library's configuration; throws InputError naming the key (and its line) when a value
+  /// is invalid.
   SimulationConfig simulation() const;
   IntegratorConfig integrator_config() const;
+  /// "file:line: key: what" when the file set the key, else "key: what".
+  InputError error(const std::string& key, const std::string& what) const;
 };
 
 /// Loads a scenario file over the defaults. Throws InputError ("file:line: key: what").

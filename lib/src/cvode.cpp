@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "marsatt/errors.hpp"
 #include "marsatt/kinematics.hpp"
 #include "marsatt/rk4.hpp"
 
@@ -60,20 +61,24 @@ std::optional<CvodeMethod> method_from_name(std::string_view name) {
 }
 
 void CvodeSettings::validate() const {
-  auto bad = [](const std::string& what) { throw std::invalid_argument(what); };
-  if (!(std::isfinite(rtol) && rtol > 0.0 && rtol < 1.0)) bad("cvode rtol must be in (0, 1), got " + number(rtol));
+  auto bad = [](const char* setting, const std::string& what) { throw InvalidSetting(setting, what); };
+  if (!(std::isfinite(rtol) && rtol > 0.0 && rtol < 1.0))
+    bad("cvode.rtol", "cvode rtol must be in (0, 1), got " + number(rtol));
   // Below ~100 unit roundoffs CVODE cannot meet a relative tolerance and reports
   // CV_TOO_MUCH_ACC or fails its error tests; refuse it up front.
-  if (rtol < 1e-14) bad("cvode rtol must be >= 1e-14 (about 100 unit roundoffs), got " + number(rtol));
-  for (auto [name, v] : {std::pair{"atol_sigma", atol_sigma}, std::pair{"atol_omega", atol_omega}})
-    if (v && !(std::isfinite(*v) && *v > 0.0)) bad(std::string("cvode ") + name + " must be a finite number > 0");
-  if (max_steps < 1) bad("cvode max_steps must be >= 1");
-  if (max_total_steps < 1) bad("cvode max_total_steps must be >= 1");
+  if (rtol < 1e-14) bad("cvode.rtol", "cvode rtol must be >= 1e-14 (about 100 unit roundoffs), got " + number(rtol));
+  if (atol_sigma && !(std::isfinite(*atol_sigma) && *atol_sigma > 0.0))
+    bad("cvode.atol_sigma", "cvode atol_sigma must be a finite number > 0");
+  if (atol_omega && !(std::isfinite(*atol_omega) && *atol_omega > 0.0))
+    bad("cvode.atol_omega", "cvode atol_omega must be a finite number > 0");
+  if (max_steps < 1) bad("cvode.max_steps", "cvode max_steps must be >= 1");
+  if (max_total_steps < 1) bad("cvode.max_total_steps", "cvode max_total_steps must be >= 1");
   const int order_limit = method == CvodeMethod::adams ? 12 : 5;
   if (max_order < 0 || max_order > order_limit)
-    bad("cvode max_order must be in 1.." + std::to_string(order_limit) + " for " +
-        std::string(method_name(method)) + " (0: the maximum)");
-  if (!(std::isfinite(max_step_s) && max_step_s >= 0.0)) bad("cvode max_step must be a finite number >= 0");
+    bad("cvode.max_order", "cvode max_order must be in 1.." + std::to_string(order_limit) + " for " +
+                               std::string(method_name(method)) + " (0: the maximum)");
+  if (!(std::isfinite(max_step_s) && max_step_s >= 0.0))
+    bad("cvode.max_step_s", "cvode max_step must be a finite number >= 0");
 }
 
 struct CvodeIntegrator::Impl {

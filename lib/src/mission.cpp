@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "marsatt/errors.hpp"
+
 namespace marsatt {
 
 std::string_view mode_name(Mode m) {
@@ -23,7 +25,7 @@ std::optional<Mode> mode_from_name(std::string_view name) {
 
 void ModeRules::validate() const {
   if (!(gmo_cone_deg > 0.0 && gmo_cone_deg < 180.0))
-    throw std::invalid_argument("gmo_cone_deg must be in (0, 180)");
+    throw InvalidSetting("gmo_cone_deg", "gmo_cone_deg must be in (0, 180)");
 }
 
 Reference MissionGeometry::reference(Mode mode, const At& g) const {

@@ -4,13 +4,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "marsatt/errors.hpp"
 #include "marsatt/kinematics.hpp"
 
 namespace marsatt {
 
 void Rk4Settings::validate() const {
   if (!(std::isfinite(dt_s) && dt_s > 0.0))
-    throw std::invalid_argument("rk4 step dt must be a finite number > 0, got " + std::to_string(dt_s));
+    throw InvalidSetting("rk4.dt_s", "rk4 step dt must be a finite number > 0, got " + std::to_string(dt_s));
 }
 
 Rk4Integrator::Rk4Integrator(const RigidBody& body, const Rk4Settings& settings)

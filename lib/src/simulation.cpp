@@ -5,14 +5,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "marsatt/errors.hpp"
 #include "marsatt/kinematics.hpp"
 
 namespace marsatt {
 
 namespace {
 
-void require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument(what);
+void require(bool ok, const char* setting, const std::string& what) {
+  if (!ok) throw InvalidSetting(setting, what);
 }
 
 bool finite(const State& x) { return x.allFinite(); }
@@ -104,6 +105,12 @@ Sample make_sample(const RigidBody& body, const Mat3& dcm_BN, double t, Mode mod
   return s;
 }
 
+std::string seconds(double t) {  // for messages: 15 digits print 0.3 as 0.3
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.15g s", t);
+  return buf;
+}
+
 std::string at_time(double t) {
   char buf[48];
   std::snprintf(buf, sizeof buf, " at t = %.17g s", t);
@@ -129,34 +136,36 @@ constexpr double kMaxInertiaCondition = 1e10;
 }  // namespace
 
 void SimulationConfig::validate() const {
-  require(inertia_B.allFinite(), "inertia must be finite");
-  require((inertia_B - inertia_B.transpose()).norm() <= 1e-12 * inertia_B.norm(),
+  require(inertia_B.allFinite(), "inertia_B", "inertia must be finite");
+  require((inertia_B - inertia_B.transpose()).norm() <= 1e-12 * inertia_B.norm(), "inertia_B",
           "inertia must be symmetric");
   Eigen::SelfAdjointEigenSolver<Mat3> eig(inertia_B, Eigen::EigenvaluesOnly);
-  require(eig.eigenvalues().minCoeff() > 0.0, "inertia must be positive definite");
-  require(eig.eigenvalues().maxCoeff() <= kMaxInertiaCondition * eig.eigenvalues().minCoeff(),
+  require(eig.eigenvalues().minCoeff() > 0.0, "inertia_B", "inertia must be positive definite");
+  require(eig.eigenvalues().maxCoeff() <= kMaxInertiaCondition * eig.eigenvalues().minCoeff(), "inertia_B",
           "inertia is nearly singular (condition number above 1e10)");
-  require(finite(x0), "initial state must be finite");
-  require(constant_torque_B.allFinite(), "constant torque must be finite");
-  require(std::isfinite(final_time_s) && final_time_s > 0.0, "final time must be a finite number > 0");
-  require(std::isfinite(control_period_s) && control_period_s > 0.0,
+  require(finite(x0), "x0", "initial state must be finite");
+  require(constant_torque_B.allFinite(), "constant_torque_B", "constant torque must be finite");
+  require(std::isfinite(final_time_s) && final_time_s > 0.0, "final_time_s", "final time must be a finite number > 0");
+  require(std::isfinite(control_period_s) && control_period_s > 0.0, "control_period_s",
           "control period must be a finite number > 0");
-  require(std::isfinite(output_interval_s) && output_interval_s > 0.0,
+  require(std::isfinite(output_interval_s) && output_interval_s > 0.0, "output_interval_s",
           "output interval must be a finite number > 0");
   if (timing == ControlTiming::sampled)
-    require(multiple_of(output_interval_s, control_period_s) > 0,
-            "output interval must be a whole multiple of the control period");
-  require(final_time_s / control_period_s <= kMaxControlPeriods,
+    require(multiple_of(output_interval_s, control_period_s) > 0, "output_interval_s",
+            "output interval (" + seconds(output_interval_s) + ") must be a whole multiple of the control period (" +
+                seconds(control_period_s) + ")");
+  require(final_time_s / control_period_s <= kMaxControlPeriods, "final_time_s",
           "final time / control period exceeds 1e8 control periods: raise the control period or shorten the run");
-  require(final_time_s / output_interval_s <= kMaxSamples,
+  require(final_time_s / output_interval_s <= kMaxSamples, "output_interval_s",
           "final time / output interval exceeds 1e7 recorded samples: raise the output interval");
-  for (const CircularOrbit* o : {&geometry.lmo, &geometry.gmo}) {
-    require(std::isfinite(o->radius_km()) && o->radius_km() > 0.0, "orbit radius must be a finite number > 0");
+  for (const auto& [name, o] : {std::pair{"lmo", &geometry.lmo}, std::pair{"gmo", &geometry.gmo}}) {
+    require(std::isfinite(o->radius_km()) && o->radius_km() > 0.0, name, "orbit radius must be a finite number > 0");
     require(std::isfinite(o->rate_rad_s()) && std::isfinite(o->raan_rad()) &&
                 std::isfinite(o->inclination_rad()) && std::isfinite(o->theta0_rad()),
+            name,
             "orbit angles and rates must be finite");
   }
-  require(std::isfinite(geometry.gmo_rate_h_s) && geometry.gmo_rate_h_s > 0.0,
+  require(std::isfinite(geometry.gmo_rate_h_s) && geometry.gmo_rate_h_s > 0.0, "gmo_rate_h_s",
           "finite-difference step must be a finite number > 0");
   rules.validate();
   if (gains) analyse_gains(inertia_B, *gains);
