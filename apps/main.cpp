@@ -80,6 +80,7 @@ int cmd_run(const Scenario& s, const std::string& label, const std::string& out_
             bool quiet) {
   const SimulationConfig cfg = s.simulation();
   const IntegratorConfig ic = s.integrator_config();
+  if (!out_png.empty()) require_gnuplot(out_png);  // before the run, not after it
   const RigidBody body(cfg.inertia_B);
   auto integ = make_integrator(ic, body);
   const bool long_run = cfg.final_time_s / cfg.control_period_s > 2e5;
@@ -91,8 +92,17 @@ int cmd_run(const Scenario& s, const std::string& label, const std::string& out_
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (long_run && !quiet) std::fprintf(stderr, "\r%60s\r", "");
   warn_if_unresolved(r.stats);
-  if (!out_csv.empty()) write_file_atomically(out_csv, history_csv(r));
+  // The plot first (gnuplot is the likelier to fail); a failed CSV then takes the plot with it,
+  // so a failed run leaves neither file.
   if (!out_png.empty()) plot_history(r, out_png, label);
+  if (!out_csv.empty()) {
+    try {
+      write_file_atomically(out_csv, history_csv(r));
+    } catch (...) {
+      if (!out_png.empty()) std::remove(out_png.c_str());
+      throw;
+    }
+  }
   if (quiet) return 0;
 
   std::string o = fmt::format("marsatt run: {}\n", label);

@@ -71,24 +71,61 @@ std::string history_csv(const SimulationResult& r) {
   return out;
 }
 
-void run_gnuplot(const std::string& script, const std::string& png_path) {
+namespace {
+
+// A file in the temporary directory with a name of our own (no user text reaches the shell).
+std::string private_temp(const char* suffix) {
+  const char* dir = std::getenv("TMPDIR");
+  std::string name = std::string(dir && *dir ? dir : "/tmp") + "/marsatt-XXXXXX" + suffix;
+  const int fd = ::mkstemps(name.data(), static_cast<int>(std::strlen(suffix)));
+  if (fd < 0) throw InputError(name + ": cannot create a temporary file (" + std::strerror(errno) + ")");
+  ::close(fd);
+  return name;
+}
+
+// A gnuplot single-quoted string: a quote inside is written twice.
+std::string gnuplot_quoted(const std::string& text) {
+  std::string q = "'";
+  for (char c : text) q += c == '\'' ? std::string("''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string last_line_of(const std::string& path) {
+  std::ifstream in(path);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  return last;
+}
+
+}  // namespace
+
+void require_gnuplot(const std::string& png_path) {
   if (std::system("gnuplot --version > /dev/null 2>&1") != 0)
     throw InputError(png_path + ": plotting needs gnuplot (Debian: apt-get install gnuplot-nox)");
-  const std::string tmp_png = temp_beside(png_path);
-  const std::string tmp_script = temp_beside(png_path) + ".gp";
+}
+
+void run_gnuplot(const std::string& script, const std::string& png_path) {
+  require_gnuplot(png_path);
+  const std::string tmp_png = temp_beside(png_path);  // beside the target, so the rename is atomic
+  const std::string tmp_script = private_temp(".gp");
+  const std::string tmp_log = private_temp(".log");
   std::string s = script;
-  for (std::size_t p; (p = s.find("@OUT@")) != std::string::npos;) s.replace(p, 5, tmp_png);
+  const std::string out_name = gnuplot_quoted(tmp_png);
+  for (std::size_t p; (p = s.find("@OUT@")) != std::string::npos;) s.replace(p, 5, out_name);
   {
     std::ofstream out(tmp_script);
-    if (!out) throw InputError(png_path + ": cannot write a temporary gnuplot script");
     out << s;
+    if (!out) throw InputError(png_path + ": cannot write a temporary gnuplot script");
   }
-  const int rc = std::system(fmt::format("gnuplot '{}' 2>&1", tmp_script).c_str());
+  const int rc = std::system(fmt::format("gnuplot {} > {} 2>&1", tmp_script, tmp_log).c_str());
+  const std::string why = last_line_of(tmp_log);
   std::remove(tmp_script.c_str());
+  std::remove(tmp_log.c_str());
   std::error_code ec;
   if (rc != 0 || !fs::exists(tmp_png) || fs::file_size(tmp_png, ec) == 0) {
     std::remove(tmp_png.c_str());
-    throw InputError(png_path + ": gnuplot failed to draw the plot");
+    throw InputError(png_path + ": gnuplot failed to draw the plot" + (why.empty() ? "" : " (" + why + ")"));
   }
   fs::rename(tmp_png, png_path, ec);
   if (ec) {
@@ -118,11 +155,12 @@ void plot_history(const SimulationResult& r, const std::string& png_path, const 
         i + 1, t0, t1, color);
   }
   const std::string script = data + fmt::format(R"(set terminal pngcairo size 1200,1000 font ',10'
-set output '@OUT@'
-set multiplot layout 4,1 title '{}  (shading: sun yellow, nadir green, gmo blue)'
+set output @OUT@
+set multiplot layout 4,1 title {} noenhanced
 set grid
 set key outside right
 set lmargin 12
+set rmargin at screen 0.88
 set xrange [0:{}]
 {}
 set ylabel 'sigma_{{B/N}}'
@@ -138,7 +176,8 @@ set format y '%g'
 plot $H u 1:11 w l lc rgb 'black' t 'angle(B,R)'
 unset multiplot
 )",
-                                                     title, tf, shading);
+                                                     gnuplot_quoted(title + "  (shading: sun yellow, nadir green, gmo blue)"),
+                                                     tf, shading);
   run_gnuplot(script, png_path);
 }
 

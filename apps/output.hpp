@@ -21,6 +21,9 @@ std::string history_csv(const SimulationResult& r);
 /// shaded, through gnuplot. Throws InputError when gnuplot is missing or fails.
 void plot_history(const SimulationResult& r, const std::string& png_path, const std::string& title);
 
+/// Throws InputError naming png_path when gnuplot is not installed (checked before a long run).
+void require_gnuplot(const std::string& png_path);
+
 /// Runs gnuplot on a script whose output is `png_path`, via a temporary PNG renamed on success.
 /// `script` must contain the token @OUT@ where the output file name goes.
 void run_gnuplot(const std::string& script, const std::string& png_path);

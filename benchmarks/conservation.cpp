@@ -94,7 +94,7 @@ int main(int argc, char** argv) try {
     plots += "\n";
   }
   plot(args, "conservation.png", fmt::format(R"(set terminal pngcairo size 1100,900 font ',10'
-set output '@OUT@'
+set output @OUT@
 set datafile separator ','
 set multiplot layout 2,1 title 'Torque-free, {} s: errors against the exact Euler-Poinsot solution'
 set logscale y

@@ -29,7 +29,7 @@ int main(int argc, char** argv) try {
     }
   write(args, "reference_rate.csv", csv);
   plot(args, "reference_rate.png", fmt::format(R"(set terminal pngcairo size 900,600 font ',10'
-set output '@OUT@'
+set output @OUT@
 set datafile separator ','
 set title 'GMO-frame rate: finite differences against the closed form (max over the 6500 s mission)'
 set logscale xy

@@ -99,7 +99,7 @@ int main(int argc, char** argv) try {
   }
   write(args, "work_precision.csv", csv);
   std::string script = R"(set terminal pngcairo size 1100,900 font ',10'
-set output '@OUT@'
+set output @OUT@
 set datafile separator ','
 set multiplot layout 2,2 title 'Work-precision (torque-free: vs exact; mission: vs CVODE rtol 1e-14)'
 set logscale xy

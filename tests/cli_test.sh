@@ -28,6 +28,18 @@ head -1 "$tmp/a.csv" | grep -q "^t,mode,sigma_BN_1,sigma_BN_2,sigma_BN_3,omega_B
 rows=$(($(wc -l < "$tmp/a.csv") - 1))
 [ "$rows" -eq 6501 ] || fail "csv has $rows rows, expected 6501 (t = 0..6500 s every 1 s)"
 
+# 2b. --plot draws a PNG (any file name, quotes included); without gnuplot, a clear error and no file
+if command -v gnuplot > /dev/null; then
+  png="$tmp/it's a plot.png"
+  "$bin" run --quiet --plot "$png" || fail "run --plot failed"
+  [ "$(head -c 4 "$png" | tail -c 3)" = "PNG" ] || fail "run --plot wrote no PNG"
+else
+  echo "note: gnuplot not installed, the PNG check is skipped"
+fi
+PATH=/nonexistent "$bin" run --quiet --plot "$tmp/none.png" --out "$tmp/none.csv" 2> "$tmp/err" && fail "plot without gnuplot succeeded"
+grep -q "plotting needs gnuplot" "$tmp/err" || fail "plot without gnuplot: '$(cat "$tmp/err")'"
+ls "$tmp"/none.* > /dev/null 2>&1 && fail "plot without gnuplot left an output file"
+
 # 3. tasks --json is one document with every key
 "$bin" tasks --json > "$tmp/tasks.json" || fail "tasks --json failed"
 for k in task1 task2 task3 task4 task5 task6 task7 task8 task9 task10 task11 integrator; do
