@@ -30,7 +30,8 @@ struct IntegratorStats {
   long long root_events = 0;   ///< located events of any kind (MRP switches, law events)
   long long mrp_switches = 0;  ///< shadow-set switches of sigma_BN
   long long restarts = 0;      ///< re-initialisations after a discontinuity (not counting reset)
-  /// RK4: the largest angle the body turns in one step, max |omega| h at the step starts [rad].
+  /// RK4: the largest angle the body turns in one step, the largest |omega| at a step start
+  /// times dt [rad].
   /// It measures whether dt resolves the motion (see kRk4StepRotationWarning). CVODE: 0, its
   /// steps are error-controlled.
   double max_step_rotation_rad = 0.0;
