@@ -188,7 +188,8 @@ std::string tasks_table(const json& j) {
   out += fmt::format("Integrator {} ({} control):", in["name"].get<std::string>(), in["control"].get<std::string>());
   for (const auto& [k, v] : in["settings"].items()) out += fmt::format(" {}={}", k, v.get<std::string>());
   out += "\n ";
-  for (const auto& [k, v] : in["statistics"].items()) out += fmt::format(" {}={}", k, v.get<long long>());
+  for (const auto& [k, v] : in["statistics"].items())
+    out += v.is_number_integer() ? fmt::format(" {}={}", k, v.get<long long>()) : fmt::format(" {}={:.3g}", k, v.get<double>());
   out += "\n";
   return out;
 }
