@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -188,6 +189,35 @@ std::string format_value(const Target& t) {
       t);
 }
 
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// " (did you mean X?)": the same name in another section first, else the closest spelling among
+// the candidates within two edits; empty when nothing is close.
+std::string did_you_mean(const std::string& given, const std::vector<std::string>& candidates,
+                         const std::vector<std::string>& same_name_elsewhere = {}) {
+  if (!same_name_elsewhere.empty()) return " (did you mean " + same_name_elsewhere.front() + "?)";
+  std::string best;
+  std::size_t best_d = 3;
+  for (const auto& c : candidates) {
+    const std::size_t d = edit_distance(given, c);
+    if (d < best_d) best_d = d, best = c;
+  }
+  return best.empty() ? "" : " (did you mean " + best + "?)";
+}
+
 // The scenario key that sets each library setting an InvalidSetting names.
 std::string key_of_setting(const std::string& setting) {
   static const std::map<std::string, std::string> keys = {
@@ -239,7 +269,11 @@ Scenario parse_scenario(const std::string& text, const std::string& name) {
     const Section* sec = nullptr;
     for (const auto& c : sections)
       if (skey == c.name) sec = &c;
-    if (sec == nullptr) throw InputError(where(name, node, skey) + ": unknown section");
+    if (sec == nullptr) {
+      std::vector<std::string> names;
+      for (const auto& c : sections) names.emplace_back(c.name);
+      throw InputError(where(name, node, skey) + ": unknown section" + did_you_mean(skey, names));
+    }
     const toml::table* tbl = node.as_table();
     if (tbl == nullptr) throw InputError(where(name, node, skey) + ": expected a table [" + skey + "]");
     for (const auto& [k, v] : *tbl) {
@@ -247,7 +281,14 @@ Scenario parse_scenario(const std::string& text, const std::string& name) {
       const Field* field = nullptr;
       for (const auto& f : sec->fields)
         if (k.str() == f.key) field = &f;
-      if (field == nullptr) throw InputError(where(name, v, fkey) + ": unknown key");
+      if (field == nullptr) {
+        std::vector<std::string> keys, elsewhere;
+        for (const auto& f : sec->fields) keys.emplace_back(f.key);
+        for (const auto& c : sections)
+          for (const auto& f : c.fields)
+            if (&c != sec && k.str() == f.key) elsewhere.push_back(std::string("[") + c.name + "] " + f.key);
+        throw InputError(where(name, v, fkey) + ": unknown key" + did_you_mean(std::string(k.str()), keys, elsewhere));
+      }
       assign(*field, v, where(name, v, fkey));
       s.key_lines[fkey] = static_cast<long>(v.source().begin.line);
     }

@@ -55,7 +55,9 @@ TEST_CASE("bad scenario input: one line naming the key and the line", "[scenario
   };
   const Case cases[] = {
       {"[control]\ngainz = 1\n", "x.toml:2: control.gainz: unknown key"},
-      {"[contrl]\nK = 1\n", "x.toml:1: contrl: unknown section"},
+      {"[contrl]\nK = 1\n", "x.toml:1: contrl: unknown section (did you mean control?)"},
+      {"[simulation]\ndt_s = 0.5\n", "x.toml:2: simulation.dt_s: unknown key (did you mean [integrator] dt_s?)"},
+      {"[integrator]\nrtoll = 1e-9\n", "x.toml:2: integrator.rtoll: unknown key (did you mean rtol?)"},
       {"[simulation]\nfinal_time_s = \"long\"\n", "x.toml:2: simulation.final_time_s: expected a number"},
       {"[simulation]\nfinal_time_s = nan\n", "simulation.final_time_s: must be a finite number"},
       {"[simulation]\nfinal_time_s = inf\n", "simulation.final_time_s: must be a finite number"},
