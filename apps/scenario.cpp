@@ -364,6 +364,8 @@ SimulationConfig Scenario::simulation() const {
     c.validate();
   } catch (const InvalidSetting& e) {
     throw error(key_of_setting(e.setting()), e.what());
+  } catch (const std::invalid_argument& e) {  // a check that names no setting
+    throw error("scenario", e.what());
   }
   return c;
 }
@@ -387,6 +389,8 @@ IntegratorConfig Scenario::integrator_config() const {
     c.validate();
   } catch (const InvalidSetting& e) {
     throw error(key_of_setting(e.setting()), e.what());
+  } catch (const std::invalid_argument& e) {  // a check that names no setting
+    throw error("scenario", e.what());
   }
   // ~100 ns per RK4 step: 1e9 steps is a couple of minutes; refuse more rather than hang.
   if (c.kind == IntegratorKind::rk4 && final_time_s / std::min(dt_s, control_period_s) > 1e9)
