@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "marsatt/kinematics.hpp"
 #include "scenario.hpp"
 
 namespace marsatt::app {
@@ -57,7 +58,8 @@ std::string history_csv(const SimulationResult& r) {
   std::string out =
       "t,mode,sigma_BN_1,sigma_BN_2,sigma_BN_3,omega_BN_B_1,omega_BN_B_2,omega_BN_B_3,"
       "sigma_BR_1,sigma_BR_2,sigma_BR_3,omega_BR_B_1,omega_BR_B_2,omega_BR_B_3,"
-      "u_B_1,u_B_2,u_B_3,H_N_1,H_N_2,H_N_3,T,pointing_error_deg\n";
+      "u_B_1,u_B_2,u_B_3,H_N_1,H_N_2,H_N_3,T,pointing_error_deg,"
+      "sigma_RN_1,sigma_RN_2,sigma_RN_3,omega_RN_N_1,omega_RN_N_2,omega_RN_N_3\n";
   out.reserve(out.size() + r.samples.size() * 420);
   for (const Sample& s : r.samples) {
     out += fmt::format("{},{}", s.t, mode_name(s.mode));
@@ -66,7 +68,11 @@ std::string history_csv(const SimulationResult& r) {
     for (int i = 0; i < 3; ++i) out += fmt::format(",{}", s.error.omega_BR_B[i]);
     for (int i = 0; i < 3; ++i) out += fmt::format(",{}", s.u_B[i]);
     for (int i = 0; i < 3; ++i) out += fmt::format(",{}", s.H_N[i]);
-    out += fmt::format(",{},{}\n", s.T, s.pointing_error_deg);
+    out += fmt::format(",{},{}", s.T, s.pointing_error_deg);
+    const Vec3 sigma_RN = dcm_to_mrp(s.ref.dcm_RN);  // the short set; |sigma| = 1 for the sun frame
+    for (int i = 0; i < 3; ++i) out += fmt::format(",{}", sigma_RN[i]);
+    for (int i = 0; i < 3; ++i) out += fmt::format(",{}", s.ref.omega_RN_N[i]);
+    out += "\n";
   }
   return out;
 }

@@ -107,6 +107,35 @@ TEST_CASE("sampled control holds u over each control period", "[mission]") {
   }
 }
 
+TEST_CASE("each sample records the reference it tracked, and the error is taken against it", "[mission]") {
+  // The published frames of Tasks 3-5 at 330 s, recorded by runs pointing in that mode alone
+  // (the same 12-digit tolerance as the Task tests in test_frames.cpp).
+  const double kDcmTol = 1e-12;
+  struct Case {
+    Mode mode;
+    Mat3 dcm_RN;
+  };
+  Mat3 sun, nadir, gmo;
+  sun << -1, 0, 0, 0, 0, 1, 0, 1, 0;
+  nadir << 0.072581828287, -0.870577526444, -0.486648382976, -0.982592201064, -0.146079481997, 0.114775220963,
+      -0.171010071663, 0.469846310393, -0.866025403784;
+  gmo << 0.265475363002, 0.960928169385, 0.078357417784, -0.963891817924, 0.266294129374, 0.0, -0.020866120349,
+      -0.075528073875, 0.996925330744;
+  for (const Case& c : {Case{Mode::sun, sun}, Case{Mode::nadir, nadir}, Case{Mode::gmo, gmo}}) {
+    SimulationConfig cfg;
+    cfg.fixed_mode = c.mode;
+    cfg.final_time_s = 400.0;
+    const RigidBody body(cfg.inertia_B);
+    Rk4Integrator rk(body, {1.0});
+    const SimulationResult r = simulate(cfg, rk);
+    const Sample& s = r.at(330.0);
+    INFO(mode_name(c.mode));
+    CHECK(max_abs_diff(s.ref.dcm_RN, c.dcm_RN) < kDcmTol);
+    // sigma_B/R is [BN][RN]^T of the recorded frame, to rounding
+    CHECK(max_abs_diff(mrp_to_dcm(s.error.sigma_BR), mrp_to_dcm(s.x.head<3>()) * s.ref.dcm_RN.transpose()) < 1e-14);
+  }
+}
+
 TEST_CASE("Tasks 8-11 with RK4 dt = 1 s against the converged solution of the same problem", "[mission]") {
   // RK4 at dt = 1/32 s with the same 1 s hold converges the sampled-control problem to ~1e-14
   // (the error scales as dt^4); dt = 1 s must then miss it by ~1e-9, as the course's numbers do.

@@ -92,11 +92,12 @@ class ContinuousPd final : public ContinuousLaw {
 };
 
 Sample make_sample(const RigidBody& body, const Mat3& dcm_BN, double t, Mode mode, const State& x,
-                   const TrackingError& e, const Vec3& u) {
+                   const Reference& ref, const TrackingError& e, const Vec3& u) {
   Sample s;
   s.t = t;
   s.mode = mode;
   s.x = x;
+  s.ref = ref;
   s.error = e;
   s.u_B = u;
   s.H_N = dcm_BN.transpose() * body.momentum_B(x);
@@ -215,7 +216,7 @@ SimulationResult simulate(const SimulationConfig& cfg, Integrator& integ, const 
         res.mode_switches.push_back({t, mode});
       const bool done = k >= n_periods;
       if (until_sample == 0 || done) {
-        res.samples.push_back(make_sample(body, dcm_BN, t, mode, x, e, u));
+        res.samples.push_back(make_sample(body, dcm_BN, t, mode, x, ref, e, u));
         until_sample = every;
       }
       --until_sample;
@@ -235,11 +236,13 @@ SimulationResult simulate(const SimulationConfig& cfg, Integrator& integ, const 
       if (t > integ.time()) integ.advance(t);
       const State& x = integ.state();
       check_finite(x, t);
-      const TrackingError branch = law.branch_error(cfg.geometry.at(t), x, nullptr);
+      const MissionGeometry::At geo = cfg.geometry.at(t);
+      const TrackingError branch = law.branch_error(geo, x, nullptr);
       const Vec3 u = ctl.torque(branch);
       if (!u.allFinite()) throw std::runtime_error("non-finite control torque u_B" + at_time(t));
       const TrackingError e{mrp_short(branch.sigma_BR), branch.omega_BR_B};
-      res.samples.push_back(make_sample(body, mrp_to_dcm(x.head<3>()), t, law.mode(), x, e, u));
+      const Reference ref = cfg.geometry.reference(law.mode(), geo);
+      res.samples.push_back(make_sample(body, mrp_to_dcm(x.head<3>()), t, law.mode(), x, ref, e, u));
       if (k >= n_out) break;
       if (progress && k % 4096 == 0) progress(t);
     }

@@ -46,6 +46,7 @@ struct Sample {
   double t = 0.0;
   Mode mode = Mode::sun;
   State x = State::Zero();  ///< [sigma_BN; omega_BN_B]
+  Reference ref;            ///< the mode's reference frame R at t: [RN] and N_omega_R/N
   TrackingError error;
   Vec3 u_B = Vec3::Zero();
   Vec3 H_N = Vec3::Zero();
