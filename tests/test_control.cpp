@@ -126,13 +126,16 @@ TEST_CASE("each sample records the reference it tracked, and the error is taken 
     cfg.fixed_mode = c.mode;
     cfg.final_time_s = 400.0;
     const RigidBody body(cfg.inertia_B);
-    Rk4Integrator rk(body, {1.0});
-    const SimulationResult r = simulate(cfg, rk);
-    const Sample& s = r.at(330.0);
-    INFO(mode_name(c.mode));
-    CHECK(max_abs_diff(s.ref.dcm_RN, c.dcm_RN) < kDcmTol);
-    // sigma_B/R is [BN][RN]^T of the recorded frame, to rounding
-    CHECK(max_abs_diff(mrp_to_dcm(s.error.sigma_BR), mrp_to_dcm(s.x.head<3>()) * s.ref.dcm_RN.transpose()) < 1e-14);
+    for (const ControlTiming timing : {ControlTiming::sampled, ControlTiming::continuous}) {
+      cfg.timing = timing;
+      Rk4Integrator rk(body, {1.0});
+      const SimulationResult r = simulate(cfg, rk);
+      const Sample& s = r.at(330.0);
+      INFO(mode_name(c.mode) << (timing == ControlTiming::sampled ? " sampled" : " continuous"));
+      CHECK(max_abs_diff(s.ref.dcm_RN, c.dcm_RN) < kDcmTol);
+      // sigma_B/R is [BN][RN]^T of the recorded frame, to rounding
+      CHECK(max_abs_diff(mrp_to_dcm(s.error.sigma_BR), mrp_to_dcm(s.x.head<3>()) * s.ref.dcm_RN.transpose()) < 1e-14);
+    }
   }
 }
 
