@@ -89,13 +89,6 @@ std::string private_temp(const char* suffix) {
   return name;
 }
 
-// A gnuplot single-quoted string: a quote inside is written twice.
-std::string gnuplot_quoted(const std::string& text) {
-  std::string q = "'";
-  for (char c : text) q += c == '\'' ? std::string("''") : std::string(1, c);
-  return q + "'";
-}
-
 std::string last_line_of(const std::string& path) {
   std::ifstream in(path);
   std::string line, last;
@@ -105,6 +98,12 @@ std::string last_line_of(const std::string& path) {
 }
 
 }  // namespace
+
+std::string gnuplot_quoted(const std::string& text) {
+  std::string q = "'";
+  for (char c : text) q += c == '\'' ? std::string("''") : std::string(1, c);
+  return q + "'";
+}
 
 void require_gnuplot(const std::string& png_path) {
   if (std::system("gnuplot --version > /dev/null 2>&1") != 0)

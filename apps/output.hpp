@@ -24,6 +24,9 @@ void plot_history(const SimulationResult& r, const std::string& png_path, const 
 /// Throws InputError naming png_path when gnuplot is not installed (checked before a long run).
 void require_gnuplot(const std::string& png_path);
 
+/// text as a gnuplot single-quoted string (a quote inside written twice), for file names in scripts.
+std::string gnuplot_quoted(const std::string& text);
+
 /// Runs gnuplot on a script whose output is `png_path`, via a temporary PNG renamed on success.
 /// `script` must contain the token @OUT@ where the output file name goes.
 void run_gnuplot(const std::string& script, const std::string& png_path);

@@ -1,5 +1,6 @@
 // Conservation study, torque-free: energy, |H| and N_H errors, and attitude and omega errors
 // against the exact Euler-Poinsot solution, over time, for RK4 and CVODE.
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -39,7 +40,7 @@ int main(int argc, char** argv) try {
     ic.cvode.rtol = rtol;
     cases.push_back({ic, rtol});
   }
-  const std::vector<double> horizons = args.quick ? std::vector<double>{650.0} : std::vector<double>{6500.0, 1e5};
+  const std::vector<double> horizons = args.quick ? std::vector<double>{1300.0} : std::vector<double>{6500.0, 1e5};
 
   std::string summary =
       "integrator,setting,horizon_s,rel_energy_error,rel_H_error,H_N_error,attitude_error_rad,omega_error_rad_s,"
@@ -47,14 +48,17 @@ int main(int argc, char** argv) try {
   std::string series = "integrator,setting,horizon_s,t,rel_energy_error,rel_H_error,attitude_error_rad\n";
   std::string md = "| integrator | setting | horizon [s] | rel. energy error | rel. \\|H\\| error | attitude error [rad] | omega error [rad/s] | RHS evals | wall [s] |\n|---|---|---|---|---|---|---|---|---|\n";
   for (double tf : horizons) {
-    const double dt_out = tf / 650.0;  // 650 samples per run
+    // About 650 samples per run, every whole multiple of 2 s: every RK4 dt divides the sampling
+    // interval, so no step is clipped at a sample time (the RK4 runs are exactly "dt = ...").
+    const double dt_out = 2.0 * std::ceil(tf / 1300.0);
+    const auto n_samples = static_cast<int>(std::ceil(tf / dt_out - 1e-9));
     for (const Case& c : cases) {
       auto integ = make_integrator(c.ic, body);
       integ->reset(0.0, x0);
       double e_T = 0, e_H = 0, e_HN = 0, e_att = 0, e_w = 0;
       const auto t0 = std::chrono::steady_clock::now();
-      for (int k = 1; k <= 650; ++k) {
-        const double t = k == 650 ? tf : k * dt_out;
+      for (int k = 1; k <= n_samples; ++k) {
+        const double t = std::min(k * dt_out, tf);
         integ->advance(t);
         const State& x = integ->state();
         const State xe = exact.state(t);
@@ -87,8 +91,8 @@ int main(int argc, char** argv) try {
     bool first = true;
     for (const Case& c : cases) {
       const std::string name = c.ic.kind == IntegratorKind::rk4 ? "rk4" : "cvode";
-      plots += fmt::format("{}'{}/conservation_series.csv' skip 1 u (strcol(1) eq '{}' && $2 == {} && $3 == {} ? $4 : 1/0):(${} > 0 ? ${} : 1/0) w l t '{} {}'",
-                           first ? "" : ", ", args.out_dir, name, g(c.setting), g(tf), col, col, name, g(c.setting));
+      plots += fmt::format("{}{} skip 1 u (strcol(1) eq '{}' && $2 == {} && $3 == {} ? $4 : 1/0):(${} > 0 ? ${} : 1/0) w l t '{} {}'",
+                           first ? "" : ", ", app::gnuplot_quoted(args.out_dir + "/conservation_series.csv"), name, g(c.setting), g(tf), col, col, name, g(c.setting));
       first = false;
     }
     plots += "\n";
@@ -109,7 +113,8 @@ set xlabel 't [s]'
 unset multiplot
 )", g(tf), plots.substr(0, plots.find('\n')), plots.substr(plots.find('\n') + 1)));
   write(args, "conservation.md", "### Conservation (torque-free)\n\nMaximum over each run of the error against the exact solution, "
-        "sampled 650 times per run (`build/benchmarks/study_conservation`). Machine: " + machine() + ".\n\n" + md +
+        "sampled every 10 s over 6500 s and every 154 s over 1e5 s, multiples of every RK4 dt so that no step is clipped "
+        "(`build/benchmarks/study_conservation`). Machine: " + machine() + ".\n\n" + md +
         "\n![conservation](results/conservation.png)\n");
   return 0;
 } catch (const std::exception& e) {

@@ -37,9 +37,9 @@ set format xy '%g'
 set grid
 set xlabel 'h [s]'
 set ylabel 'max |error| [rad/s]'
-plot '{0}/reference_rate.csv' skip 1 u (strcol(1) eq 'forward' ? $2 : 1/0):3 w lp pt 7 t 'forward (O(h) + O(eps/h))', \
+plot {0} skip 1 u (strcol(1) eq 'forward' ? $2 : 1/0):3 w lp pt 7 t 'forward (O(h) + O(eps/h))', \
      '' skip 1 u (strcol(1) eq 'central' ? $2 : 1/0):3 w lp pt 5 t 'central (O(h^2) + O(eps/h))'
-)", args.out_dir));
+)", app::gnuplot_quoted(args.out_dir + "/reference_rate.csv")));
 
   // Closed loop: GMO pointing alone for 400 s (Task 10), each rate method, RK4 and CVODE.
   SimulationConfig cfg;

@@ -109,9 +109,10 @@ set ylabel 'max attitude error [rad]'
 )";
   for (const char* problem : {"torque_free", "mission"})
     for (const auto& [col, label] : {std::pair{"5", "RHS evaluations"}, std::pair{"6", "wall time [s]"}})
-      script += fmt::format("set title '{}'\nset xlabel '{}'\nplot '{}/work_precision.csv' skip 1 u (strcol(1) eq '{}' && strcol(2) eq 'rk4' ? ${} : 1/0):4 w lp pt 7 t 'rk4 (dt)', "
+      script += fmt::format("set title '{}'\nset xlabel '{}'\nplot {} skip 1 u (strcol(1) eq '{}' && strcol(2) eq 'rk4' ? ${} : 1/0):4 w lp pt 7 t 'rk4 (dt)', "
                             "'' skip 1 u (strcol(1) eq '{}' && strcol(2) eq 'cvode' ? ${} : 1/0):4 w lp pt 5 t 'cvode (rtol)'\n",
-                            problem, label, args.out_dir, problem, col, problem, col);
+                            problem, label, app::gnuplot_quoted(args.out_dir + "/work_precision.csv"), problem, col,
+                            problem, col);
   script += "unset multiplot\n";
   plot(args, "work_precision.png", script);
   write(args, "work_precision.md", fmt::format("### Work-precision\n\n{} s runs, attitude error as the maximum principal angle over "
