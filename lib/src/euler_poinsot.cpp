@@ -116,13 +116,17 @@ double EulerPoinsot::Pi_of_amplitude(double phi) const {
 
 Vec3 EulerPoinsot::omega_B(double t) const { return V_ * omega_P(u0_ + lambda_ * t); }
 
-Mat3 EulerPoinsot::dcm_BN(double t) const {
-  const double u = u0_ + lambda_ * t;
-  const Vec3 h = I_.cwiseProduct(omega_P(u)) / H_;
-  const double psi = psi_rate_ * t + psi_coeff_ * (Pi_of_amplitude(amplitude(u)) - Pi_at_u0_);
+Mat3 EulerPoinsot::dcm_BN(double t) const { return dcm_BN(t, omega_P(u0_ + lambda_ * t)); }
+
+Mat3 EulerPoinsot::dcm_BN(double t, const Vec3& omega_P_t) const {
+  const Vec3 h = I_.cwiseProduct(omega_P_t) / H_;
+  const double psi = psi_rate_ * t + psi_coeff_ * (Pi_of_amplitude(amplitude(u0_ + lambda_ * t)) - Pi_at_u0_);
   return dcm_BBp_ * nutation_spin(h) * rot3(psi) * dcm_HN_;
 }
 
-State EulerPoinsot::state(double t) const { return make_state(dcm_to_mrp(dcm_BN(t)), omega_B(t)); }
+State EulerPoinsot::state(double t) const {
+  const Vec3 w_P = omega_P(u0_ + lambda_ * t);  // once, for both the attitude and the rate
+  return make_state(dcm_to_mrp(dcm_BN(t, w_P)), V_ * w_P);
+}
 
 }  // namespace marsatt

@@ -25,6 +25,7 @@ class EulerPoinsot {
 
  private:
   Vec3 omega_P(double u) const;  // principal-frame rate at elliptic argument u
+  Mat3 dcm_BN(double t, const Vec3& omega_P_t) const;  // with omega_P at t already evaluated
 
   Mat3 V_;              // [BP]: principal axes as columns, det +1
   Vec3 I_;              // principal moments
