@@ -16,8 +16,6 @@ void require(bool ok, const char* setting, const std::string& what) {
   if (!ok) throw InvalidSetting(setting, what);
 }
 
-bool finite(const State& x) { return x.allFinite(); }
-
 // How many whole periods of `step` fit in `span`, or -1 when span is not a multiple of it.
 long long multiple_of(double span, double step) {
   const double n = std::round(span / step);
@@ -50,7 +48,7 @@ class ContinuousPd final : public ContinuousLaw {
   ContinuousPd(const Controller& c, std::vector<ModeSwitch>& log) : c_(c), log_(log) {}
 
   Vec3 torque(double t, const State& x) const override {
-    return c_.torque(branch_error(c_.cfg.geometry.at(t), x, nullptr));
+    return c_.torque(branch_error(reference(c_.cfg.geometry.at(t)), x, nullptr));
   }
   int num_events() const override { return 3; }
   void event_functions(double t, const State& x, double* g) const override {
@@ -61,7 +59,7 @@ class ContinuousPd final : public ContinuousLaw {
       c_.modes.switching_functions(geo, g);
     }
     double beta0 = 0.0;
-    branch_error(geo, x, &beta0);
+    branch_error(reference(geo), x, &beta0);
     g[2] = beta0;  // crosses zero when the principal angle of B/R passes 180 degrees
   }
   void update(double t, const State& x) override {
@@ -69,14 +67,16 @@ class ContinuousPd final : public ContinuousLaw {
     const Mode m = c_.mode_at(geo);
     if (log_.empty() || log_.back().mode != m) log_.push_back({t, m});
     mode_ = m;
-    const Reference ref = c_.cfg.geometry.reference(mode_, geo);
+    const Reference ref = reference(geo);
     branch_ = dcm_to_quat(mrp_to_dcm(x.head<3>()) * ref.dcm_RN.transpose());
   }
   Mode mode() const { return mode_; }
 
+  // The current mode's reference frame.
+  Reference reference(const MissionGeometry::At& geo) const { return c_.cfg.geometry.reference(mode_, geo); }
+
   // The tracking error on the current branch (sigma_BR may leave the short set until the event).
-  TrackingError branch_error(const MissionGeometry::At& geo, const State& x, double* beta0) const {
-    const Reference ref = c_.cfg.geometry.reference(mode_, geo);
+  TrackingError branch_error(const Reference& ref, const State& x, double* beta0) const {
     const Mat3 dcm_BN = mrp_to_dcm(x.head<3>());
     Vec4 b = dcm_to_quat(dcm_BN * ref.dcm_RN.transpose());
     if (b.dot(branch_) < 0.0) b = -b;
@@ -144,7 +144,7 @@ void SimulationConfig::validate() const {
   require(eig.eigenvalues().minCoeff() > 0.0, "inertia_B", "inertia must be positive definite");
   require(eig.eigenvalues().maxCoeff() <= kMaxInertiaCondition * eig.eigenvalues().minCoeff(), "inertia_B",
           "inertia is nearly singular (condition number above 1e10)");
-  require(finite(x0), "x0", "initial state must be finite");
+  require(x0.allFinite(), "x0", "initial state must be finite");
   require(constant_torque_B.allFinite(), "constant_torque_B", "constant torque must be finite");
   require(std::isfinite(final_time_s) && final_time_s > 0.0, "final_time_s", "final time must be a finite number > 0");
   require(std::isfinite(control_period_s) && control_period_s > 0.0, "control_period_s",
@@ -237,11 +237,11 @@ SimulationResult simulate(const SimulationConfig& cfg, Integrator& integ, const 
       const State& x = integ.state();
       check_finite(x, t);
       const MissionGeometry::At geo = cfg.geometry.at(t);
-      const TrackingError branch = law.branch_error(geo, x, nullptr);
+      const Reference ref = law.reference(geo);
+      const TrackingError branch = law.branch_error(ref, x, nullptr);
       const Vec3 u = ctl.torque(branch);
       if (!u.allFinite()) throw std::runtime_error("non-finite control torque u_B" + at_time(t));
       const TrackingError e{mrp_short(branch.sigma_BR), branch.omega_BR_B};
-      const Reference ref = cfg.geometry.reference(law.mode(), geo);
       res.samples.push_back(make_sample(body, mrp_to_dcm(x.head<3>()), t, law.mode(), x, ref, e, u));
       if (k >= n_out) break;
       if (progress && k % 4096 == 0) progress(t);
