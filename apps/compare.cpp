@@ -46,7 +46,7 @@ int run_compare(const Scenario& scenario, const std::string& label, const std::s
   const IntegratorConfig rk4_config = config_for(scenario, "rk4");  // both checked before either runs
   const IntegratorConfig cvode_config = config_for(scenario, "cvode");
   const Timed rk = timed_run(cfg, rk4_config);
-  warn_if_unresolved(rk.result.stats);
+  warn_if_unresolved(rk.result.stats.max_step_rotation_rad);
   const Timed cv = timed_run(cfg, cvode_config);
   const auto& a = rk.result.samples;
   const auto& b = cv.result.samples;

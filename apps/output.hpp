@@ -12,7 +12,7 @@ void write_file_atomically(const std::string& path, const std::string& text);
 
 /// One line on stderr when an RK4 run's step did not resolve the motion (the largest rotation
 /// per step above kRk4StepRotationWarning): the numbers are then far less accurate than usual.
-void warn_if_unresolved(const IntegratorStats& stats);
+void warn_if_unresolved(double max_step_rotation_rad);
 
 /// The time history as CSV (one row per recorded sample).
 std::string history_csv(const SimulationResult& r);

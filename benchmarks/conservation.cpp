@@ -12,13 +12,6 @@
 using namespace marsatt;
 using namespace marsatt::study;
 
-namespace {
-struct Case {
-  IntegratorConfig ic;
-  double setting;
-};
-}  // namespace
-
 int main(int argc, char** argv) try {
   const Args args = parse_args(argc, argv, "conservation: torque-free invariants and errors against the exact solution");
   const Mat3 inertia = capstone_inertia();
@@ -28,18 +21,7 @@ int main(int argc, char** argv) try {
   const double T0 = body.kinetic_energy(x0);
   const Vec3 H0 = body.momentum_N(x0);
 
-  std::vector<Case> cases;
-  for (double dt : {0.25, 0.5, 1.0, 2.0}) {
-    IntegratorConfig ic;
-    ic.rk4.dt_s = dt;
-    cases.push_back({ic, dt});
-  }
-  for (double rtol : {1e-8, 1e-10, 1e-12}) {
-    IntegratorConfig ic;
-    ic.kind = IntegratorKind::cvode;
-    ic.cvode.rtol = rtol;
-    cases.push_back({ic, rtol});
-  }
+  const std::vector<SweepPoint> cases = sweep({0.25, 0.5, 1.0, 2.0}, {1e-8, 1e-10, 1e-12});
   const std::vector<double> horizons = args.quick ? std::vector<double>{1300.0} : std::vector<double>{6500.0, 1e5};
 
   std::string summary =
@@ -52,7 +34,7 @@ int main(int argc, char** argv) try {
     // interval, so no step is clipped at a sample time (the RK4 runs are exactly "dt = ...").
     const double dt_out = 2.0 * std::ceil(tf / 1300.0);
     const auto n_samples = static_cast<int>(std::ceil(tf / dt_out - 1e-9));
-    for (const Case& c : cases) {
+    for (const SweepPoint& c : cases) {
       auto integ = make_integrator(c.ic, body);
       integ->reset(0.0, x0);
       double e_T = 0, e_H = 0, e_HN = 0, e_att = 0, e_w = 0;
@@ -77,7 +59,7 @@ int main(int argc, char** argv) try {
       summary += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", integ->name(), g(c.setting), g(tf), g(e_T), g(e_H),
                              g(e_HN), g(e_att), g(e_w), s.rhs_evals, s.steps, g(wall));
       md += fmt::format("| {} | {} | {} | {:.3g} | {:.3g} | {:.3g} | {:.3g} | {} | {:.4f} |\n", integ->name(),
-                        c.ic.kind == IntegratorKind::rk4 ? fmt::format("dt = {} s", c.setting) : fmt::format("rtol = {}", c.setting),
+                        setting_label(c.ic.kind, c.setting),
                         g(tf), e_T, e_H, e_att, e_w, s.rhs_evals, wall);
       progress(fmt::format("{} {} to {} s: attitude error {:.3g} rad, energy {:.3g}", integ->name(), g(c.setting), g(tf), e_att, e_T));
     }
@@ -89,8 +71,8 @@ int main(int argc, char** argv) try {
   for (const char* col : {"5", "7"}) {
     plots += "plot ";
     bool first = true;
-    for (const Case& c : cases) {
-      const std::string name = c.ic.kind == IntegratorKind::rk4 ? "rk4" : "cvode";
+    for (const SweepPoint& c : cases) {
+      const std::string name(integrator_name(c.ic.kind));
       plots += fmt::format("{}{} skip 1 u (strcol(1) eq '{}' && $2 == {} && $3 == {} ? $4 : 1/0):(${} > 0 ? ${} : 1/0) w l t '{} {}'",
                            first ? "" : ", ", app::gnuplot_quoted(args.out_dir + "/conservation_series.csv"), name, g(c.setting), g(tf), col, col, name, g(c.setting));
       first = false;

@@ -9,7 +9,9 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
+#include "marsatt/integrators.hpp"
 #include "output.hpp"
 
 namespace marsatt::study {
@@ -73,5 +75,33 @@ inline void plot(const Args& a, const std::string& name, const std::string& scri
 
 // Shortest round-trip text of a double.
 inline std::string g(double v) { return fmt::format("{}", v); }
+
+/// One integrator setting of a sweep: the configuration and its swept value (dt or rtol).
+struct SweepPoint {
+  IntegratorConfig ic;
+  double setting;
+};
+
+/// RK4 at each dt, then CVODE (defaults otherwise) at each rtol.
+inline std::vector<SweepPoint> sweep(const std::vector<double>& dts, const std::vector<double>& rtols) {
+  std::vector<SweepPoint> v;
+  for (double dt : dts) {
+    IntegratorConfig ic;
+    ic.rk4.dt_s = dt;
+    v.push_back({ic, dt});
+  }
+  for (double rtol : rtols) {
+    IntegratorConfig ic;
+    ic.kind = IntegratorKind::cvode;
+    ic.cvode.rtol = rtol;
+    v.push_back({ic, rtol});
+  }
+  return v;
+}
+
+/// "dt = 1 s" or "rtol = 1e-10", for tables.
+inline std::string setting_label(IntegratorKind kind, double setting) {
+  return kind == IntegratorKind::rk4 ? fmt::format("dt = {} s", setting) : fmt::format("rtol = {}", setting);
+}
 
 }  // namespace marsatt::study

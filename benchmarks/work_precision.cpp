@@ -45,25 +45,12 @@ int main(int argc, char** argv) try {
   const RigidBody body(free_cfg.inertia_B);
   const EulerPoinsot exact(free_cfg.inertia_B, free_cfg.x0);
 
-  auto configs = [&](bool mission_problem) {
-    std::vector<std::pair<IntegratorConfig, double>> v;
-    for (double dt : dts) {
-      if (mission_problem && dt > mission.control_period_s) continue;  // RK4 cannot step over a control update
-      IntegratorConfig ic;
-      ic.rk4.dt_s = dt;
-      v.push_back({ic, dt});
-    }
-    for (double r : rtols) {
-      IntegratorConfig ic;
-      ic.kind = IntegratorKind::cvode;
-      ic.cvode.rtol = r;
-      v.push_back({ic, r});
-    }
-    return v;
-  };
+  std::vector<double> mission_dts;  // RK4 cannot step over a control update
+  for (double dt : dts)
+    if (dt <= mission.control_period_s) mission_dts.push_back(dt);
   std::vector<Point> pts;
   // torque-free: against the exact solution at every sample
-  for (const auto& [ic, setting] : configs(false)) {
+  for (const auto& [ic, setting] : sweep(dts, rtols)) {
     auto integ = make_integrator(ic, body);
     const auto t0 = std::chrono::steady_clock::now();
     const SimulationResult r = simulate(free_cfg, *integ);
@@ -79,7 +66,7 @@ int main(int argc, char** argv) try {
   ref_ic.cvode.rtol = 1e-14;
   auto ref_integ = make_integrator(ref_ic, body);
   const SimulationResult ref = simulate(mission, *ref_integ);
-  for (const auto& [ic, setting] : configs(true)) {
+  for (const auto& [ic, setting] : sweep(mission_dts, rtols)) {
     auto integ = make_integrator(ic, body);
     const auto t0 = std::chrono::steady_clock::now();
     const SimulationResult r = simulate(mission, *integ);
@@ -94,7 +81,7 @@ int main(int argc, char** argv) try {
   for (const Point& p : pts) {
     csv += fmt::format("{},{},{},{},{},{}\n", p.problem, p.integrator, g(p.setting), g(p.error), p.rhs, g(p.wall));
     md += fmt::format("| {} | {} | {} | {:.3g} | {} | {:.4f} |\n", p.problem, p.integrator,
-                      p.integrator == "rk4" ? fmt::format("dt = {} s", p.setting) : fmt::format("rtol = {}", p.setting),
+                      setting_label(*integrator_from_name(p.integrator), p.setting),
                       p.error, p.rhs, p.wall);
   }
   write(args, "work_precision.csv", csv);
