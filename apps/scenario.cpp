@@ -332,9 +332,7 @@ SimulationConfig Scenario::simulation() const {
   SimulationConfig c;
   c.geometry.lmo = to_orbit(lmo);
   c.geometry.gmo = to_orbit(gmo);
-  if (gmo_rate == "closed_form") c.geometry.gmo_rate = RateMethod::closed_form;
-  else if (gmo_rate == "forward") c.geometry.gmo_rate = RateMethod::forward;
-  else c.geometry.gmo_rate = RateMethod::central;
+  c.geometry.gmo_rate = *rate_method_from_name(gmo_rate);  // one of the key's choices
   c.geometry.gmo_rate_h_s = gmo_rate_h_s;
   for (const auto& [key, o] : {std::pair{"lmo", &lmo}, std::pair{"gmo", &gmo}})
     if (!(o->radius_km > planet_radius_km))

@@ -19,13 +19,13 @@ int main(int argc, char** argv) try {
   const double dt_sample = args.quick ? 100.0 : 10.0;
 
   std::string csv = "method,h_s,max_abs_error_rad_s\n";
-  for (const auto& [name, method] : {std::pair{"forward", RateMethod::forward}, std::pair{"central", RateMethod::central}})
+  for (const RateMethod method : {RateMethod::forward, RateMethod::central})
     for (double h : hs) {
       double e = 0.0;
       for (double t = 0.0; t <= 6500.0; t += dt_sample)
         e = std::max(e, (gmo_reference(geo.lmo, geo.gmo, t, method, h).omega_RN_N -
                          gmo_reference(geo.lmo, geo.gmo, t).omega_RN_N).cwiseAbs().maxCoeff());
-      csv += fmt::format("{},{},{}\n", name, g(h), g(e));
+      csv += fmt::format("{},{},{}\n", rate_method_name(method), g(h), g(e));
     }
   write(args, "reference_rate.csv", csv);
   plot(args, "reference_rate.png", fmt::format(R"(set terminal pngcairo size 900,600 font ',10'
@@ -47,10 +47,10 @@ plot {0} skip 1 u (strcol(1) eq 'forward' ? $2 : 1/0):3 w lp pt 7 t 'forward (O(
   cfg.final_time_s = 400.0;
   cfg.output_interval_s = 400.0;
   const RigidBody body(cfg.inertia_B);
-  std::vector<std::pair<std::string, double>> methods = {{"closed_form", 0.0}};
+  std::vector<std::pair<RateMethod, double>> methods = {{RateMethod::closed_form, 0.0}};
   for (double h : args.quick ? std::vector<double>{1e-3, 1.0} : std::vector<double>{1e-7, 1e-5, 1e-3, 1e-1, 1.0, 10.0}) {
-    methods.push_back({"forward", h});
-    methods.push_back({"central", h});
+    methods.push_back({RateMethod::forward, h});
+    methods.push_back({RateMethod::central, h});
   }
   std::string loop = "method,h_s,integrator,sigma_diff_400,rhs_evals\n";
   std::string md = "| rate method | h [s] | integrator | \\|Δσ(400 s)\\| vs closed form | RHS evals |\n|---|---|---|---|---|\n";
@@ -60,15 +60,14 @@ plot {0} skip 1 u (strcol(1) eq 'forward' ? $2 : 1/0):3 w lp pt 7 t 'forward (O(
     ic.cvode.rtol = 1e-12;
     auto integ = make_integrator(ic, body);
     Vec3 sigma_closed = Vec3::Zero();
-    for (const auto& [name, h] : methods) {
+    for (const auto& [method, h] : methods) {
+      const std::string_view name = rate_method_name(method);
       SimulationConfig c = cfg;
-      c.geometry.gmo_rate = name == "closed_form" ? RateMethod::closed_form
-                            : name == "forward"   ? RateMethod::forward
-                                                  : RateMethod::central;
+      c.geometry.gmo_rate = method;
       c.geometry.gmo_rate_h_s = h > 0 ? h : 1e-3;
       const SimulationResult r = simulate(c, *integ);
       const Vec3 s = r.samples.back().x.head<3>();
-      if (name == "closed_form") sigma_closed = s;
+      if (method == RateMethod::closed_form) sigma_closed = s;
       const double d = (s - sigma_closed).cwiseAbs().maxCoeff();
       loop += fmt::format("{},{},{},{},{}\n", name, g(h), integ->name(), g(d), r.stats.rhs_evals);
       md += fmt::format("| {} | {} | {} | {:.3g} | {} |\n", name, h > 0 ? g(h) : "-", integ->name(), d, r.stats.rhs_evals);

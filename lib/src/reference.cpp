@@ -7,6 +7,21 @@
 
 namespace marsatt {
 
+std::string_view rate_method_name(RateMethod m) {
+  switch (m) {
+    case RateMethod::closed_form: return "closed_form";
+    case RateMethod::forward: return "forward";
+    case RateMethod::central: return "central";
+  }
+  return "?";
+}
+
+std::optional<RateMethod> rate_method_from_name(std::string_view name) {
+  for (RateMethod m : {RateMethod::closed_form, RateMethod::forward, RateMethod::central})
+    if (name == rate_method_name(m)) return m;
+  return std::nullopt;
+}
+
 Reference sun_reference() {
   Reference r;
   r.dcm_RN << -1.0, 0.0, 0.0,  //

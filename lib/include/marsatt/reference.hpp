@@ -1,5 +1,8 @@
 #pragma once
 // Reference frames R(t) of the mission: the attitude [RN] and the rate N_omega_R/N.
+#include <optional>
+#include <string_view>
+
 #include "marsatt/orbit.hpp"
 
 namespace marsatt {
@@ -15,6 +18,8 @@ enum class RateMethod {
   forward,      ///< forward difference of [RcN] (the report's eqs. 18-19)
   central,      ///< central difference of [RcN]
 };
+std::string_view rate_method_name(RateMethod m);  ///< "closed_form", "forward" or "central"
+std::optional<RateMethod> rate_method_from_name(std::string_view name);
 
 /// Sun pointing: b3 (solar panels) to +n2; a constant frame, a 180-degree rotation from N.
 Reference sun_reference();
