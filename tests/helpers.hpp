@@ -11,4 +11,25 @@ double max_abs_diff(const A& a, const B& b) {
   return (a - b).cwiseAbs().maxCoeff();
 }
 
+/// The published reference frames of capstone.md (12 significant digits), rows as given.
+namespace published {
+inline Mat3 RsN() {
+  Mat3 m;
+  m << -1, 0, 0, 0, 0, 1, 0, 1, 0;
+  return m;
+}
+inline Mat3 RnN_330() {
+  Mat3 m;
+  m << 0.072581828287, -0.870577526444, -0.486648382976, -0.982592201064, -0.146079481997, 0.114775220963,
+      -0.171010071663, 0.469846310393, -0.866025403784;
+  return m;
+}
+inline Mat3 RcN_330() {
+  Mat3 m;
+  m << 0.265475363002, 0.960928169385, 0.078357417784, -0.963891817924, 0.266294129374, 0.000000000000,
+      -0.020866120349, -0.075528073875, 0.996925330744;
+  return m;
+}
+}  // namespace published
+
 }  // namespace marsatt::test

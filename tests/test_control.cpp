@@ -109,19 +109,14 @@ TEST_CASE("sampled control holds u over each control period", "[mission]") {
 
 TEST_CASE("each sample records the reference it tracked, and the error is taken against it", "[mission]") {
   // The published frames of Tasks 3-5 at 330 s, recorded by runs pointing in that mode alone
-  // (the same 12-digit tolerance as the Task tests in test_frames.cpp).
+  // (12 published digits: 1e-12 is one unit of the last digit).
   const double kDcmTol = 1e-12;
   struct Case {
     Mode mode;
     Mat3 dcm_RN;
   };
-  Mat3 sun, nadir, gmo;
-  sun << -1, 0, 0, 0, 0, 1, 0, 1, 0;
-  nadir << 0.072581828287, -0.870577526444, -0.486648382976, -0.982592201064, -0.146079481997, 0.114775220963,
-      -0.171010071663, 0.469846310393, -0.866025403784;
-  gmo << 0.265475363002, 0.960928169385, 0.078357417784, -0.963891817924, 0.266294129374, 0.0, -0.020866120349,
-      -0.075528073875, 0.996925330744;
-  for (const Case& c : {Case{Mode::sun, sun}, Case{Mode::nadir, nadir}, Case{Mode::gmo, gmo}}) {
+  for (const Case& c : {Case{Mode::sun, test::published::RsN()}, Case{Mode::nadir, test::published::RnN_330()},
+                        Case{Mode::gmo, test::published::RcN_330()}}) {
     SimulationConfig cfg;
     cfg.fixed_mode = c.mode;
     cfg.final_time_s = 400.0;

@@ -40,25 +40,21 @@ TEST_CASE("Task 2: Hill frame [HN](300 s)", "[published]") {
 
 TEST_CASE("Task 3: sun frame", "[published]") {
   const Reference r = sun_reference();
-  CHECK(max_abs_diff(r.dcm_RN, rows({-1, 0, 0, 0, 0, 1, 0, 1, 0})) == 0.0);
+  CHECK(max_abs_diff(r.dcm_RN, test::published::RsN()) == 0.0);
   CHECK(r.omega_RN_N.norm() == 0.0);
   CHECK(std::abs(r.dcm_RN.determinant() - 1.0) < 1e-15);  // a proper rotation
 }
 
 TEST_CASE("Task 4: nadir frame at 330 s", "[published]") {
   const Reference r = geo.reference(Mode::nadir, geo.at(330));
-  const Mat3 expect = rows({0.072581828287, -0.870577526444, -0.486648382976, -0.982592201064, -0.146079481997,
-                            0.114775220963, -0.171010071663, 0.469846310393, -0.866025403784});
-  CHECK(max_abs_diff(r.dcm_RN, expect) < kDcmTol);
+  CHECK(max_abs_diff(r.dcm_RN, test::published::RnN_330()) < kDcmTol);
   // rates ~1e-4 with 12 digits: 1e-15 resolution
   CHECK(max_abs_diff(r.omega_RN_N, Vec3(1.51309198377e-4, -4.15718605897e-4, 7.66256679192e-4)) < 2e-15);
 }
 
 TEST_CASE("Task 5: GMO frame at 330 s", "[published]") {
   const Reference r = geo.reference(Mode::gmo, geo.at(330));
-  const Mat3 expect = rows({0.265475363002, 0.960928169385, 0.078357417784, -0.963891817924, 0.266294129374,
-                            0.000000000000, -0.020866120349, -0.075528073875, 0.996925330744});
-  CHECK(max_abs_diff(r.dcm_RN, expect) < kDcmTol);
+  CHECK(max_abs_diff(r.dcm_RN, test::published::RcN_330()) < kDcmTol);
   // The published rate came from finite differences of [RcN] (the report's route): it differs
   // from the closed form by 2.1e-13 rad/s on a 1.9e-4 rad/s rate, the size of a difference
   // quotient's error (the closed form is checked against converging differences below).
