@@ -20,18 +20,20 @@ namespace {
 struct Overrides {
   std::string integrator, method, control;
   std::optional<double> rtol, atol, atol_omega, dt;
-  bool runs_both = false;  // compare runs RK4 and CVODE: every option applies, none chooses
+  bool runs_two = false;  // compare: --first/--second choose (with their methods), the settings apply to either
 
   void add_to(CLI::App* cmd) {
-    if (!runs_both)
-      cmd->add_option("--integrator", integrator, "rk4 (the course's reference) | cvode")
-          ->check(CLI::IsMember({"rk4", "cvode"}));
-    cmd->add_option("--rtol", rtol, "CVODE relative tolerance (default 1e-10)");
-    cmd->add_option("--atol", atol, "CVODE absolute tolerance of sigma and omega (default 1e-2 rtol, 1e-4 rtol)");
-    cmd->add_option("--atol-omega", atol_omega, "CVODE absolute tolerance of omega only [rad/s]");
-    cmd->add_option("--method", method, "CVODE method: adams (fixed point) | bdf (Newton, dense)")
-        ->check(CLI::IsMember({"adams", "bdf"}));
-    cmd->add_option("--dt", dt, "RK4 step [s] (default 1)");
+    if (!runs_two)
+      cmd->add_option("--integrator", integrator,
+                      "rk4 (the course's reference) | erk (native high-order RK) | cvode | arkode")
+          ->check(CLI::IsMember({"rk4", "erk", "cvode", "arkode"}));
+    if (!runs_two)
+      cmd->add_option("--method", method, "cvode: adams | bdf; erk and arkode: dopri5 | verner6 | fehlberg8")
+          ->check(CLI::IsMember({"adams", "bdf", "dopri5", "verner6", "fehlberg8"}));
+    cmd->add_option("--dt", dt, "rk4 and erk step [s] (default 1)");
+    cmd->add_option("--rtol", rtol, "cvode and arkode relative tolerance (default 1e-10)");
+    cmd->add_option("--atol", atol, "cvode and arkode absolute tolerance of sigma and omega (default 1e-2 rtol, 1e-4 rtol)");
+    cmd->add_option("--atol-omega", atol_omega, "cvode and arkode absolute tolerance of omega only [rad/s]");
     cmd->add_option("--control", control, "sampled (zero-order hold, the course) | continuous (u in the RHS)")
         ->check(CLI::IsMember({"sampled", "continuous"}));
   }
@@ -41,30 +43,42 @@ struct Overrides {
       field = value;
       s.key_lines.erase(key);
     };
-    if (!integrator.empty()) set(s.integrator, integrator, "integrator.kind");
-    if (!method.empty()) set(s.method, method, "integrator.method");
+    if (!integrator.empty()) {
+      if (integrator != s.integrator) s.method.reset();  // the file's method belonged to its integrator
+      set(s.integrator, integrator, "integrator.kind");
+    }
+    if (!method.empty()) set(s.method, std::optional<std::string>(method), "integrator.method");
     if (!control.empty()) set(s.timing, control, "control.timing");
     if (rtol) set(s.rtol, *rtol, "integrator.rtol");
     if (atol) set(s.atol_sigma, *atol, "integrator.atol_sigma");
     if (atol) set(s.atol_omega_rad_s, *atol, "integrator.atol_omega_rad_s");
     if (atol_omega) set(s.atol_omega_rad_s, *atol_omega, "integrator.atol_omega_rad_s");
     if (dt) set(s.dt_s, *dt, "integrator.dt_s");
-    // An option the chosen integrator ignores is a mistake to report, not to drop silently
-    // (a user who typed --rtol 1e-12 believes the run was at 1e-12).
-    auto only_for = [](bool given, const char* opt, const char* kind, const std::string& actual) {
-      if (given)
-        throw InputError(fmt::format("{}: applies to --integrator {} only (this run uses {})", opt, kind, actual));
-    };
-    if (!runs_both && s.integrator == "rk4") {
-      only_for(rtol.has_value(), "--rtol", "cvode", s.integrator);
-      only_for(atol.has_value(), "--atol", "cvode", s.integrator);
-      only_for(atol_omega.has_value(), "--atol-omega", "cvode", s.integrator);
-      only_for(!method.empty(), "--method", "cvode", s.integrator);
-    } else if (!runs_both) {
-      only_for(dt.has_value(), "--dt", "rk4", s.integrator);
-    }
+    if (!runs_two) check_applies({*integrator_from_name(s.integrator)});
     (void)s.simulation();
-    (void)s.integrator_config();
+    if (!runs_two) (void)s.integrator_config();
+  }
+  /// An option that none of the integrators that run uses is a mistake to report, not to drop
+  /// silently (a user who typed --rtol 1e-12 believes the run was at 1e-12).
+  void check_applies(const std::vector<IntegratorKind>& kinds) const {
+    bool fixed = false, adaptive = false, methods = false;
+    std::string names;
+    for (IntegratorKind k : kinds) {
+      fixed = fixed || is_fixed_step(k);
+      adaptive = adaptive || !is_fixed_step(k);
+      methods = methods || !integrator_methods(k).empty();
+      names += (names.empty() ? "" : " and ") + std::string(integrator_name(k));
+    }
+    auto only_for = [&names](bool given, const char* opt, const char* which) {
+      if (given) throw InputError(fmt::format("{}: applies to {} only (this run uses {})", opt, which, names));
+    };
+    if (!adaptive) {
+      only_for(rtol.has_value(), "--rtol", "--integrator cvode or arkode");
+      only_for(atol.has_value(), "--atol", "--integrator cvode or arkode");
+      only_for(atol_omega.has_value(), "--atol-omega", "--integrator cvode or arkode");
+    }
+    if (!fixed) only_for(dt.has_value(), "--dt", "--integrator rk4 or erk");
+    if (!methods) only_for(!method.empty(), "--method", "--integrator erk, cvode or arkode");
   }
 };
 
@@ -106,10 +120,8 @@ int cmd_run(const Scenario& s, const std::string& label, const std::string& out_
   if (quiet) return 0;
 
   std::string o = fmt::format("marsatt run: {}\n", label);
-  o += fmt::format("  {} s, {} ({}), {} control every {} s\n", cfg.final_time_s, integ->name(),
-                   integ->name() == "rk4" ? fmt::format("dt = {} s", ic.rk4.dt_s)
-                                          : fmt::format("{}, rtol = {}", method_name(ic.cvode.method), ic.cvode.rtol),
-                   s.timing, cfg.control_period_s);
+  o += fmt::format("  {} s, {}, {} control every {} s\n", cfg.final_time_s, ic.label(), s.timing,
+                   cfg.control_period_s);
   if (cfg.law == ControlLaw::pd)
     o += fmt::format("  gains K = {:.6g} N m, P = {:.6g} N m s; decay times {:.4g}/{:.4g}/{:.4g} s; damping {:.4g}/{:.4g}/{:.4g}\n",
                      r.gains.gains.K, r.gains.gains.P, r.gains.decay_time_s[0], r.gains.decay_time_s[1],
@@ -127,8 +139,8 @@ int cmd_run(const Scenario& s, const std::string& label, const std::string& out_
                    b.H_N.norm());
   o += fmt::format("  integrator: {} steps, {} RHS evaluations, {} MRP switches, {} restarts\n", r.stats.steps,
                    r.stats.rhs_evals, r.stats.mrp_switches, r.stats.restarts);
-  if (integ->name() == "rk4")
-    o += fmt::format("  largest rotation in one RK4 step: {:.3g} rad (max |omega| dt)\n", r.stats.max_step_rotation_rad);
+  if (is_fixed_step(ic.kind))
+    o += fmt::format("  largest rotation in one step: {:.3g} rad (max |omega| dt)\n", r.stats.max_step_rotation_rad);
   o += fmt::format("  wall time: {:.3f} ms\n", wall * 1e3);
   if (!out_csv.empty()) o += fmt::format("  wrote {} ({} samples)\n", out_csv, r.samples.size());
   if (!out_png.empty()) o += fmt::format("  wrote {}\n", out_png);
@@ -141,7 +153,8 @@ int cmd_run(const Scenario& s, const std::string& label, const std::string& out_
 int main(int argc, char** argv) {
   CLI::App app{
       "marsatt: a high-accuracy attitude propagator for a nano-satellite in low Mars orbit.\n"
-      "RK4 (the course's reference) and SUNDIALS CVODE integrate one right-hand side."};
+      "One right-hand side, four integrators: rk4 (the course's reference), erk (native fixed-step\n"
+      "high-order Runge-Kutta on SUNDIALS' tables), and SUNDIALS cvode and arkode (error-controlled)."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "marsatt 0.1.0");
 
@@ -164,11 +177,13 @@ int main(int argc, char** argv) {
   auto* scen = app.add_subcommand("scenario", "Print the default scenario as commented TOML");
   scen->add_option("--out", dump_out, "write it to a file instead");
 
-  std::string cmp_file, cmp_csv;
-  auto* cmp = app.add_subcommand("compare", "Run RK4 and CVODE on one scenario, side by side");
+  std::string cmp_file, cmp_csv, cmp_first = "rk4", cmp_second = "cvode";
+  auto* cmp = app.add_subcommand("compare", "Run two integrators on one scenario, side by side (default rk4 and cvode)");
   cmp->add_option("scenario", cmp_file, "scenario TOML file (default: the built-in mission)");
-  cmp->add_option("--out", cmp_csv, "write the RK4-CVODE difference over time as CSV");
-  cmp_o.runs_both = true;
+  cmp->add_option("--first", cmp_first, "KIND[:METHOD], e.g. rk4, erk:fehlberg8 (default rk4)");
+  cmp->add_option("--second", cmp_second, "KIND[:METHOD], e.g. cvode:bdf, arkode:verner6 (default cvode)");
+  cmp->add_option("--out", cmp_csv, "write the second-minus-first difference over time as CSV");
+  cmp_o.runs_two = true;
   cmp_o.add_to(cmp);
 
   try {
@@ -193,7 +208,10 @@ int main(int argc, char** argv) {
       else write_file_atomically(dump_out, text);
     } else if (*cmp) {
       const Scenario s = scenario_from(cmp_file, cmp_o);
-      return run_compare(s, cmp_file.empty() ? "built-in capstone Mars mission" : cmp_file, cmp_csv);
+      const IntegratorConfig first = integrator_spec(s, cmp_first, "--first");
+      const IntegratorConfig second = integrator_spec(s, cmp_second, "--second");
+      cmp_o.check_applies({first.kind, second.kind});
+      return run_compare(s, first, second, cmp_file.empty() ? "built-in capstone Mars mission" : cmp_file, cmp_csv);
     }
   } catch (const InputError& e) {
     std::fprintf(stderr, "marsatt: error: %s\n", e.what());

@@ -19,7 +19,8 @@ namespace {
 
 enum class Check { any, positive, nonnegative };
 
-using Target = std::variant<double*, std::optional<double>*, long long*, bool*, std::string*, Vec3*, Mat3*>;
+using Target = std::variant<double*, std::optional<double>*, long long*, bool*, std::string*,
+                            std::optional<std::string>*, Vec3*, Mat3*>;
 
 struct Field {
   const char* key;
@@ -79,20 +80,25 @@ std::vector<Section> bind(Scenario& s) {
        {{"final_time_s", &s.final_time_s, "final time [s]", {}, C::positive},
         {"output_interval_s", &s.output_interval_s, "recording cadence [s] (a multiple of period_s when sampled)",
          {}, C::positive}}},
-      {"integrator", "rk4 (the course's reference) or cvode (SUNDIALS).",
-       {{"kind", &s.integrator, "rk4 | cvode", {"rk4", "cvode"}},
-        {"dt_s", &s.dt_s, "rk4 step [s]", {}, C::positive},
+      {"integrator",
+       "rk4 (the course's reference), erk (native fixed-step high-order RK), cvode or arkode (SUNDIALS,\n"
+       "# error-controlled).",
+       {{"kind", &s.integrator, "rk4 | erk | cvode | arkode", {"rk4", "erk", "cvode", "arkode"}},
+        {"dt_s", &s.dt_s, "rk4 and erk step [s] (erk: must divide period_s)", {}, C::positive},
         {"switch_mrp", &s.switch_mrp, "switch sigma_B/N to the shadow set when |sigma| > 1"},
-        {"method", &s.method, "cvode: adams (fixed point) | bdf (Newton, dense)", {"adams", "bdf"}},
-        {"rtol", &s.rtol, "cvode relative tolerance", {}, C::positive},
-        {"atol_sigma", &s.atol_sigma, "cvode absolute tolerance of sigma (default 1e-2 rtol)", {}, C::positive},
-        {"atol_omega_rad_s", &s.atol_omega_rad_s, "cvode absolute tolerance of omega [rad/s] (default 1e-4 rtol)",
-         {}, C::positive},
-        {"max_steps", &s.max_steps, "cvode steps allowed between two stops", {}, C::positive},
-        {"max_total_steps", &s.max_total_steps, "cvode steps allowed in the whole run (bounds the wall time)", {},
+        {"method", &s.method,
+         "cvode: adams | bdf (default adams); erk, arkode: dopri5 | verner6 | fehlberg8 (default verner6, fehlberg8)",
+         {"adams", "bdf", "dopri5", "verner6", "fehlberg8"}},
+        {"rtol", &s.rtol, "cvode and arkode relative tolerance", {}, C::positive},
+        {"atol_sigma", &s.atol_sigma, "cvode and arkode absolute tolerance of sigma (default 1e-2 rtol)", {},
          C::positive},
+        {"atol_omega_rad_s", &s.atol_omega_rad_s,
+         "cvode and arkode absolute tolerance of omega [rad/s] (default 1e-4 rtol)", {}, C::positive},
+        {"max_steps", &s.max_steps, "cvode and arkode steps allowed between two stops", {}, C::positive},
+        {"max_total_steps", &s.max_total_steps, "cvode and arkode steps allowed in the whole run (bounds the wall time)",
+         {}, C::positive},
         {"max_order", &s.max_order, "cvode maximum order (0: 12 Adams, 5 BDF)", {}, C::nonnegative},
-        {"max_step_s", &s.max_step_s, "cvode maximum step [s] (0: unlimited)", {}, C::nonnegative},
+        {"max_step_s", &s.max_step_s, "cvode and arkode maximum step [s] (0: unlimited)", {}, C::nonnegative},
         {"analytic_jacobian", &s.analytic_jacobian, "bdf: analytic Jacobian (else difference quotients)"}}},
   };
 }
@@ -150,7 +156,7 @@ void assign(const Field& f, const toml::node& n, const std::string& at) {
         } else if constexpr (std::is_same_v<T, bool>) {
           if (!n.is_boolean()) throw InputError(at + ": expected true or false");
           *p = n.as_boolean()->get();
-        } else if constexpr (std::is_same_v<T, std::string>) {
+        } else if constexpr (std::is_same_v<T, std::string> || std::is_same_v<T, std::optional<std::string>>) {
           if (!n.is_string()) throw InputError(at + ": expected a string");
           const std::string v = n.as_string()->get();
           bool ok = f.choices.empty();
@@ -177,6 +183,7 @@ std::string format_value(const Target& t) {
         else if constexpr (std::is_same_v<T, long long>) return std::to_string(*p);
         else if constexpr (std::is_same_v<T, bool>) return *p ? "true" : "false";
         else if constexpr (std::is_same_v<T, std::string>) return "\"" + *p + "\"";
+        else if constexpr (std::is_same_v<T, std::optional<std::string>>) return p->has_value() ? "\"" + **p + "\"" : "";
         else if constexpr (std::is_same_v<T, Vec3>) return fmt::format("[{}, {}, {}]", toml_float((*p)[0]), toml_float((*p)[1]), toml_float((*p)[2]));
         else {
           std::string rows;
@@ -235,6 +242,7 @@ std::string key_of_setting(const std::string& setting) {
       {"max_decay_time_s", "control.max_decay_time_s"},
       {"max_damping", "control.max_damping"},
       {"rk4.dt_s", "integrator.dt_s"},
+      {"erk.dt_s", "integrator.dt_s"},
       {"cvode.rtol", "integrator.rtol"},
       {"cvode.atol_sigma", "integrator.atol_sigma"},
       {"cvode.atol_omega", "integrator.atol_omega_rad_s"},
@@ -242,6 +250,12 @@ std::string key_of_setting(const std::string& setting) {
       {"cvode.max_total_steps", "integrator.max_total_steps"},
       {"cvode.max_order", "integrator.max_order"},
       {"cvode.max_step_s", "integrator.max_step_s"},
+      {"arkode.rtol", "integrator.rtol"},
+      {"arkode.atol_sigma", "integrator.atol_sigma"},
+      {"arkode.atol_omega", "integrator.atol_omega_rad_s"},
+      {"arkode.max_steps", "integrator.max_steps"},
+      {"arkode.max_total_steps", "integrator.max_total_steps"},
+      {"arkode.max_step_s", "integrator.max_step_s"},
   };
   const auto k = keys.find(setting);
   return k != keys.end() ? k->second : "scenario";
@@ -371,9 +385,19 @@ SimulationConfig Scenario::simulation() const {
 IntegratorConfig Scenario::integrator_config() const {
   IntegratorConfig c;
   c.kind = *integrator_from_name(integrator);
+  if (method) {
+    const std::vector<std::string> methods = integrator_methods(c.kind);
+    if (methods.empty()) throw error("integrator.method", integrator + " has no method (unset integrator.method)");
+    if (std::find(methods.begin(), methods.end(), *method) == methods.end())
+      throw error("integrator.method", fmt::format("\"{}\" is not a method of {} ({})", *method, integrator,
+                                                   fmt::join(methods, ", ")));
+  }
   c.rk4.dt_s = dt_s;
   c.rk4.switch_mrp = switch_mrp;
-  c.cvode.method = *method_from_name(method);
+  c.erk.dt_s = dt_s;
+  c.erk.switch_mrp = switch_mrp;
+  if (method && c.kind == IntegratorKind::erk) c.erk.method = *erk_method_from_name(*method);
+  if (method && c.kind == IntegratorKind::cvode) c.cvode.method = *method_from_name(*method);
   c.cvode.rtol = rtol;
   c.cvode.atol_sigma = atol_sigma;
   c.cvode.atol_omega = atol_omega_rad_s;
@@ -383,6 +407,14 @@ IntegratorConfig Scenario::integrator_config() const {
   c.cvode.max_step_s = max_step_s;
   c.cvode.analytic_jacobian = analytic_jacobian;
   c.cvode.switch_mrp = switch_mrp;
+  if (method && c.kind == IntegratorKind::arkode) c.arkode.method = *erk_method_from_name(*method);
+  c.arkode.rtol = rtol;
+  c.arkode.atol_sigma = atol_sigma;
+  c.arkode.atol_omega = atol_omega_rad_s;
+  c.arkode.max_steps = static_cast<long>(max_steps);
+  c.arkode.max_total_steps = max_total_steps;
+  c.arkode.max_step_s = max_step_s;
+  c.arkode.switch_mrp = switch_mrp;
   try {
     c.validate();
   } catch (const InvalidSetting& e) {
@@ -390,9 +422,16 @@ IntegratorConfig Scenario::integrator_config() const {
   } catch (const std::invalid_argument& e) {  // a check that names no setting
     throw error("scenario", e.what());
   }
-  // ~100 ns per RK4 step: 1e9 steps is a couple of minutes; refuse more rather than hang.
-  if (c.kind == IntegratorKind::rk4 && final_time_s / std::min(dt_s, control_period_s) > 1e9)
-    throw error("integrator.dt_s", "more than 1e9 RK4 steps to the final time; raise dt_s or shorten the run");
+  if (c.kind == IntegratorKind::erk && timing == "sampled") {
+    const double n = std::round(control_period_s / dt_s);
+    if (!(n >= 1.0 && std::abs(n * dt_s - control_period_s) <= 1e-9 * control_period_s))
+      throw error("integrator.dt_s", fmt::format("erk step h ({} s) must divide the control period ({} s)", num(dt_s),
+                                                 num(control_period_s)));
+  }
+  // ~100 ns per RK4 step (~300 for erk): 1e9 steps is minutes; refuse more rather than hang.
+  if (is_fixed_step(c.kind) && final_time_s / std::min(dt_s, control_period_s) > 1e9)
+    throw error("integrator.dt_s", fmt::format("more than 1e9 {} steps to the final time; raise dt_s or shorten the run",
+                                               integrator));
   return c;
 }
 

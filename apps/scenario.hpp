@@ -52,10 +52,12 @@ struct Scenario {
   double final_time_s = 6500.0;
   double output_interval_s = 1.0;
 
-  std::string integrator = "rk4";  // rk4 | cvode
+  std::string integrator = "rk4";  // rk4 | erk | cvode | arkode
   double dt_s = 1.0;
   bool switch_mrp = true;
-  std::string method = "adams";  // adams | bdf
+  /// adams | bdf (cvode), dopri5 | verner6 | fehlberg8 (erk, arkode); unset: the integrator's
+  /// default (adams, verner6, fehlberg8); rk4 has none.
+  std::optional<std::string> method;
   double rtol = 1e-10;
   std::optional<double> atol_sigma;
   std::optional<double> atol_omega_rad_s;

@@ -110,6 +110,7 @@ json compute_tasks(const Scenario& scenario) {
   json settings;
   for (const auto& [k, v] : integ->settings()) settings[k] = v;
   out["integrator"] = {{"name", integ->name()},
+                       {"method", ic.method()},
                        {"control", scenario.timing},
                        {"settings", settings},
                        {"statistics",

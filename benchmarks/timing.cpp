@@ -6,9 +6,9 @@
 #include <nvector/nvector_serial.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
-#include "marsatt/cvode.hpp"
+#include "marsatt/integrators/cvode.hpp"
 #include "marsatt/euler_poinsot.hpp"
-#include "marsatt/rk4.hpp"
+#include "marsatt/integrators/rk4.hpp"
 #include "marsatt/simulation.hpp"
 
 using namespace marsatt;

@@ -4,15 +4,20 @@ add_library(marsatt
   src/reference.cpp
   src/tracking.cpp
   src/dynamics.cpp
-  src/rk4.cpp
   src/control.cpp
   src/mission.cpp
   src/simulation.cpp
-  src/cvode.cpp
-  src/integrators.cpp
   src/euler_poinsot.cpp
+  # the integrator family: one folder, one factory
+  src/integrators/factory.cpp
+  src/integrators/rk4.cpp
+  src/integrators/erk.cpp
+  src/integrators/sundials.cpp
+  src/integrators/cvode.cpp
+  src/integrators/arkode.cpp
 )
 target_include_directories(marsatt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(marsatt PUBLIC Eigen3::Eigen PRIVATE Boost::headers)
-# Only the CVODE adapter sees SUNDIALS; the rest of the library is plain C++ and Eigen.
-target_link_libraries(marsatt PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial)
+target_link_libraries(marsatt PUBLIC Eigen3::Eigen PRIVATE Boost::headers fmt::fmt)
+# Only src/integrators sees SUNDIALS (the adapters and the Butcher tables); the rest of the
+# library is plain C++ and Eigen.
+target_link_libraries(marsatt PRIVATE SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial)

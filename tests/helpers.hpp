@@ -1,6 +1,9 @@
 #pragma once
 #include <catch2/catch.hpp>
 
+#include <vector>
+
+#include "marsatt/simulation.hpp"
 #include "marsatt/types.hpp"
 
 namespace marsatt::test {
@@ -31,5 +34,33 @@ inline Mat3 RcN_330() {
   return m;
 }
 }  // namespace published
+
+/// The integrated capstone tasks (7-11) and the times their answers are published at.
+struct TaskCase {
+  const char* name;
+  SimulationConfig cfg;
+  std::vector<double> times;
+};
+inline std::vector<TaskCase> task_cases() {
+  std::vector<TaskCase> cases;
+  SimulationConfig c;
+  c.law = ControlLaw::none;
+  c.final_time_s = 500;
+  cases.push_back({"task7 torque-free", c, {500}});
+  c.law = ControlLaw::constant;
+  c.constant_torque_B = Vec3(0.01, -0.01, 0.02);
+  c.final_time_s = 100;
+  cases.push_back({"task7 torque", c, {100}});
+  const char* names[] = {"task8 sun", "task9 nadir", "task10 gmo"};
+  const Mode modes[] = {Mode::sun, Mode::nadir, Mode::gmo};
+  for (int i = 0; i < 3; ++i) {
+    c = SimulationConfig{};
+    c.fixed_mode = modes[i];
+    c.final_time_s = 400;
+    cases.push_back({names[i], c, {15, 100, 200, 400}});
+  }
+  cases.push_back({"task11", SimulationConfig{}, {300, 2100, 3400, 4400, 5600}});
+  return cases;
+}
 
 }  // namespace marsatt::test

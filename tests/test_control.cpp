@@ -3,7 +3,7 @@
 
 #include "helpers.hpp"
 #include "marsatt/kinematics.hpp"
-#include "marsatt/rk4.hpp"
+#include "marsatt/integrators/rk4.hpp"
 #include "marsatt/simulation.hpp"
 
 using namespace marsatt;

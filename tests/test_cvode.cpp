@@ -3,9 +3,9 @@
 #include <catch2/catch.hpp>
 
 #include "helpers.hpp"
-#include "marsatt/cvode.hpp"
+#include "marsatt/integrators/cvode.hpp"
 #include "marsatt/kinematics.hpp"
-#include "marsatt/rk4.hpp"
+#include "marsatt/integrators/rk4.hpp"
 #include "marsatt/simulation.hpp"
 
 using namespace marsatt;
@@ -38,31 +38,9 @@ TEST_CASE("CVODE agrees with RK4 at a small step", "[cvode]") {
 TEST_CASE("tight CVODE against the converged sampled-control solution, Tasks 7-11", "[cvode][mission]") {
   // Truth: RK4 at dt = 1/64 s with the same 1 s hold (error ~1e-9 / 64^4 ~ 1e-16).
   // The target: rtol 1e-12 with default atol within 1e-10 of it; RK4 at 1 s misses by ~1e-9.
-  SimulationConfig base;
   Rk4Integrator fine(body, {1.0 / 64.0});
   CvodeIntegrator cv(body, tight());
-  struct Case {
-    const char* name;
-    SimulationConfig cfg;
-    std::vector<double> times;
-  };
-  std::vector<Case> cases;
-  SimulationConfig c = base;
-  c.law = ControlLaw::none;
-  c.final_time_s = 500;
-  cases.push_back({"task7 torque-free", c, {500}});
-  c.law = ControlLaw::constant;
-  c.constant_torque_B = Vec3(0.01, -0.01, 0.02);
-  c.final_time_s = 100;
-  cases.push_back({"task7 torque", c, {100}});
-  for (Mode m : {Mode::sun, Mode::nadir, Mode::gmo}) {
-    c = base;
-    c.fixed_mode = m;
-    c.final_time_s = 400;
-    cases.push_back({"tasks 8-10", c, {15, 100, 200, 400}});
-  }
-  cases.push_back({"task11", base, {300, 2100, 3400, 4400, 5600}});
-  for (const Case& k : cases) {
+  for (const test::TaskCase& k : test::task_cases()) {
     const SimulationResult a = simulate(k.cfg, fine), b = simulate(k.cfg, cv);
     double err = 0;
     for (double t : k.times) err = std::max(err, max_abs_diff(a.at(t).x.head<3>(), b.at(t).x.head<3>()));

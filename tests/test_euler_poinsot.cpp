@@ -3,7 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "helpers.hpp"
-#include "marsatt/cvode.hpp"
+#include "marsatt/integrators/cvode.hpp"
 #include "marsatt/euler_poinsot.hpp"
 #include "marsatt/kinematics.hpp"
 

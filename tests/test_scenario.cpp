@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "helpers.hpp"
-#include "marsatt/rk4.hpp"
+#include "marsatt/integrators/rk4.hpp"
 #include "scenario.hpp"
 
 using namespace marsatt;
@@ -78,7 +78,7 @@ TEST_CASE("bad scenario input: one line naming the key and the line", "[scenario
       {"[simulation]\nfinal_time_s = 1e30\n", "x.toml:2: simulation.final_time_s: final time / control period exceeds 1e8"},
       {"[integrator]\nkind = \"cvode\"\nmax_order = 20\n", "x.toml:3: integrator.max_order: cvode max_order must be in 1..12"},
       {"[integrator]\nkind = \"cvode\"\nrtol = 1e-20\n", "x.toml:3: integrator.rtol: cvode rtol must be >= 1e-14"},
-      {"[integrator]\ndt_s = 1e-300\n", "x.toml:2: integrator.dt_s: more than 1e9 RK4 steps"},
+      {"[integrator]\ndt_s = 1e-300\n", "x.toml:2: integrator.dt_s: more than 1e9 rk4 steps"},
       {"simulation = 3\n", "x.toml:1: simulation: expected a table"},
       {"[simulation\n", "x.toml:1:"},
   };

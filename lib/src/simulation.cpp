@@ -187,6 +187,11 @@ const Sample& SimulationResult::at(double t) const {
 
 SimulationResult simulate(const SimulationConfig& cfg, Integrator& integ, const ProgressFn& progress) {
   cfg.validate();
+  const double h = integ.required_step_s();
+  if (cfg.timing == ControlTiming::sampled && h > 0.0 && multiple_of(cfg.control_period_s, h) <= 0)
+    throw InvalidSetting(integ.name() + ".dt_s", integ.name() + " step h (" + seconds(h) +
+                                                     ") must divide the control period (" +
+                                                     seconds(cfg.control_period_s) + ")");
   SimulationResult res;
   res.gains = cfg.gain_report();
   const Controller ctl{cfg, res.gains.gains};

@@ -1,5 +1,6 @@
 #pragma once
 // The one small interface every integrator implements, and the one right-hand side they share.
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -7,6 +8,10 @@
 #include "marsatt/dynamics.hpp"
 
 namespace marsatt {
+
+namespace sundials {
+class Driver;
+}
 
 /// A control law evaluated inside the right-hand side (continuous control). Between events the
 /// torque must be smooth in (t, x); the discrete state (mode, MRP branch) changes only in update().
@@ -30,10 +35,9 @@ struct IntegratorStats {
   long long root_events = 0;   ///< located events of any kind (MRP switches, law events)
   long long mrp_switches = 0;  ///< shadow-set switches of sigma_BN
   long long restarts = 0;      ///< re-initialisations after a discontinuity (not counting reset)
-  /// RK4: the largest angle the body turns in one step, the largest |omega| at a step start
-  /// times dt [rad].
-  /// It measures whether dt resolves the motion (see kRk4StepRotationWarning). CVODE: 0, its
-  /// steps are error-controlled.
+  /// Fixed-step integrators (rk4, erk): the largest angle the body turns in one step, the
+  /// largest |omega| at a step start times dt [rad]. It measures whether dt resolves the motion
+  /// (see kRk4StepRotationWarning). cvode and arkode: 0, their steps are error-controlled.
   double max_step_rotation_rad = 0.0;
 };
 
@@ -52,6 +56,9 @@ class Integrator {
   virtual std::string name() const = 0;
   /// Settings as (key, value) text pairs, for reports.
   virtual std::vector<std::pair<std::string, std::string>> settings() const = 0;
+  /// A fixed step that must divide the control period of sampled control, and the setting that
+  /// names it ("erk.dt_s"); 0 when the integrator has no such constraint.
+  virtual double required_step_s() const { return 0.0; }
 
   /// Start a new problem at (t0, x0); statistics restart from zero.
   virtual void reset(double t0, const State& x0) = 0;
@@ -66,6 +73,7 @@ class Integrator {
   const State& state() const { return x_; }
   const IntegratorStats& stats() const { return stats_; }
   const RigidBody& body() const { return body_; }
+  const ContinuousLaw* law() const { return law_; }
 
   /// The one right-hand side: rigid body + MRP kinematics driven by the held input or the law.
   State rhs(double t, const State& x) const {
@@ -79,6 +87,19 @@ class Integrator {
   double t_ = 0.0;
   State x_ = State::Zero();
   IntegratorStats stats_;
+  friend class sundials::Driver;  // the SUNDIALS adapters' shared stepping loop
+};
+
+/// A solver failure: the solver, the call, the flag's name and the time it happened.
+class SolverError : public std::runtime_error {
+ public:
+  SolverError(const std::string& solver, const std::string& flag_name, double t, const std::string& where);
+  const std::string& flag_name() const { return flag_; }
+  double time() const { return t_; }
+
+ private:
+  std::string flag_;
+  double t_;
 };
 
 }  // namespace marsatt

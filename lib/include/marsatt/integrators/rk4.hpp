@@ -1,6 +1,6 @@
 #pragma once
 // The course's fixed-step RK4 reference integrator.
-#include "marsatt/integrator.hpp"
+#include "marsatt/integrators/fixed_step.hpp"
 
 namespace marsatt {
 
@@ -23,22 +23,16 @@ struct Rk4Settings {
 /// Fixed-step RK4 with the course's conventions: the input is held over each step, the MRP
 /// switch happens after the full step and never inside the stages, and the last step is
 /// clipped to the final time.
-class Rk4Integrator final : public Integrator {
+class Rk4Integrator final : public FixedStepIntegrator {
  public:
   Rk4Integrator(const RigidBody& body, const Rk4Settings& settings);
 
   std::string name() const override { return "rk4"; }
   std::vector<std::pair<std::string, std::string>> settings() const override;
-  void reset(double t0, const State& x0) override;
-  void hold_input(const Vec3& u_B) override { u_held_ = u_B; }
-  void set_law(ContinuousLaw* law) override { law_ = law; }
   void advance(double t_end) override;
 
  private:
-  template <class F>
-  void steps_to(double t_end, const F& f);
   Rk4Settings settings_;
-  double max_rate_squared_ = 0.0;  // max |omega|^2 at the step starts since reset
 };
 
 }  // namespace marsatt

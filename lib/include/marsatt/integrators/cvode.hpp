@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "marsatt/integrator.hpp"
+#include "marsatt/integrators/sundials_integrator.hpp"
 
 namespace marsatt {
 
@@ -19,9 +19,7 @@ struct CvodeSettings {
   CvodeMethod method = CvodeMethod::adams;
   double rtol = 1e-10;
   /// Absolute tolerances per component. Unset, they scale with rtol and each component's size:
-  /// sigma is O(0.1-1), omega is O(1e-3) rad/s late in the mission, so atol_sigma = 1e-2 rtol and
-  /// atol_omega = 1e-4 rtol rad/s: neither ever dominates the relative part (measured: looser
-  /// ones miss the sampled-control truth by >1e-10 at rtol 1e-12, see docs/numerics.md).
+  /// atol_sigma = 1e-2 rtol and atol_omega = 1e-4 rtol rad/s (the reason is in sundials.hpp).
   std::optional<double> atol_sigma;
   std::optional<double> atol_omega;  ///< rad/s
   long max_steps = 100000;           ///< per call to CVode (one advance between stops)
@@ -31,8 +29,8 @@ struct CvodeSettings {
   bool analytic_jacobian = true;     ///< BDF only; with a continuous law CVODE's difference quotient is used
   bool switch_mrp = true;            ///< root |sigma|^2 = 1 -> shadow set; false keeps the unswitched set
 
-  double atol_sigma_value() const { return atol_sigma.value_or(rtol * 1e-2); }
-  double atol_omega_value() const { return atol_omega.value_or(rtol * 1e-4); }
+  double atol_sigma_value() const;
+  double atol_omega_value() const;
   void validate() const;  ///< throws std::invalid_argument naming the bad setting
 };
 
@@ -40,35 +38,21 @@ std::string_view method_name(CvodeMethod m);
 std::optional<CvodeMethod> method_from_name(std::string_view name);
 
 /// A CVODE failure: the flag's name (CVodeGetReturnFlagName) and the time it happened.
-class CvodeError : public std::runtime_error {
+class CvodeError : public SolverError {
  public:
-  CvodeError(const std::string& flag_name, double t, const std::string& where);
-  const std::string& flag_name() const { return flag_; }
-  double time() const { return t_; }
-
- private:
-  std::string flag_;
-  double t_;
+  CvodeError(const std::string& flag_name, double t, const std::string& where)
+      : SolverError("cvode", flag_name, t, where) {}
 };
 
-class CvodeIntegrator final : public Integrator {
+class CvodeIntegrator final : public SundialsIntegrator {
  public:
   CvodeIntegrator(const RigidBody& body, const CvodeSettings& settings);
-  ~CvodeIntegrator() override;
 
   std::string name() const override { return "cvode"; }
   std::vector<std::pair<std::string, std::string>> settings() const override;
-  void reset(double t0, const State& x0) override;
-  /// Restarts (ReInit) at the next advance only if the value really changes.
-  void hold_input(const Vec3& u_B) override;
-  void set_law(ContinuousLaw* law) override;
-  void advance(double t_end) override;
-
-  struct Impl;
 
  private:
   CvodeSettings settings_;
-  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace marsatt

@@ -1,0 +1,44 @@
+#pragma once
+// The definition of FixedStepIntegrator's stepping loop (private: included by rk4.cpp, erk.cpp).
+#include <cmath>
+#include <stdexcept>
+
+#include "marsatt/integrators/fixed_step.hpp"
+#include "marsatt/kinematics.hpp"
+
+namespace marsatt {
+
+template <class Step>
+void FixedStepIntegrator::steps_to(double t_end, long long evals_per_step, const Step& step) {
+  if (t_end < t_) throw std::invalid_argument(name() + ": cannot advance backwards in time");
+  if (law_ == nullptr) {
+    const Vec3 u = u_held_;
+    loop(t_end, evals_per_step, [this, &u](double, const State& x) { return body_.derivative(x, u); }, step);
+  } else {
+    loop(t_end, evals_per_step, [this](double t, const State& x) { return rhs(t, x); }, step);
+  }
+}
+
+template <class F, class Step>
+void FixedStepIntegrator::loop(double t_end, long long evals_per_step, const F& f, const Step& step) {
+  const double dt = dt_;
+  while (t_ < t_end) {
+    // Clip the last step to the final time; a remainder within rounding of dt is a full step.
+    const double remaining = t_end - t_;
+    const bool last = remaining <= dt * (1.0 + 1e-12);
+    const double h = last ? remaining : dt;
+    max_rate_squared_ = std::max(max_rate_squared_, x_.tail<3>().squaredNorm());
+    x_ = step(f, t_, x_, h);
+    t_ = last ? t_end : t_ + h;
+    ++stats_.steps;
+    stats_.rhs_evals += evals_per_step;
+    if (switch_mrp_ && x_.head<3>().squaredNorm() > 1.0) {
+      x_.head<3>() = mrp_shadow(x_.head<3>());
+      ++stats_.mrp_switches;
+    }
+    if (law_ != nullptr) law_->update(t_, x_);
+  }
+  stats_.max_step_rotation_rad = std::sqrt(max_rate_squared_) * dt;
+}
+
+}  // namespace marsatt

@@ -1,0 +1,39 @@
+#include "marsatt/integrators/rk4.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "fixed_step_impl.hpp"
+#include "marsatt/errors.hpp"
+
+namespace marsatt {
+
+void Rk4Settings::validate() const {
+  if (!(std::isfinite(dt_s) && dt_s > 0.0))
+    throw InvalidSetting("rk4.dt_s", "rk4 step dt must be a finite number > 0, got " + std::to_string(dt_s));
+}
+
+void FixedStepIntegrator::reset(double t0, const State& x0) {
+  t_ = t0;
+  x_ = x0;
+  stats_ = {};
+  max_rate_squared_ = 0.0;
+}
+
+Rk4Integrator::Rk4Integrator(const RigidBody& body, const Rk4Settings& settings)
+    : FixedStepIntegrator(body, settings.dt_s, settings.switch_mrp), settings_(settings) {
+  settings_.validate();
+}
+
+std::vector<std::pair<std::string, std::string>> Rk4Integrator::settings() const {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", settings_.dt_s);
+  return {{"dt_s", buf}, {"switch_mrp", settings_.switch_mrp ? "true" : "false"}};
+}
+
+void Rk4Integrator::advance(double t_end) {
+  steps_to(t_end, 4, [](const auto& f, double t, const State& x, double h) { return rk4_step(f, t, x, h); });
+}
+
+}  // namespace marsatt

@@ -1,0 +1,109 @@
+#pragma once
+// The SUNDIALS plumbing that the CVODE and ARKODE adapters share (private to the library):
+// the context and vectors as RAII, callbacks that latch exceptions instead of unwinding
+// through C, flag names, the event-aware stepping loop and the running statistics.
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+
+#include <exception>
+#include <optional>
+#include <string>
+
+#include "marsatt/integrator.hpp"
+
+namespace marsatt::sundials {
+
+std::string number(double v);  ///< "%.17g"
+
+/// The solver's ...GetReturnFlagName: returns a malloc'd string that the caller owns.
+using FlagNameFn = char* (*)(long int);
+
+/// Default absolute tolerances. sigma is O(0.1-1), omega is O(1e-3) rad/s late in the mission,
+/// so atol_sigma = 1e-2 rtol and atol_omega = 1e-4 rtol rad/s: neither ever dominates the
+/// relative part (measured: looser ones miss the sampled-control truth by >1e-10 at rtol 1e-12).
+inline double default_atol_sigma(double rtol) { return rtol * 1e-2; }
+inline double default_atol_omega(double rtol) { return rtol * 1e-4; }
+/// Shared checks of (rtol, atol_sigma, atol_omega); prefix names the settings ("cvode").
+void validate_tolerances(const std::string& prefix, double rtol, const std::optional<double>& atol_sigma,
+                         const std::optional<double>& atol_omega);
+
+/// How the shadow-set switch of sigma_BN is made.
+enum class MrpSwitch {
+  none,        ///< never (the unswitched set)
+  at_root,     ///< a located event |sigma|^2 = 1 (CVODE: its interpolant has the method's order)
+  after_step,  ///< after each internal step, as RK4 does (ARKODE: the step end is not interpolated)
+};
+
+/// The event-aware stepping loop of an adaptive SUNDIALS solver over [sigma_BN, omega_BN_B]:
+/// held inputs and law changes restart the solver, the MRP switch is made as configured,
+/// statistics are running totals that survive restarts, and exceptions from the callbacks
+/// are latched and rethrown after the solver returns.
+class Driver {
+ public:
+  /// solver: "cvode"; evolve_name: its stepping call ("CVode"); flag_prefix: "CV_".
+  Driver(Integrator& owner, std::string solver, std::string evolve_name, std::string flag_prefix,
+         FlagNameFn flag_names, MrpSwitch mrp_switch, long long max_total_steps);
+  virtual ~Driver();
+  Driver(const Driver&) = delete;
+  Driver& operator=(const Driver&) = delete;
+
+  void reset(double t0, const State& x0);   ///< a new problem: totals from zero
+  void input_changed();                     ///< the held input changed: restart before the next step
+  void law_changed();                       ///< roots re-armed, restart before the next step
+  void advance(double t_end);
+
+ protected:
+  // Solver hooks.
+  /// One solver call towards t_end with the stop time armed (both solvers forget it on
+  /// restart): to t_end or a root, or (MrpSwitch::after_step) a single internal step.
+  virtual int evolve(double t_end, double* t_ret) = 0;
+  /// Restart from y() at t; returns true when the solver's own counters restart from zero.
+  virtual bool restart(double t, bool new_problem) = 0;
+  /// The solver's counters (steps, RHS evaluations, error-test failures) since they last restarted.
+  virtual IntegratorStats counters() const = 0;
+  virtual void arm_roots(int n, const int* direction) = 0;
+  virtual void root_info(int* found) = 0;
+
+  /// Callbacks' bodies; the C trampolines call these and return their value.
+  int rhs(double t, N_Vector y, N_Vector ydot);
+  int roots(double t, N_Vector y, double* g);
+  /// Run f, latching any exception: 0, or -1 after a throw (or when one is already latched).
+  template <class F>
+  int guarded(F&& f) noexcept {
+    if (latched_) return -1;
+    try {
+      f();
+      return 0;
+    } catch (...) {
+      latched_ = std::current_exception();
+      return -1;
+    }
+  }
+
+  void check(int flag, const char* where, double t = 0.0) const;
+  /// Throw the solver's own exception type (CvodeError, ArkodeError).
+  [[noreturn]] virtual void fail(const std::string& flag_name, double t, const std::string& where) const = 0;
+
+  Integrator& owner_;
+  SUNContext ctx_ = nullptr;
+  N_Vector y_ = nullptr;
+  Eigen::Map<State> y() { return Eigen::Map<State>(N_VGetArrayPointer(y_)); }
+  void configure_roots();  ///< call once the solver exists, and after a law change
+
+ private:
+  void restart_here(bool count);
+  void publish();
+  void rethrow_latched();
+
+  std::string solver_, evolve_name_, flag_prefix_;
+  FlagNameFn flag_names_;
+  MrpSwitch mrp_switch_;
+  long long max_total_steps_;
+  std::exception_ptr latched_;
+  IntegratorStats done_;  // totals of the segments whose counters the solver has dropped
+  bool needs_restart_ = false;
+  bool started_ = false;  // an input held before the first step needs no restart
+  int n_roots_ = 0;
+};
+
+}  // namespace marsatt::sundials
