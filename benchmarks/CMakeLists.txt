@@ -2,7 +2,8 @@ find_package(benchmark REQUIRED)
 
 # Google Benchmark timings: RHS, RK4 step, CVODE step (adapter and bare C API), full missions.
 add_executable(bench_timing timing.cpp)
-target_link_libraries(bench_timing PRIVATE marsatt benchmark::benchmark SUNDIALS::cvode SUNDIALS::nvecserial)
+target_link_libraries(bench_timing PRIVATE marsatt benchmark::benchmark Boost::headers SUNDIALS::cvode SUNDIALS::arkode
+                      SUNDIALS::nvecserial)
 target_compile_definitions(bench_timing PRIVATE MARSATT_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 
 if(MARSATT_BUILD_TESTS)

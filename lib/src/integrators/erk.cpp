@@ -15,22 +15,35 @@ namespace marsatt {
 namespace {
 
 
-// One explicit RK step of x_dot = f(t, x) with a table of S stages. The loops have
-// compile-time bounds (unrolled); zero coefficients and unneeded stages are skipped.
+// One explicit RK step of x_dot = f(t, x) with a table of S stages already scaled by the
+// step (hA, hb, hc). Each stage k_j, once made, is added at once into the stage values of
+// every later stage that uses it (y_i += h a_ij k_j, y_i starting at x): the stage values are
+// independent sums, so their additions overlap, and the chain from k_j to the next stage's
+// RHS is one multiply-add, as in RK4. The loops have compile-time bounds (unrolled); zero
+// coefficients and unneeded stages are skipped.
 template <int S, class F>
-State erk_step(const ButcherTable& tab, const F& f, double t, const State& x, double h) {
-  std::array<State, S> k;
-  for (int i = 0; i < S; ++i) {
-    if (!tab.needed[i]) continue;
-    State sum = State::Zero();
-    for (int j = 0; j < i; ++j)
-      if (tab.A[i][j] != 0.0) sum += tab.A[i][j] * k[j];
-    k[i] = f(t + tab.c[i] * h, x + h * sum);
+State erk_step(const ButcherTable& scaled, const F& f, double t, const State& x) {
+  std::array<State, S> y;  // y[i] = x + sum_{j<i} h a_ij k_j, complete when stage i starts
+  for (State& yi : y) yi = x;
+  State out = x;
+  for (int j = 0; j < S; ++j) {
+    if (!scaled.needed[j]) continue;
+    const State k = f(t + scaled.c[j], y[j]);
+    for (int i = j + 1; i < S; ++i)
+      if (scaled.needed[i] && scaled.A[i][j] != 0.0) y[i] += scaled.A[i][j] * k;
+    if (scaled.b[j] != 0.0) out += scaled.b[j] * k;
   }
-  State sum = State::Zero();
-  for (int i = 0; i < S; ++i)
-    if (tab.b[i] != 0.0) sum += tab.b[i] * k[i];
-  return x + h * sum;
+  return out;
+}
+
+ButcherTable scaled_by(const ButcherTable& t, double h) {
+  ButcherTable s = t;
+  for (int i = 0; i < t.stages; ++i) {
+    s.b[i] *= h;
+    s.c[i] *= h;
+    for (int j = 0; j < t.stages; ++j) s.A[i][j] *= h;
+  }
+  return s;
 }
 
 }  // namespace
@@ -98,7 +111,11 @@ void ErkIntegrator::advance(double t_end) {
   const long long evals = table_.needed_stages;
   auto kernel = [this, evals, t_end](auto stages) {
     steps_to(t_end, evals, [this](const auto& f, double t, const State& x, double h) {
-      return erk_step<decltype(stages)::value>(table_, f, t, x, h);
+      if (h != scaled_h_) {  // the step's table, made once per step size (the last step may be clipped)
+        scaled_ = scaled_by(table_, h);
+        scaled_h_ = h;
+      }
+      return erk_step<decltype(stages)::value>(scaled_, f, t, x);
     });
   };
   switch (table_.stages) {

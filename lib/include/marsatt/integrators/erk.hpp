@@ -57,6 +57,8 @@ class ErkIntegrator final : public FixedStepIntegrator {
  private:
   ErkSettings settings_;
   ButcherTable table_;
+  ButcherTable scaled_;     // table_ with A, b, c times the step scaled_h_
+  double scaled_h_ = 0.0;
 };
 
 }  // namespace marsatt
