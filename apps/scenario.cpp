@@ -87,7 +87,7 @@ std::vector<Section> bind(Scenario& s) {
         {"dt_s", &s.dt_s, "rk4 and erk step [s] (erk: must divide period_s)", {}, C::positive},
         {"switch_mrp", &s.switch_mrp, "switch sigma_B/N to the shadow set when |sigma| > 1"},
         {"method", &s.method,
-         "cvode: adams | bdf (default adams); erk, arkode: dopri5 | verner6 | fehlberg8 (default verner6, fehlberg8)",
+         "cvode: adams | bdf (default adams); erk, arkode: dopri5 | verner6 | fehlberg8 (default verner6, dopri5)",
          {"adams", "bdf", "dopri5", "verner6", "fehlberg8"}},
         {"rtol", &s.rtol, "cvode and arkode relative tolerance", {}, C::positive},
         {"atol_sigma", &s.atol_sigma, "cvode and arkode absolute tolerance of sigma (default 1e-2 rtol)", {},

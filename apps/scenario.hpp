@@ -56,7 +56,7 @@ struct Scenario {
   double dt_s = 1.0;
   bool switch_mrp = true;
   /// adams | bdf (cvode), dopri5 | verner6 | fehlberg8 (erk, arkode); unset: the integrator's
-  /// default (adams, verner6, fehlberg8); rk4 has none.
+  /// default (adams, verner6, dopri5); rk4 has none.
   std::optional<std::string> method;
   double rtol = 1e-10;
   std::optional<double> atol_sigma;

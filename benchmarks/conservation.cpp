@@ -21,18 +21,28 @@ int main(int argc, char** argv) try {
   const double T0 = body.kinetic_energy(x0);
   const Vec3 H0 = body.momentum_N(x0);
 
-  const std::vector<SweepPoint> cases = sweep({0.25, 0.5, 1.0, 2.0}, {1e-8, 1e-10, 1e-12});
+  using K = IntegratorKind;
+  const std::vector<Series> series = {
+      {K::rk4, "", {0.25, 0.5, 1.0, 2.0}},
+      {K::erk, "dopri5", {1.0, 2.0}},
+      {K::erk, "verner6", {1.0, 2.0}},
+      {K::erk, "fehlberg8", {2.0, 5.0}},
+      {K::cvode, "adams", {1e-8, 1e-10, 1e-12}},
+      {K::arkode, "dopri5", {1e-8, 1e-10, 1e-12}},
+      {K::arkode, "fehlberg8", {1e-10, 1e-12}},
+  };
+  const std::vector<SweepPoint> cases = sweep(series);
   const std::vector<double> horizons = args.quick ? std::vector<double>{1300.0} : std::vector<double>{6500.0, 1e5};
 
   std::string summary =
-      "integrator,setting,horizon_s,rel_energy_error,rel_H_error,H_N_error,attitude_error_rad,omega_error_rad_s,"
+      "integrator,method,setting,horizon_s,rel_energy_error,rel_H_error,H_N_error,attitude_error_rad,omega_error_rad_s,"
       "rhs_evals,steps,wall_s\n";
-  std::string series = "integrator,setting,horizon_s,t,rel_energy_error,rel_H_error,attitude_error_rad\n";
-  std::string md = "| integrator | setting | horizon [s] | rel. energy error | rel. \\|H\\| error | attitude error [rad] | omega error [rad/s] | RHS evals | wall [s] |\n|---|---|---|---|---|---|---|---|---|\n";
+  std::string series_csv = "integrator,method,setting,horizon_s,t,rel_energy_error,rel_H_error,attitude_error_rad\n";
+  std::string md = "| integrator | method | setting | horizon [s] | rel. energy error | rel. \\|H\\| error | attitude error [rad] | omega error [rad/s] | RHS evals | wall [s] |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (double tf : horizons) {
-    // About 650 samples per run, every whole multiple of 2 s: every RK4 dt divides the sampling
-    // interval, so no step is clipped at a sample time (the RK4 runs are exactly "dt = ...").
-    const double dt_out = 2.0 * std::ceil(tf / 1300.0);
+    // About 650 samples per run, every whole multiple of 10 s: every fixed step divides the
+    // sampling interval, so no step is clipped at a sample time (the runs are exactly "dt = ...").
+    const double dt_out = 10.0 * std::ceil(tf / 6500.0);
     const auto n_samples = static_cast<int>(std::ceil(tf / dt_out - 1e-9));
     for (const SweepPoint& c : cases) {
       auto integ = make_integrator(c.ic, body);
@@ -52,29 +62,34 @@ int main(int argc, char** argv) try {
         const double att = mrp_principal_angle(sub_mrp(x.head<3>(), xe.head<3>()));
         e_att = std::max(e_att, att);
         e_w = std::max(e_w, (x.tail<3>() - xe.tail<3>()).norm());
-        series += fmt::format("{},{},{},{},{},{},{}\n", integ->name(), g(c.setting), g(tf), g(t), g(rT), g(rH), g(att));
+        series_csv += fmt::format("{},{},{},{},{},{},{},{}\n", integ->name(), c.ic.method(), g(c.setting), g(tf), g(t),
+                                  g(rT), g(rH), g(att));
       }
       const double wall = seconds_since(t0);
       const IntegratorStats& s = integ->stats();
-      summary += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", integ->name(), g(c.setting), g(tf), g(e_T), g(e_H),
+      summary += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", integ->name(), c.ic.method(), g(c.setting), g(tf), g(e_T), g(e_H),
                              g(e_HN), g(e_att), g(e_w), s.rhs_evals, s.steps, g(wall));
-      md += fmt::format("| {} | {} | {} | {:.3g} | {:.3g} | {:.3g} | {:.3g} | {} | {:.4f} |\n", integ->name(),
-                        setting_label(c.ic.kind, c.setting),
+      md += fmt::format("| {} | {} | {} | {} | {:.3g} | {:.3g} | {:.3g} | {:.3g} | {} | {:.4f} |\n", integ->name(),
+                        c.ic.method(), setting_label(c.ic, c.setting),
                         g(tf), e_T, e_H, e_att, e_w, s.rhs_evals, wall);
-      progress(fmt::format("{} {} to {} s: attitude error {:.3g} rad, energy {:.3g}", integ->name(), g(c.setting), g(tf), e_att, e_T));
+      progress(fmt::format("{} to {} s: attitude error {:.3g} rad, energy {:.3g}", c.ic.label(), g(tf), e_att, e_T));
     }
   }
   write(args, "conservation.csv", summary);
-  write(args, "conservation_series.csv", series);
+  write(args, "conservation_series.csv", series_csv);
   const double tf = horizons.front();
+  // One curve per integrator and method, at its middle setting, over the first horizon.
   std::string plots;
-  for (const char* col : {"5", "7"}) {
+  for (const char* col : {"6", "8"}) {
     plots += "plot ";
     bool first = true;
-    for (const SweepPoint& c : cases) {
-      const std::string name(integrator_name(c.ic.kind));
-      plots += fmt::format("{}{} skip 1 u (strcol(1) eq '{}' && $2 == {} && $3 == {} ? $4 : 1/0):(${} > 0 ? ${} : 1/0) w l t '{} {}'",
-                           first ? "" : ", ", app::gnuplot_quoted(args.out_dir + "/conservation_series.csv"), name, g(c.setting), g(tf), col, col, name, g(c.setting));
+    for (const Series& sr : series) {
+      const double setting = sr.settings[sr.settings.size() / 2];
+      const std::string name(integrator_name(sr.kind));
+      const IntegratorConfig ic = make_config(sr.kind, sr.method, setting);
+      plots += fmt::format("{}{} skip 1 u (strcol(1) eq '{}' && strcol(2) eq '{}' && $3 == {} && $4 == {} ? $5 : 1/0):(${} > 0 ? ${} : 1/0) w l t '{} {}'",
+                           first ? "" : ", ", first ? app::gnuplot_quoted(args.out_dir + "/conservation_series.csv") : "''",
+                           name, sr.method, g(setting), g(tf), col, col, series_name(ic), setting_label(ic, setting));
       first = false;
     }
     plots += "\n";
@@ -86,7 +101,7 @@ set multiplot layout 2,1 title 'Torque-free, {} s: errors against the exact Eule
 set logscale y
 set format y '%g'
 set grid
-set key outside right
+set key outside right noenhanced
 set ylabel 'relative energy error'
 {}
 set ylabel 'attitude error [rad]'
@@ -95,7 +110,7 @@ set xlabel 't [s]'
 unset multiplot
 )", g(tf), plots.substr(0, plots.find('\n')), plots.substr(plots.find('\n') + 1)));
   write(args, "conservation.md", "### Conservation (torque-free)\n\nMaximum over each run of the error against the exact solution, "
-        "sampled every 10 s over 6500 s and every 154 s over 1e5 s, multiples of every RK4 dt so that no step is clipped "
+        "sampled every 10 s over 6500 s and every 160 s over 1e5 s, multiples of every RK4 dt so that no step is clipped "
         "(`build/benchmarks/study_conservation`). Machine: " + machine() + ".\n\n" + md +
         "\n![conservation](results/conservation.png)\n");
   return 0;

@@ -52,12 +52,12 @@ plot {0} skip 1 u (strcol(1) eq 'forward' ? $2 : 1/0):3 w lp pt 7 t 'forward (O(
     methods.push_back({RateMethod::forward, h});
     methods.push_back({RateMethod::central, h});
   }
-  std::string loop = "method,h_s,integrator,sigma_diff_400,rhs_evals\n";
+  std::string loop = "rate_method,h_s,integrator,method,sigma_diff_400,rhs_evals\n";
   std::string md = "| rate method | h [s] | integrator | \\|Δσ(400 s)\\| vs closed form | RHS evals |\n|---|---|---|---|---|\n";
-  for (IntegratorKind kind : {IntegratorKind::rk4, IntegratorKind::cvode}) {
-    IntegratorConfig ic;
-    ic.kind = kind;
-    ic.cvode.rtol = 1e-12;
+  for (const IntegratorConfig& ic :
+       {make_config(IntegratorKind::rk4, "", 1.0), make_config(IntegratorKind::erk, "verner6", 1.0),
+        make_config(IntegratorKind::erk, "fehlberg8", 1.0), make_config(IntegratorKind::cvode, "adams", 1e-12),
+        make_config(IntegratorKind::arkode, "dopri5", 1e-12)}) {
     auto integ = make_integrator(ic, body);
     Vec3 sigma_closed = Vec3::Zero();
     for (const auto& [method, h] : methods) {
@@ -69,10 +69,10 @@ plot {0} skip 1 u (strcol(1) eq 'forward' ? $2 : 1/0):3 w lp pt 7 t 'forward (O(
       const Vec3 s = r.samples.back().x.head<3>();
       if (method == RateMethod::closed_form) sigma_closed = s;
       const double d = (s - sigma_closed).cwiseAbs().maxCoeff();
-      loop += fmt::format("{},{},{},{},{}\n", name, g(h), integ->name(), g(d), r.stats.rhs_evals);
-      md += fmt::format("| {} | {} | {} | {:.3g} | {} |\n", name, h > 0 ? g(h) : "-", integ->name(), d, r.stats.rhs_evals);
+      loop += fmt::format("{},{},{},{},{},{}\n", name, g(h), integ->name(), ic.method(), g(d), r.stats.rhs_evals);
+      md += fmt::format("| {} | {} | {} | {:.3g} | {} |\n", name, h > 0 ? g(h) : "-", ic.label(), d, r.stats.rhs_evals);
     }
-    progress(fmt::format("closed loop with {} done", integ->name()));
+    progress(fmt::format("closed loop with {} done", ic.label()));
   }
   write(args, "reference_rate_closed_loop.csv", loop);
   write(args, "reference_rate.md", fmt::format("### Reference-rate numerics (GMO frame)\n\nMaximum error of the "

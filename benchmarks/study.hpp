@@ -82,26 +82,82 @@ struct SweepPoint {
   double setting;
 };
 
-/// RK4 at each dt, then CVODE (defaults otherwise) at each rtol.
-inline std::vector<SweepPoint> sweep(const std::vector<double>& dts, const std::vector<double>& rtols) {
+/// The configuration of one integrator and method ("" for rk4 and the default) at a swept
+/// setting: the step dt for rk4 and erk, rtol for cvode and arkode (their defaults otherwise).
+inline IntegratorConfig make_config(IntegratorKind kind, const std::string& method, double setting) {
+  IntegratorConfig c;
+  c.kind = kind;
+  switch (kind) {
+    case IntegratorKind::rk4: c.rk4.dt_s = setting; break;
+    case IntegratorKind::erk:
+      if (!method.empty()) c.erk.method = *erk_method_from_name(method);
+      c.erk.dt_s = setting;
+      break;
+    case IntegratorKind::cvode:
+      if (!method.empty()) c.cvode.method = *method_from_name(method);
+      c.cvode.rtol = setting;
+      break;
+    case IntegratorKind::arkode:
+      if (!method.empty()) c.arkode.method = *erk_method_from_name(method);
+      c.arkode.rtol = setting;
+      break;
+  }
+  return c;
+}
+
+/// A series of a study: one integrator and method over its settings.
+struct Series {
+  IntegratorKind kind;
+  std::string method;  // "" for rk4
+  std::vector<double> settings;
+};
+
+inline std::vector<SweepPoint> sweep(const std::vector<Series>& series) {
   std::vector<SweepPoint> v;
-  for (double dt : dts) {
-    IntegratorConfig ic;
-    ic.rk4.dt_s = dt;
-    v.push_back({ic, dt});
-  }
-  for (double rtol : rtols) {
-    IntegratorConfig ic;
-    ic.kind = IntegratorKind::cvode;
-    ic.cvode.rtol = rtol;
-    v.push_back({ic, rtol});
-  }
+  for (const Series& s : series)
+    for (double x : s.settings) v.push_back({make_config(s.kind, s.method, x), x});
   return v;
 }
 
+/// "rk4", "erk verner6", "cvode adams": the series a configuration belongs to, for legends.
+inline std::string series_name(const IntegratorConfig& ic) {
+  const std::string m = ic.method();
+  return std::string(integrator_name(ic.kind)) + (m.empty() ? "" : " " + m);
+}
+
 /// "dt = 1 s" or "rtol = 1e-10", for tables.
-inline std::string setting_label(IntegratorKind kind, double setting) {
-  return kind == IntegratorKind::rk4 ? fmt::format("dt = {} s", setting) : fmt::format("rtol = {}", setting);
+inline std::string setting_label(const IntegratorConfig& ic, double setting) {
+  return is_fixed_step(ic.kind) ? fmt::format("dt = {} s", setting) : fmt::format("rtol = {}", setting);
+}
+
+/// The wall time of fn(): the fastest of `repeats` runs (a run of a millisecond is noisy).
+template <class F>
+double best_wall_s(int repeats, F&& fn) {
+  double best = 1e300;
+  for (int i = 0; i < repeats; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    fn();
+    best = std::min(best, seconds_since(t0));
+  }
+  return best;
+}
+
+/// gnuplot: one `plot` clause per series of the CSV at `path`, whose columns kind_col and
+/// kind_col + 1 are the integrator and method; x and y are column expressions ("$5", "4"); an
+/// extra filter on top ("strcol(1) eq 'mission'").
+inline std::string plot_series(const std::string& path, const std::vector<Series>& series, const std::string& x,
+                               const std::string& y, const std::string& filter = "1", int kind_col = 1) {
+  std::string out;
+  const char* points[] = {"7", "5", "9", "11", "13", "4", "6", "8"};
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    const Series& s = series[i];
+    const std::string kind(integrator_name(s.kind));
+    const std::string title = s.method.empty() ? kind : kind + " " + s.method;
+    out += fmt::format("{}{} skip 1 u (strcol({}) eq '{}' && strcol({}) eq '{}' && {} ? {} : 1/0):{} w lp pt {} t '{}'",
+                       i ? ", " : "", i ? "''" : app::gnuplot_quoted(path), kind_col, kind, kind_col + 1, s.method,
+                       filter, x, y, points[i % 8], title);
+  }
+  return out;
 }
 
 }  // namespace marsatt::study

@@ -1,6 +1,6 @@
-// Work-precision: error against RHS evaluations and wall time for RK4 and CVODE sweeps, on
-// the torque-free run (error against the exact solution) and the sampled-control mission
-// (error against the tightest CVODE run; every control change forces a restart).
+// Work-precision: error against RHS evaluations and wall time for every integrator, on the
+// torque-free run (error against the exact Euler-Poinsot solution) and the sampled-control
+// mission (error against a converged fehlberg8 run, checked against two other engines).
 #include <cmath>
 #include <vector>
 
@@ -15,7 +15,8 @@ using namespace marsatt::study;
 
 namespace {
 struct Point {
-  std::string problem, integrator;
+  std::string problem;
+  IntegratorConfig ic;
   double setting, error, wall;
   long long rhs;
 };
@@ -26,85 +27,119 @@ double max_attitude_error(const SimulationResult& a, const SimulationResult& b) 
     e = std::max(e, mrp_principal_angle(sub_mrp(a.samples[i].x.head<3>(), b.samples[i].x.head<3>())));
   return e;
 }
+
+SimulationResult run(const SimulationConfig& cfg, const IntegratorConfig& ic, const RigidBody& body) {
+  auto integ = make_integrator(ic, body);
+  return simulate(cfg, *integ);
+}
 }  // namespace
 
 int main(int argc, char** argv) try {
-  const Args args = parse_args(argc, argv, "work_precision: error against work for RK4 and CVODE");
-  const double tf = args.quick ? 650.0 : 6500.0;
-  const std::vector<double> dts = args.quick ? std::vector<double>{1.0, 0.5} : std::vector<double>{2.0, 1.0, 0.5, 0.25, 0.125, 0.0625};
-  const std::vector<double> rtols = args.quick ? std::vector<double>{1e-8, 1e-10}
-                                               : std::vector<double>{1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13};
+  const Args args = parse_args(argc, argv, "work_precision: error against work for every integrator");
+  const bool q = args.quick;
+  const double tf = q ? 650.0 : 6500.0;
+  using K = IntegratorKind;
+  const std::vector<double> rtols = q ? std::vector<double>{1e-8, 1e-10}
+                                      : std::vector<double>{1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13};
+  const std::vector<double> arkode_rtols = q ? std::vector<double>{1e-8, 1e-10}
+                                             : std::vector<double>{1e-6, 1e-8, 1e-10, 1e-12, 1e-13};
+  // Torque-free: control every 10 s (no control updates), so fixed steps up to 10 s divide it.
+  const std::vector<Series> free_series = {
+      {K::rk4, "", q ? std::vector<double>{1.0, 0.5} : std::vector<double>{2.0, 1.0, 0.5, 0.25, 0.125, 0.0625}},
+      {K::erk, "dopri5", q ? std::vector<double>{2.0, 1.0} : std::vector<double>{5.0, 2.0, 1.0, 0.5, 0.25}},
+      {K::erk, "verner6", q ? std::vector<double>{2.0, 1.0} : std::vector<double>{5.0, 2.0, 1.0, 0.5, 0.25}},
+      {K::erk, "fehlberg8", q ? std::vector<double>{5.0, 2.0} : std::vector<double>{10.0, 5.0, 2.5, 2.0, 1.0}},
+      {K::cvode, "adams", rtols},
+      {K::arkode, "fehlberg8", arkode_rtols},
+  };
+  // Mission: the 1 s sampled control; fixed steps must divide it.
+  const std::vector<Series> mission_series = {
+      {K::rk4, "", q ? std::vector<double>{1.0, 0.5} : std::vector<double>{1.0, 0.5, 0.25, 0.125, 0.0625}},
+      {K::erk, "dopri5", q ? std::vector<double>{1.0, 0.5} : std::vector<double>{1.0, 0.5, 0.25}},
+      {K::erk, "verner6", q ? std::vector<double>{1.0, 0.5} : std::vector<double>{1.0, 0.5, 0.25}},
+      {K::erk, "fehlberg8", q ? std::vector<double>{1.0} : std::vector<double>{1.0, 0.5}},
+      {K::cvode, "adams", rtols},
+      {K::arkode, "fehlberg8", arkode_rtols},
+  };
+  const int repeats = q ? 1 : 3;
   SimulationConfig free_cfg;
   free_cfg.law = ControlLaw::none;
   free_cfg.final_time_s = tf;
   free_cfg.output_interval_s = 10.0;
-  free_cfg.control_period_s = 10.0;  // torque-free: no control updates; let RK4 take steps up to 2 s
+  free_cfg.control_period_s = 10.0;
   SimulationConfig mission = free_cfg;
   mission.law = ControlLaw::pd;
   mission.control_period_s = 1.0;  // the course's 1 s sampled control
   const RigidBody body(free_cfg.inertia_B);
   const EulerPoinsot exact(free_cfg.inertia_B, free_cfg.x0);
 
-  std::vector<double> mission_dts;  // RK4 cannot step over a control update
-  for (double dt : dts)
-    if (dt <= mission.control_period_s) mission_dts.push_back(dt);
   std::vector<Point> pts;
+  auto measure = [&](const std::string& problem, const SimulationConfig& cfg, const SweepPoint& p, auto&& error_of) {
+    SimulationResult r;
+    const double wall = best_wall_s(repeats, [&] { r = run(cfg, p.ic, body); });
+    const double e = error_of(r);
+    pts.push_back({problem, p.ic, p.setting, e, wall, r.stats.rhs_evals});
+    progress(fmt::format("{} {} {}: error {:.3g} rad, {} RHS, {:.3g} ms", problem, p.ic.label(), g(p.setting), e,
+                         r.stats.rhs_evals, wall * 1e3));
+  };
   // torque-free: against the exact solution at every sample
-  for (const auto& [ic, setting] : sweep(dts, rtols)) {
-    auto integ = make_integrator(ic, body);
-    const auto t0 = std::chrono::steady_clock::now();
-    const SimulationResult r = simulate(free_cfg, *integ);
-    const double wall = seconds_since(t0);
-    double e = 0.0;
-    for (const Sample& s : r.samples) e = std::max(e, mrp_principal_angle(sub_mrp(s.x.head<3>(), exact.state(s.t).head<3>())));
-    pts.push_back({"torque_free", integ->name(), setting, e, wall, r.stats.rhs_evals});
-    progress(fmt::format("torque-free {} {}: error {:.3g} rad, {} RHS", integ->name(), g(setting), e, r.stats.rhs_evals));
-  }
-  // mission: against the tightest CVODE run
-  IntegratorConfig ref_ic;
-  ref_ic.kind = IntegratorKind::cvode;
-  ref_ic.cvode.rtol = 1e-14;
-  auto ref_integ = make_integrator(ref_ic, body);
-  const SimulationResult ref = simulate(mission, *ref_integ);
-  for (const auto& [ic, setting] : sweep(mission_dts, rtols)) {
-    auto integ = make_integrator(ic, body);
-    const auto t0 = std::chrono::steady_clock::now();
-    const SimulationResult r = simulate(mission, *integ);
-    const double wall = seconds_since(t0);
-    const double e = max_attitude_error(r, ref);
-    pts.push_back({"mission", integ->name(), setting, e, wall, r.stats.rhs_evals});
-    progress(fmt::format("mission {} {}: error {:.3g} rad, {} RHS, {} restarts", integ->name(), g(setting), e,
-                         r.stats.rhs_evals, r.stats.restarts));
-  }
-  std::string csv = "problem,integrator,setting,attitude_error_rad,rhs_evals,wall_s\n";
-  std::string md = "| problem | integrator | setting | max attitude error [rad] | RHS evals | wall [s] |\n|---|---|---|---|---|---|\n";
+  for (const SweepPoint& p : sweep(free_series))
+    measure("torque_free", free_cfg, p, [&](const SimulationResult& r) {
+      double e = 0.0;
+      for (const Sample& s : r.samples)
+        e = std::max(e, mrp_principal_angle(sub_mrp(s.x.head<3>(), exact.state(s.t).head<3>())));
+      return e;
+    });
+
+  // Mission truth: erk fehlberg8 at h = 1/8 s. Its own error is bounded by its distance to
+  // fehlberg8 at 1/16 s (the next finer step), to RK4 at 1/64 s (another engine, truncation
+  // ~1e-16) and to fixed-step ARKODE fehlberg8 at 1/8 s (SUNDIALS' engine on the same table).
+  const double h_truth = 0.125;
+  const SimulationResult truth = run(mission, make_config(K::erk, "fehlberg8", h_truth), body);
+  const double d_finer = max_attitude_error(truth, run(mission, make_config(K::erk, "fehlberg8", h_truth / 2), body));
+  const double d_rk4 = max_attitude_error(truth, run(mission, make_config(K::rk4, "", 1.0 / 64.0), body));
+  IntegratorConfig ark_fixed = make_config(K::arkode, "fehlberg8", 1e-10);
+  ark_fixed.arkode.fixed_step_s = h_truth;
+  const double d_arkode = max_attitude_error(truth, run(mission, ark_fixed, body));
+  progress(fmt::format("mission truth erk fehlberg8 h = {} s: {:.2g} rad from h/2, {:.2g} from rk4 1/64 s, {:.2g} from "
+                       "arkode fixed h", g(h_truth), d_finer, d_rk4, d_arkode));
+  for (const SweepPoint& p : sweep(mission_series))
+    measure("mission", mission, p, [&](const SimulationResult& r) { return max_attitude_error(r, truth); });
+
+  std::string csv = "problem,integrator,method,setting,attitude_error_rad,rhs_evals,wall_s\n";
+  std::string md = "| problem | integrator | setting | max attitude error [rad] | RHS evals | wall [ms] |\n|---|---|---|---|---|---|\n";
   for (const Point& p : pts) {
-    csv += fmt::format("{},{},{},{},{},{}\n", p.problem, p.integrator, g(p.setting), g(p.error), p.rhs, g(p.wall));
-    md += fmt::format("| {} | {} | {} | {:.3g} | {} | {:.4f} |\n", p.problem, p.integrator,
-                      setting_label(*integrator_from_name(p.integrator), p.setting),
-                      p.error, p.rhs, p.wall);
+    csv += fmt::format("{},{},{},{},{},{},{}\n", p.problem, integrator_name(p.ic.kind), p.ic.method(), g(p.setting),
+                       g(p.error), p.rhs, g(p.wall));
+    md += fmt::format("| {} | {} | {} | {:.3g} | {} | {:.3f} |\n", p.problem, series_name(p.ic),
+                      setting_label(p.ic, p.setting), p.error, p.rhs, p.wall * 1e3);
   }
   write(args, "work_precision.csv", csv);
-  std::string script = R"(set terminal pngcairo size 1100,900 font ',10'
+  const std::string path = args.out_dir + "/work_precision.csv";
+  std::string script = R"(set terminal pngcairo size 1300,1000 font ',10'
 set output @OUT@
 set datafile separator ','
-set multiplot layout 2,2 title 'Work-precision (torque-free: vs exact; mission: vs CVODE rtol 1e-14)'
+set multiplot layout 2,2 title 'Work-precision (torque-free: against the exact solution; mission: against erk fehlberg8 at h = 1/8 s)' noenhanced
 set logscale xy
 set format y '%g'
 set grid
+set key bottom left noenhanced
 set ylabel 'max attitude error [rad]'
 )";
-  for (const char* problem : {"torque_free", "mission"})
-    for (const auto& [col, label] : {std::pair{"5", "RHS evaluations"}, std::pair{"6", "wall time [s]"}})
-      script += fmt::format("set title '{}'\nset xlabel '{}'\nplot {} skip 1 u (strcol(1) eq '{}' && strcol(2) eq 'rk4' ? ${} : 1/0):4 w lp pt 7 t 'rk4 (dt)', "
-                            "'' skip 1 u (strcol(1) eq '{}' && strcol(2) eq 'cvode' ? ${} : 1/0):4 w lp pt 5 t 'cvode (rtol)'\n",
-                            problem, label, app::gnuplot_quoted(args.out_dir + "/work_precision.csv"), problem, col,
-                            problem, col);
+  for (const auto& [problem, title, series] :
+       {std::tuple{"torque_free", "torque-free", &free_series}, std::tuple{"mission", "mission", &mission_series}})
+    for (const auto& [col, label] : {std::pair{"$6", "RHS evaluations"}, std::pair{"$7", "wall time [s]"}})
+      script += fmt::format("set title '{}' noenhanced\nset xlabel '{}'\nplot {}\n", title, label,
+                            plot_series(path, *series, col, "5", fmt::format("strcol(1) eq '{}'", problem), 2));
   script += "unset multiplot\n";
   plot(args, "work_precision.png", script);
-  write(args, "work_precision.md", fmt::format("### Work-precision\n\n{} s runs, attitude error as the maximum principal angle over "
-        "samples every 10 s (`build/benchmarks/study_work_precision`). Machine: {}.\n\n{}\n![work-precision](results/work_precision.png)\n",
-        g(tf), machine(), md));
+  write(args, "work_precision.md",
+        fmt::format("### Work-precision\n\n{} s runs, attitude error as the maximum principal angle over samples every "
+                    "10 s; wall time the fastest of {} runs (`build/benchmarks/study_work_precision`). The mission's "
+                    "truth is erk fehlberg8 at h = {} s: it is {:.2g} rad from the same at h/2, {:.2g} rad from RK4 "
+                    "at dt = 1/64 s and {:.2g} rad from fixed-step ARKODE fehlberg8 at h = {} s, so errors down to "
+                    "~1e-14 are measurable. Machine: {}.\n\n{}\n![work-precision](results/work_precision.png)\n",
+                    g(tf), repeats, g(h_truth), d_finer, d_rk4, d_arkode, g(h_truth), machine(), md));
   return 0;
 } catch (const std::exception& e) {
   std::fprintf(stderr, "work_precision: error: %s\n", e.what());

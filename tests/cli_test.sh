@@ -72,6 +72,13 @@ expect_error "rtol with rk4" "--rtol: applies to --integrator cvode or arkode on
 expect_error "dt with cvode" "--dt: applies to --integrator rk4 or erk only" run --integrator cvode --dt 0.5 --out "$tmp/out.csv"
 expect_error "no subcommand" "marsatt: error: A subcommand is required"
 expect_error "too much work" "CV_TOO_MUCH_WORK" run "$data/too_much_work.toml" --out "$tmp/out.csv"
+expect_error "method with rk4" "--method: applies to --integrator erk, cvode or arkode only" run --method verner6 --out "$tmp/out.csv"
+expect_error "cvode method for erk" 'integrator.method: "bdf" is not a method of erk' run --integrator erk --method bdf --out "$tmp/out.csv"
+expect_error "erk step not dividing the period" "erk step h (0.3 s) must divide the control period (1 s)" run --integrator erk --dt 0.3 --out "$tmp/out.csv"
+expect_error "rtol with erk" "--rtol: applies to --integrator cvode or arkode only (this run uses erk)" run --integrator erk --rtol 1e-9 --out "$tmp/out.csv"
+expect_error "compare: unknown integrator" '--first: "euler" is not an integrator' compare --first euler --out "$tmp/out.csv"
+expect_error "compare: bad method" '--second arkode:adams: integrator.method: "adams" is not a method of arkode' compare --second arkode:adams --out "$tmp/out.csv"
+expect_error "compare: dt for two adaptive" "--dt: applies to --integrator rk4 or erk only (this run uses cvode and arkode)" compare --first cvode --second arkode --dt 1 --out "$tmp/out.csv"
 "$bin" --help | grep -q "tasks" || fail "--help lists no subcommands"
 
 # 4b. an RK4 step that does not resolve the motion is reported, a normal run is not
@@ -83,6 +90,35 @@ grep -q "warning: RK4 turned the body by up to 1.75 rad" "$tmp/err" || fail "fas
 # 5. compare prints both integrators
 "$bin" compare --out "$tmp/diff.csv" | grep -q "attitude (principal angle)" || fail "compare"
 [ -s "$tmp/diff.csv" ] || fail "compare --out"
+# any two integrators: erk fehlberg8 and arkode fehlberg8 solve the mission to ~1e-14 each
+out=$("$bin" compare --first erk:fehlberg8 --second arkode:fehlberg8 --rtol 1e-12) || fail "compare erk arkode"
+grep -q "erk fehlberg8 dt=1s" <<<"$out" || fail "compare: first integrator not named"
+grep -q "arkode fehlberg8 rtol=1e-12" <<<"$out" || fail "compare: second integrator not named"
+max=$(sed -n 's/.*attitude (principal angle): max \([^ ]*\) rad.*/\1/p' <<<"$out")
+awk -v m="$max" 'BEGIN { exit !(m + 0 < 1e-12) }' || fail "compare erk/arkode fehlberg8: max attitude difference '$max' not below 1e-12"
+
+# 6. the high-order integrators: tasks --json names integrator and method, and Task 11 lands
+# on the published values (six solutions agree to ~1e-9; erk and tight arkode are ~1e-14 from
+# the converged solution, RK4 at 1 s ~6e-9 from it)
+for args in "--integrator erk --method fehlberg8 --dt 1" "--integrator arkode --method fehlberg8 --rtol 1e-12"; do
+  # shellcheck disable=SC2086
+  "$bin" tasks --json $args > "$tmp/t.json" || fail "tasks $args"
+  python3 - "$tmp/t.json" "$args" <<'PY' || fail "tasks $args: integrator or Task 11 wrong"
+import json, sys
+j = json.load(open(sys.argv[1]))
+kind = sys.argv[2].split()[1]
+assert j["integrator"]["name"] == kind and j["integrator"]["method"] == "fehlberg8", j["integrator"]
+published = {"300": (-0.044220567430, -0.738550626520, -0.630653109872),
+             "2100": (-0.745765087341, 0.113922867889, 0.158123707515),
+             "3400": (0.013172697132, 0.039800232923, 0.390695213463),
+             "4400": (-0.433149232924, -0.732345355196, -0.187728823816),
+             "5600": (-0.001150060000, -0.825955691270, -0.504436421287)}
+for t, want in published.items():
+    got = j["task11"]["sigma_BN"][t]
+    # published values are RK4 at dt = 1 s, ~6e-9 from the converged solution; 12 digits given
+    assert max(abs(a - b) for a, b in zip(got, want)) < 5e-8, (t, got, want)
+PY
+done
 
 if [ "$fails" -ne 0 ]; then echo "$fails CLI check(s) failed"; exit 1; fi
 echo "all CLI checks passed"

@@ -113,6 +113,7 @@ TEST_CASE("erk and tight arkode against the converged sampled-control solution, 
   // Task 7 turns fast (up to ~0.3 rad per step with the constant torque), so its truncation
   // errors are larger: RK4 at 1 s misses it by 4e-7, dopri5 by 1e-8, verner6 by 4.5e-9.
   // Tasks 8-11 measured: dopri5 2.7e-12, verner6 3.1e-13, fehlberg8 1.3e-14 (RK4: ~6e-9).
+  // arkode at rtol 1e-12: fehlberg8 <= 9e-14, dopri5 <= 2.5e-13 (its error control at work).
   Rk4Integrator fine(body, {1.0 / 64.0});
   struct Run {
     std::unique_ptr<Integrator> integ;
@@ -124,7 +125,10 @@ TEST_CASE("erk and tight arkode against the converged sampled-control solution, 
   runs.push_back({fixed(true, ErkMethod::fehlberg8, 1.0), 5e-13, 5e-13, 1e-13});
   ArkodeSettings tight;  // the issue's check: arkode fehlberg8 at rtol 1e-12 (measured <= 9e-14)
   tight.rtol = 1e-12;
+  tight.method = ErkMethod::fehlberg8;
   runs.push_back({std::make_unique<ArkodeIntegrator>(body, tight), 1e-12, 1e-12, 1e-12});
+  tight.method = ErkMethod::dopri5;  // the default (measured <= 2.5e-13)
+  runs.push_back({std::make_unique<ArkodeIntegrator>(body, tight), 1.5e-12, 1.5e-12, 1.5e-12});
   for (const test::TaskCase& k : test::task_cases()) {
     const SimulationResult truth = simulate(k.cfg, fine);
     for (Run& run : runs) {

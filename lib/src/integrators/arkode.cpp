@@ -72,16 +72,13 @@ struct ArkodeDriver final : sundials::Driver {
     // returns exactly (a located root would hand back its lower-order interpolant instead).
     return ARKStepEvolve(mem, t_end, y_, t_ret, settings.switch_mrp ? ARK_ONE_STEP : ARK_NORMAL);
   }
-  bool restart(double t, bool new_problem) override {
-    if (new_problem) {
-      // ReInit re-estimates the first step and zeroes the counters.
-      check(ARKStepReInit(mem, rhs_cb, nullptr, t, y_), "ARKStepReInit", t);
-      return true;
-    }
-    // Reset keeps the step size and the counters: a one-step method loses nothing here.
-    check(ARKStepReset(mem, t, y_), "ARKStepReset", t);
-    return false;
+  void restart(double t, bool new_problem) override {
+    // A new problem: ReInit re-estimates the first step and zeroes the counters. Within one:
+    // Reset keeps the step size and the counters; a one-step method loses nothing there.
+    if (new_problem) check(ARKStepReInit(mem, rhs_cb, nullptr, t, y_), "ARKStepReInit", t);
+    else check(ARKStepReset(mem, t, y_), "ARKStepReset", t);
   }
+  bool restart_zeroes_counters() const override { return false; }
   IntegratorStats counters() const override {
     long int steps = 0, nfe = 0, nfi = 0, netf = 0;
     ARKStepGetNumSteps(mem, &steps);

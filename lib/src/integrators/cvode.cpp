@@ -105,10 +105,8 @@ struct CvodeDriver final : sundials::Driver {
     check(CVodeSetStopTime(mem, t_end), "CVodeSetStopTime", *t_ret);
     return CVode(mem, t_end, y_, t_ret, CV_NORMAL);
   }
-  bool restart(double t, bool) override {
-    check(CVodeReInit(mem, t, y_), "CVodeReInit", t);
-    return true;  // ReInit resets CVODE's counters
-  }
+  void restart(double t, bool) override { check(CVodeReInit(mem, t, y_), "CVodeReInit", t); }
+  bool restart_zeroes_counters() const override { return true; }
   IntegratorStats counters() const override {
     long int steps = 0, nfe = 0, netf = 0, nfels = 0;
     CVodeGetNumSteps(mem, &steps);

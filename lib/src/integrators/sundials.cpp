@@ -120,13 +120,14 @@ void Driver::publish() {
 
 // Restart at the owner's (t, x), keeping the totals.
 void Driver::restart_here(bool count) {
-  const IntegratorStats s = counters();
-  y() = owner_.x_;
-  if (restart(owner_.t_, false)) {
+  if (restart_zeroes_counters()) {
+    const IntegratorStats s = counters();
     done_.steps += s.steps;
     done_.rhs_evals += s.rhs_evals;
     done_.error_test_failures += s.error_test_failures;
   }
+  y() = owner_.x_;
+  restart(owner_.t_, false);
   if (count) ++done_.restarts;
   needs_restart_ = false;
 }

@@ -57,8 +57,11 @@ class Driver {
   /// One solver call towards t_end with the stop time armed (both solvers forget it on
   /// restart): to t_end or a root, or (MrpSwitch::after_step) a single internal step.
   virtual int evolve(double t_end, double* t_ret) = 0;
-  /// Restart from y() at t; returns true when the solver's own counters restart from zero.
-  virtual bool restart(double t, bool new_problem) = 0;
+  /// Restart from y() at t (new_problem: a reset() to a new initial state).
+  virtual void restart(double t, bool new_problem) = 0;
+  /// Whether a restart within a problem zeroes the solver's own counters (CVodeReInit does,
+  /// ARKStepReset does not).
+  virtual bool restart_zeroes_counters() const = 0;
   /// The solver's counters (steps, RHS evaluations, error-test failures) since they last restarted.
   virtual IntegratorStats counters() const = 0;
   virtual void arm_roots(int n, const int* direction) = 0;

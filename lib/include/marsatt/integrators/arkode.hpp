@@ -11,7 +11,9 @@
 namespace marsatt {
 
 struct ArkodeSettings {
-  ErkMethod method = ErkMethod::fehlberg8;
+  /// dopri5 by default: on the mission, whose 1 s control updates cap the step, the fewest
+  /// stages win (measured: a fifth of CVODE's wall time at rtol 1e-12, see docs/results.md).
+  ErkMethod method = ErkMethod::dopri5;
   double rtol = 1e-10;
   std::optional<double> atol_sigma;  ///< default 1e-2 rtol (as CVODE)
   std::optional<double> atol_omega;  ///< rad/s; default 1e-4 rtol
