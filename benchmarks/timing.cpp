@@ -43,7 +43,8 @@ IntegratorConfig config(int index) {
     case 4: c.kind = IntegratorKind::cvode, c.cvode.rtol = 1e-12; break;
     case 5: c.kind = IntegratorKind::arkode, c.arkode.rtol = 1e-12; break;
     case 6: c.kind = IntegratorKind::cvode, c.cvode.rtol = 1e-10; break;
-    default: c.kind = IntegratorKind::arkode, c.arkode.rtol = 1e-10; break;
+    case 7: c.kind = IntegratorKind::arkode, c.arkode.rtol = 1e-10; break;
+    default: c.kind = IntegratorKind::erk, c.erk.method = ErkMethod::fehlberg8, c.erk.dt_s = 2.0; break;
   }
   return c;
 }
@@ -85,8 +86,8 @@ void BM_OdeintFehlberg78Step(benchmark::State& st) {
 }
 BENCHMARK(BM_OdeintFehlberg78Step);
 
-// The torque-free 6500 s run in one advance: rk4 and erk at 1 s (errors in the work-precision
-// study: rk4 5.5e-7 rad, erk fehlberg8 ~1e-11).
+// The torque-free 6500 s run in one advance: rk4 and erk at 1 s, and fehlberg8 at 2 s (errors
+// in the work-precision study: rk4 5.5e-7 rad, verner6 3.8e-11, fehlberg8 at 2 s 3e-13).
 void BM_TorqueFree(benchmark::State& st) {
   const IntegratorConfig ic = config(static_cast<int>(st.range(0)));
   auto integ = make_integrator(ic, body);
@@ -97,7 +98,7 @@ void BM_TorqueFree(benchmark::State& st) {
   }
   st.SetLabel(ic.label());
 }
-BENCHMARK(BM_TorqueFree)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TorqueFree)->DenseRange(0, 3)->Arg(8)->Unit(benchmark::kMillisecond);
 
 // The torque-free run from 0 to 6500 s in one call, per CVODE step.
 void BM_CvodeTorqueFree(benchmark::State& st) {
@@ -215,6 +216,7 @@ void BM_ArkodeSegments(benchmark::State& st) {
   const bool bare = st.range(0) == 1;
   ArkodeSettings as;
   as.rtol = rtol;
+  as.method = ErkMethod::fehlberg8;
   ArkodeIntegrator adapter(body, as);
   SUNContext ctx;
   SUNContext_Create(nullptr, &ctx);

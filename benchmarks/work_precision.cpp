@@ -50,6 +50,7 @@ int main(int argc, char** argv) try {
       {K::erk, "verner6", q ? std::vector<double>{2.0, 1.0} : std::vector<double>{5.0, 2.0, 1.0, 0.5, 0.25}},
       {K::erk, "fehlberg8", q ? std::vector<double>{5.0, 2.0} : std::vector<double>{10.0, 5.0, 2.5, 2.0, 1.0}},
       {K::cvode, "adams", rtols},
+      {K::arkode, "dopri5", arkode_rtols},
       {K::arkode, "fehlberg8", arkode_rtols},
   };
   // Mission: the 1 s sampled control; fixed steps must divide it.
@@ -59,7 +60,8 @@ int main(int argc, char** argv) try {
       {K::erk, "verner6", q ? std::vector<double>{1.0, 0.5} : std::vector<double>{1.0, 0.5, 0.25}},
       {K::erk, "fehlberg8", q ? std::vector<double>{1.0} : std::vector<double>{1.0, 0.5}},
       {K::cvode, "adams", rtols},
-      {K::arkode, "fehlberg8", arkode_rtols},
+      {K::arkode, "dopri5", arkode_rtols},
+      {K::arkode, "fehlberg8", q ? std::vector<double>{1e-10} : std::vector<double>{1e-8, 1e-12}},
   };
   const int repeats = q ? 1 : 3;
   SimulationConfig free_cfg;
@@ -123,13 +125,15 @@ set multiplot layout 2,2 title 'Work-precision (torque-free: against the exact s
 set logscale xy
 set format y '%g'
 set grid
-set key bottom left noenhanced
+set key top right noenhanced spacing 0.9
+set yrange [5e-15:*]
 set ylabel 'max attitude error [rad]'
 )";
   for (const auto& [problem, title, series] :
        {std::tuple{"torque_free", "torque-free", &free_series}, std::tuple{"mission", "mission", &mission_series}})
     for (const auto& [col, label] : {std::pair{"$6", "RHS evaluations"}, std::pair{"$7", "wall time [s]"}})
-      script += fmt::format("set title '{}' noenhanced\nset xlabel '{}'\nplot {}\n", title, label,
+      script += fmt::format("set title '{}' noenhanced\nset xlabel '{}'\nset key {} right\nplot {}\n", title, label,
+                            std::string(problem) == "mission" ? "bottom" : "top",
                             plot_series(path, *series, col, "5", fmt::format("strcol(1) eq '{}'", problem), 2));
   script += "unset multiplot\n";
   plot(args, "work_precision.png", script);

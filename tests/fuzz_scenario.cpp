@@ -16,12 +16,13 @@
 namespace {
 
 // The scenario's run, shortened so that one input costs milliseconds: at most 20 control
-// periods and 2000 RK4 steps, and a CVODE step budget of 20 000.
+// periods and 2000 fixed steps (rk4, erk), and a step budget of 20 000 (cvode, arkode).
 void short_run(const marsatt::app::Scenario& s) {
   marsatt::SimulationConfig cfg = s.simulation();
   marsatt::IntegratorConfig ic = s.integrator_config();
   cfg.final_time_s = std::min({cfg.final_time_s, 20.0 * cfg.control_period_s, 2000.0 * ic.rk4.dt_s});
   ic.cvode.max_total_steps = std::min(ic.cvode.max_total_steps, 20000LL);
+  ic.arkode.max_total_steps = std::min(ic.arkode.max_total_steps, 20000LL);
   const marsatt::RigidBody body(cfg.inertia_B);
   auto integ = marsatt::make_integrator(ic, body);
   const marsatt::SimulationResult r = marsatt::simulate(cfg, *integ);
@@ -45,7 +46,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (marsatt::app::dump_scenario(marsatt::app::parse_scenario(dumped, "dump.toml")) != dumped) __builtin_trap();
   try {
     short_run(s);
-  } catch (const std::runtime_error& e) {  // numerical faults and CVODE failures name themselves
+  } catch (const std::runtime_error& e) {  // numerical faults and solver failures name themselves
     if (std::string(e.what()).empty()) __builtin_trap();
   }
   return 0;

@@ -90,6 +90,11 @@ struct ArkodeDriver final : sundials::Driver {
     s.error_test_failures = netf;
     return s;
   }
+  long long step_counter() const override {
+    long int steps = 0;
+    ARKStepGetNumSteps(mem, &steps);
+    return steps;
+  }
   void arm_roots(int n, const int* direction) override {
     check(ARKStepRootInit(mem, n, n > 0 ? roots_cb : nullptr), "ARKStepRootInit");
     if (n > 0) check(ARKStepSetRootDirection(mem, const_cast<int*>(direction)), "ARKStepSetRootDirection");

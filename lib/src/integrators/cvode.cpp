@@ -119,6 +119,11 @@ struct CvodeDriver final : sundials::Driver {
     s.error_test_failures = netf;
     return s;
   }
+  long long step_counter() const override {
+    long int steps = 0;
+    CVodeGetNumSteps(mem, &steps);
+    return steps;
+  }
   void arm_roots(int n, const int* direction) override {
     check(CVodeRootInit(mem, n, n > 0 ? roots_cb : nullptr), "CVodeRootInit");
     if (n > 0) check(CVodeSetRootDirection(mem, const_cast<int*>(direction)), "CVodeSetRootDirection");

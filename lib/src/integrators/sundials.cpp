@@ -173,15 +173,16 @@ void Driver::advance(double t_end) {
   while (t < t_end) {
     double t_ret = t;
     const int flag = evolve(t_end, &t_ret);
+    if (latched_ || flag < 0) publish();
     rethrow_latched();
     if (flag < 0) {
       needs_restart_ = true;
       check(flag, evolve_name_.c_str(), t_ret);
     }
     x = y();
-    publish();
-    if (owner_.stats_.steps > max_total_steps_) {
+    if (done_.steps + step_counter() > max_total_steps_) {
       needs_restart_ = true;
+      publish();
       fail(flag_prefix_ + "TOO_MUCH_WORK", t_ret, "run (more than max_total_steps = " + std::to_string(max_total_steps_) + " steps)");
     }
     if (flag == 2) {  // CV_ROOT_RETURN == ARK_ROOT_RETURN

@@ -64,6 +64,8 @@ class Driver {
   virtual bool restart_zeroes_counters() const = 0;
   /// The solver's counters (steps, RHS evaluations, error-test failures) since they last restarted.
   virtual IntegratorStats counters() const = 0;
+  /// Just the step counter of counters() (checked after every solver call: kept cheap).
+  virtual long long step_counter() const = 0;
   virtual void arm_roots(int n, const int* direction) = 0;
   virtual void root_info(int* found) = 0;
 
