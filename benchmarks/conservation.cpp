@@ -1,6 +1,7 @@
 // Conservation study, torque-free: energy, |H| and N_H errors, and attitude and omega errors
-// against the exact Euler-Poinsot solution, over time, for RK4 and CVODE.
+// against the exact Euler-Poinsot solution, over time, for every integrator and method.
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <vector>
 
@@ -39,6 +40,8 @@ int main(int argc, char** argv) try {
       "rhs_evals,steps,wall_s\n";
   std::string series_csv = "integrator,method,setting,horizon_s,t,rel_energy_error,rel_H_error,attitude_error_rad\n";
   std::string md = "| integrator | method | setting | horizon [s] | rel. energy error | rel. \\|H\\| error | attitude error [rad] | omega error [rad/s] | RHS evals | wall [s] |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  std::map<std::pair<std::string, double>, double> attitude;  // (label, horizon) -> max error
+  std::map<std::pair<std::string, double>, double> energy_change;  // signed, at the horizon
   for (double tf : horizons) {
     // About 650 samples per run, every whole multiple of 10 s: every fixed step divides the
     // sampling interval, so no step is clipped at a sample time (the runs are exactly "dt = ...").
@@ -66,6 +69,8 @@ int main(int argc, char** argv) try {
                                   g(rT), g(rH), g(att));
       }
       const double wall = seconds_since(t0);
+      attitude[{c.ic.label(), tf}] = e_att;
+      energy_change[{c.ic.label(), tf}] = body.kinetic_energy(integ->state()) / T0 - 1.0;
       const IntegratorStats& s = integ->stats();
       summary += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", integ->name(), c.ic.method(), g(c.setting), g(tf), g(e_T), g(e_H),
                              g(e_HN), g(e_att), g(e_w), s.rhs_evals, s.steps, g(wall));
@@ -75,6 +80,20 @@ int main(int argc, char** argv) try {
       progress(fmt::format("{} to {} s: attitude error {:.3g} rad, energy {:.3g}", c.ic.label(), g(tf), e_att, e_T));
     }
   }
+  // The physics these numbers must show, on the first horizon.
+  Checks checks;
+  const double h0 = horizons.front();
+  const double r1 = attitude[{"rk4 dt=0.5s", h0}] / attitude[{"rk4 dt=0.25s", h0}];
+  const double r2 = attitude[{"rk4 dt=1s", h0}] / attitude[{"rk4 dt=0.5s", h0}];
+  checks.within(r1, 12, 20, "RK4 attitude error ratio dt 0.5 s / 0.25 s (order 4: 16)");
+  checks.within(r2, 12, 20, "RK4 attitude error ratio dt 1 s / 0.5 s (order 4: 16)");
+  checks.expect(energy_change[{"rk4 dt=1s", h0}] < 0.0, "RK4 is dissipative: T falls");
+  const double v1 = attitude[{"erk verner6 dt=2s", h0}] / attitude[{"erk verner6 dt=1s", h0}];
+  checks.within(v1, 40, 90, "erk verner6 attitude error ratio dt 2 s / 1 s (order 6: 64)");
+  // CVODE at rtol 1e-12: 9.6e-10 rad measured over 6500 s, the error growing with the horizon
+  checks.within(attitude[{"cvode adams rtol=1e-12", h0}], 0.0, 2e-9 * h0 / 6500.0 + 1e-10,
+                "CVODE rtol 1e-12 attitude error [rad]");
+  checks.within(attitude[{"erk fehlberg8 dt=2s", h0}], 0.0, 1e-12, "erk fehlberg8 dt 2 s attitude error [rad]");
   write(args, "conservation.csv", summary);
   write(args, "conservation_series.csv", series_csv);
   const double tf = horizons.front();
@@ -113,7 +132,7 @@ unset multiplot
         "sampled every 10 s over 6500 s and every 160 s over 1e5 s, multiples of every RK4 dt so that no step is clipped "
         "(`build/benchmarks/study_conservation`). Machine: " + machine() + ".\n\n" + md +
         "\n![conservation](results/conservation.png)\n");
-  return 0;
+  return checks.exit_code();
 } catch (const std::exception& e) {
   std::fprintf(stderr, "conservation: error: %s\n", e.what());
   return 1;

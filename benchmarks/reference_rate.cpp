@@ -1,6 +1,7 @@
 // Reference-rate numerics: the GMO frame's rate by forward and central differences of [RcN]
 // against the closed form, and their effect on closed-loop GMO pointing for RK4 and CVODE.
 #include <cmath>
+#include <map>
 #include <vector>
 
 #include "marsatt/integrators.hpp"
@@ -19,6 +20,7 @@ int main(int argc, char** argv) try {
   const double dt_sample = args.quick ? 100.0 : 10.0;
 
   std::string csv = "method,h_s,max_abs_error_rad_s\n";
+  std::map<std::pair<RateMethod, double>, double> rate_error;
   for (const RateMethod method : {RateMethod::forward, RateMethod::central})
     for (double h : hs) {
       double e = 0.0;
@@ -26,8 +28,15 @@ int main(int argc, char** argv) try {
         e = std::max(e, (gmo_reference(geo.lmo, geo.gmo, t, method, h).omega_RN_N -
                          gmo_reference(geo.lmo, geo.gmo, t).omega_RN_N).cwiseAbs().maxCoeff());
       csv += fmt::format("{},{},{}\n", rate_method_name(method), g(h), g(e));
+      rate_error[{method, h}] = e;
     }
   write(args, "reference_rate.csv", csv);
+  // Truncation dominates at h = 0.1 .. 1 s: the central difference falls as h^2, the forward as h.
+  Checks checks;
+  checks.within(rate_error[{RateMethod::central, 1.0}] / rate_error[{RateMethod::central, 0.1}], 70, 130,
+                "central-difference rate error ratio h 1 s / 0.1 s (order 2: 100)");
+  checks.within(rate_error[{RateMethod::forward, 1.0}] / rate_error[{RateMethod::forward, 0.1}], 7, 13,
+                "forward-difference rate error ratio h 1 s / 0.1 s (order 1: 10)");
   plot(args, "reference_rate.png", fmt::format(R"(set terminal pngcairo size 900,600 font ',10'
 set output @OUT@
 set datafile separator ','
@@ -79,7 +88,7 @@ plot {0} skip 1 u (strcol(1) eq 'forward' ? $2 : 1/0):3 w lp pt 7 t 'forward (O(
         "finite-difference rate over the mission, sampled every {} s (`build/benchmarks/study_reference_rate`); "
         "the closed-loop table runs GMO pointing alone for 400 s (Task 10) with each rate. Machine: {}.\n\n"
         "![reference rate](results/reference_rate.png)\n\n{}", g(dt_sample), machine(), md));
-  return 0;
+  return checks.exit_code();
 } catch (const std::exception& e) {
   std::fprintf(stderr, "reference_rate: error: %s\n", e.what());
   return 1;

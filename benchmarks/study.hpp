@@ -76,6 +76,25 @@ inline void plot(const Args& a, const std::string& name, const std::string& scri
 // Shortest round-trip text of a double.
 inline std::string g(double v) { return fmt::format("{}", v); }
 
+/// The physics a study's numbers must show (convergence orders, known error levels). Each
+/// failed expectation prints one line; main returns exit_code(), so the quick runs under
+/// CTest fail when the physics breaks, not only when the program crashes.
+class Checks {
+ public:
+  void expect(bool ok, const std::string& what) {
+    std::fprintf(stderr, "  check %s: %s\n", ok ? "ok" : "FAILED", what.c_str());
+    failed_ += ok ? 0 : 1;
+  }
+  /// lo <= value <= hi, described with the value.
+  void within(double value, double lo, double hi, const std::string& what) {
+    expect(value >= lo && value <= hi, fmt::format("{} = {:.4g}, expected in [{:.3g}, {:.3g}]", what, value, lo, hi));
+  }
+  int exit_code() const { return failed_ == 0 ? 0 : 1; }
+
+ private:
+  int failed_ = 0;
+};
+
 /// One integrator setting of a sweep: the configuration and its swept value (dt or rtol).
 struct SweepPoint {
   IntegratorConfig ic;

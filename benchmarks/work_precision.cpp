@@ -108,6 +108,22 @@ int main(int argc, char** argv) try {
   for (const SweepPoint& p : sweep(mission_series))
     measure("mission", mission, p, [&](const SimulationResult& r) { return max_attitude_error(r, truth); });
 
+  // The physics: convergence orders on the torque-free problem (against the exact solution) and
+  // the mission's error levels against its truth.
+  Checks checks;
+  auto error_of = [&](const std::string& problem, const std::string& label) {
+    for (const Point& p : pts)
+      if (p.problem == problem && p.ic.label() == label) return p.error;
+    throw std::logic_error("no point " + problem + " " + label);
+  };
+  checks.within(error_of("torque_free", "rk4 dt=1s") / error_of("torque_free", "rk4 dt=0.5s"), 12, 20,
+                "torque-free RK4 error ratio dt 1 s / 0.5 s (order 4: 16)");
+  checks.within(error_of("torque_free", "erk dopri5 dt=2s") / error_of("torque_free", "erk dopri5 dt=1s"), 22, 45,
+                "torque-free erk dopri5 error ratio dt 2 s / 1 s (order 5: 32)");
+  checks.within(error_of("mission", "rk4 dt=1s"), 3e-9, 1e-8, "mission RK4 dt 1 s error [rad] (measured 5.9e-9)");
+  checks.within(error_of("mission", "erk verner6 dt=1s"), 0.0, 2e-13, "mission erk verner6 dt 1 s error [rad] (measured 8.9e-14)");
+  checks.within(d_finer, 0.0, 1e-13, "mission truth: distance to h/2 [rad]");
+  checks.within(d_rk4, 0.0, 1e-13, "mission truth: distance to RK4 dt 1/64 s [rad]");
   std::string csv = "problem,integrator,method,setting,attitude_error_rad,rhs_evals,wall_s\n";
   std::string md = "| problem | integrator | setting | max attitude error [rad] | RHS evals | wall [ms] |\n|---|---|---|---|---|---|\n";
   for (const Point& p : pts) {
@@ -144,7 +160,7 @@ set ylabel 'max attitude error [rad]'
                     "at dt = 1/64 s and {:.2g} rad from fixed-step ARKODE fehlberg8 at h = {} s, so errors down to "
                     "~1e-14 are measurable. Machine: {}.\n\n{}\n![work-precision](results/work_precision.png)\n",
                     g(tf), repeats, g(h_truth), d_finer, d_rk4, d_arkode, g(h_truth), machine(), md));
-  return 0;
+  return checks.exit_code();
 } catch (const std::exception& e) {
   std::fprintf(stderr, "work_precision: error: %s\n", e.what());
   return 1;

@@ -8,10 +8,14 @@ trap 'rm -rf "$tmp"' EXIT
 fails=0
 fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 
-# 1. the default mission runs and reports the mode timeline
+# 1. the default mission runs and reports the mode timeline, all five intervals (capstone spec)
 out=$("$bin" run) || fail "default run exited non-zero"
 grep -q "mode timeline" <<<"$out" || fail "run: no mode timeline"
-grep -q "1918.0 s  nadir" <<<"$out" || true
+for interval in "0.0 ..    1918.0 s  sun" "1918.0 ..    3057.0 s  nadir" "3057.0 ..    4067.0 s  gmo" \
+                "4067.0 ..    5469.0 s  nadir" "5469.0 ..    6500.0 s  sun"; do
+  grep -qF "$interval" <<<"$out" || fail "run: timeline lacks '$interval'"
+done
+[ "$(grep -cE '^ +[0-9.]+ \.\. +[0-9.]+ s  (sun|nadir|gmo)$' <<<"$out")" -eq 5 ] || fail "run: not exactly five intervals"
 
 # 2. dump -> run gives identical results (CSV byte for byte), and twice the same file
 "$bin" scenario > "$tmp/default.toml" || fail "scenario dump failed"
@@ -24,9 +28,11 @@ cmp -s "$tmp/a.csv" "$tmp/b.csv" || fail "dumped scenario does not reproduce the
 "$bin" run --quiet --control continuous --integrator cvode --out "$tmp/f.csv" \
   && "$bin" run --quiet --control continuous --integrator cvode --out "$tmp/g.csv" \
   && cmp -s "$tmp/f.csv" "$tmp/g.csv" || fail "continuous-control run is not deterministic"
-head -1 "$tmp/a.csv" | grep -q "^t,mode,sigma_BN_1,sigma_BN_2,sigma_BN_3,omega_BN_B_1" || fail "csv header"
+header="t,mode,sigma_BN_1,sigma_BN_2,sigma_BN_3,omega_BN_B_1,omega_BN_B_2,omega_BN_B_3,sigma_BR_1,sigma_BR_2,sigma_BR_3,omega_BR_B_1,omega_BR_B_2,omega_BR_B_3,u_B_1,u_B_2,u_B_3,H_N_1,H_N_2,H_N_3,T,pointing_error_deg,sigma_RN_1,sigma_RN_2,sigma_RN_3,omega_RN_N_1,omega_RN_N_2,omega_RN_N_3"
+[ "$(head -1 "$tmp/a.csv")" = "$header" ] || fail "csv header: $(head -1 "$tmp/a.csv")"
 rows=$(($(wc -l < "$tmp/a.csv") - 1))
 [ "$rows" -eq 6501 ] || fail "csv has $rows rows, expected 6501 (t = 0..6500 s every 1 s)"
+awk -F, 'NR > 1 && NF != 28 { bad = 1 } END { exit bad }' "$tmp/a.csv" || fail "csv: a row without 28 fields"
 
 # 2b. --plot draws a PNG (any file name, quotes included); without gnuplot, a clear error and no file
 if command -v gnuplot > /dev/null; then
@@ -40,11 +46,28 @@ PATH=/nonexistent "$bin" run --quiet --plot "$tmp/none.png" --out "$tmp/none.csv
 grep -q "plotting needs gnuplot" "$tmp/err" || fail "plot without gnuplot: '$(cat "$tmp/err")'"
 ls "$tmp"/none.* > /dev/null 2>&1 && fail "plot without gnuplot left an output file"
 
-# 3. tasks --json is one document with every key
+# 3. tasks --json is one document with exactly the task keys, and its values are the published
+# answers (capstone spec, 12 digits; six solutions agree to ~1e-9)
 "$bin" tasks --json > "$tmp/tasks.json" || fail "tasks --json failed"
-for k in task1 task2 task3 task4 task5 task6 task7 task8 task9 task10 task11 integrator; do
-  grep -q "\"$k\"" "$tmp/tasks.json" || fail "tasks --json lacks $k"
-done
+python3 - "$tmp/tasks.json" <<'PY' || fail "tasks --json: keys or values wrong"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert list(j) == [f"task{i}" for i in range(1, 12)] + ["integrator"], list(j)
+def close(got, want, tol, what):
+    assert max(abs(a - b) for a, b in zip(got, want)) < tol, (what, got, want)
+close(j["task1"]["r_LMO_N_450"], (-669.285544053, 3227.49815465, 1883.18109548), 1e-6, "task1 r_LMO")
+close(j["task1"]["v_GMO_N_1150"], (1.39656878102, -0.382801319245, 0), 1e-9, "task1 v_GMO")
+close(j["task4"]["omega_RnN_N_330"], (1.51309198377e-4, -4.15718605897e-4, 7.66256679192e-4), 1e-14, "task4")
+close(j["task6"]["gmo"]["sigma_BR"], (0.0169719805587, -0.382802752844, 0.207613099166), 1e-11, "task6 gmo")
+close(j["task7"]["sigma_BN_500"], (0.137659318517, 0.560270243755, -0.0321728207059), 1e-11, "task7")
+close(j["task8"]["sigma_BN"]["400"], (-0.010111258240, -0.718841395727, -0.686068811283), 2e-9, "task8")
+close(j["task9"]["sigma_BN"]["400"], (-0.652838393630, 0.534896430564, 0.174611230664), 2e-9, "task9")
+close(j["task10"]["sigma_BN"]["400"], (0.004971963556, -0.016482511474, 0.342385298259), 2e-9, "task10")
+close(j["task11"]["sigma_BN"]["3400"], (0.013172697132, 0.039800232923, 0.390695213463), 2e-9, "task11")
+assert [(m["t"], m["mode"]) for m in j["task11"]["mode_switches"]] == \
+    [(0, "sun"), (1918, "nadir"), (3057, "gmo"), (4067, "nadir"), (5469, "sun")], j["task11"]["mode_switches"]
+assert j["integrator"]["name"] == "rk4" and j["integrator"]["settings"]["dt_s"] == "1", j["integrator"]
+PY
 "$bin" tasks --json --integrator cvode --rtol 1e-12 | grep -q '"name": "cvode"' || fail "tasks with cvode"
 
 # 4. bad input: one line on stderr, non-zero exit, no output file left behind
@@ -87,9 +110,43 @@ grep -q "warning: RK4 turned the body by up to 1.75 rad" "$tmp/err" || fail "fas
 "$bin" run --quiet 2> "$tmp/err" || fail "default run failed"
 [ ! -s "$tmp/err" ] || fail "default run printed on stderr: $(cat "$tmp/err")"
 
-# 5. compare prints both integrators
-"$bin" compare --out "$tmp/diff.csv" | grep -q "attitude (principal angle)" || fail "compare"
-[ -s "$tmp/diff.csv" ] || fail "compare --out"
+# 5. compare: its numbers are those of the two runs made separately
+"$bin" compare --out "$tmp/diff.csv" > "$tmp/compare.txt" || fail "compare"
+"$bin" run --quiet --integrator cvode --out "$tmp/cvode.csv" || fail "run cvode"
+"$bin" run --integrator cvode > "$tmp/cvode.txt" || fail "run cvode summary"
+python3 - "$tmp/compare.txt" "$tmp/diff.csv" "$tmp/a.csv" "$tmp/cvode.csv" "$out" "$(cat "$tmp/cvode.txt")" <<'PY' || fail "compare disagrees with the separate runs"
+import csv, math, re, sys
+table, diff, first, second, run_rk4, run_cvode = sys.argv[1:]
+def quat(s):  # MRP -> quaternion (scalar first)
+    s2 = sum(x * x for x in s)
+    return [(1 - s2) / (1 + s2)] + [2 * x / (1 + s2) for x in s]
+def angle(a, b):  # principal angle of the rotation between two MRP sets, 2 atan2(|v|, |w|)
+    qa, qb = quat(a), quat(b)
+    w = sum(x * y for x, y in zip(qa, qb))
+    v = [qa[0] * qb[i] - qb[0] * qa[i] for i in (1, 2, 3)]
+    c = [qa[2] * qb[3] - qa[3] * qb[2], qa[3] * qb[1] - qa[1] * qb[3], qa[1] * qb[2] - qa[2] * qb[1]]
+    v = [v[i] - c[i] for i in range(3)]
+    return 2 * math.atan2(math.sqrt(sum(x * x for x in v)), abs(w))
+rows = lambda p: list(csv.DictReader(open(p)))
+a, b, d = rows(first), rows(second), rows(diff)
+assert len(a) == len(b) == len(d) == 6501
+worst = 0.0
+for ra, rb, rd in zip(a, b, d):
+    assert ra["t"] == rd["t"]
+    mine = angle([float(ra[f"sigma_BN_{i}"]) for i in (1, 2, 3)], [float(rb[f"sigma_BN_{i}"]) for i in (1, 2, 3)])
+    worst = max(worst, abs(mine - float(rd["attitude_difference_rad"])))
+assert worst < 1e-13, worst  # two formulas of the same angle, rounded differently
+text = open(table).read()
+mx = float(re.search(r"attitude \(principal angle\): max (\S+) rad", text).group(1))
+assert abs(mx - max(float(r["attitude_difference_rad"]) for r in d)) <= 1e-5 * mx, mx  # printed to 6 digits
+for name, summary in (("first", run_rk4), ("second", run_cvode)):
+    m = re.search(r"(\d+) steps, (\d+) RHS evaluations, (\d+) MRP switches, (\d+) restarts", summary)
+    col = 0 if name == "first" else 1
+    for label, value in (("RHS evaluations", m.group(2)), ("steps", m.group(1)), ("restarts", m.group(4)),
+                         ("MRP switches", m.group(3))):
+        row = re.search(r"^  " + label + r"\s+(\d+)\s+(\d+)$", text, re.M)
+        assert row.group(col + 1) == value, (name, label, row.group(col + 1), value)
+PY
 # any two integrators: erk fehlberg8 and arkode fehlberg8 solve the mission to ~1e-14 each
 out=$("$bin" compare --first erk:fehlberg8 --second arkode:fehlberg8 --rtol 1e-12) || fail "compare erk arkode"
 grep -q "erk fehlberg8 dt=1s" <<<"$out" || fail "compare: first integrator not named"

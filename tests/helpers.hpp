@@ -35,6 +35,22 @@ inline Mat3 RcN_330() {
 }
 }  // namespace published
 
+/// The classical RK4 step written out here, independently of the library's rk4_step.
+template <class F>
+State rk4_by_hand(const F& f, double t, const State& x, double h) {
+  const State k1 = f(t, x);
+  State y = x;
+  for (int i = 0; i < 6; ++i) y[i] = x[i] + h / 2 * k1[i];
+  const State k2 = f(t + h / 2, y);
+  for (int i = 0; i < 6; ++i) y[i] = x[i] + h / 2 * k2[i];
+  const State k3 = f(t + h / 2, y);
+  for (int i = 0; i < 6; ++i) y[i] = x[i] + h * k3[i];
+  const State k4 = f(t + h, y);
+  State out;
+  for (int i = 0; i < 6; ++i) out[i] = x[i] + h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+  return out;
+}
+
 /// The integrated capstone tasks (7-11) and the times their answers are published at.
 struct TaskCase {
   const char* name;

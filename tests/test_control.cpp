@@ -3,6 +3,7 @@
 
 #include "helpers.hpp"
 #include "marsatt/kinematics.hpp"
+#include "marsatt/integrators/cvode.hpp"
 #include "marsatt/integrators/rk4.hpp"
 #include "marsatt/simulation.hpp"
 
@@ -91,18 +92,21 @@ TEST_CASE("sampled control holds u over each control period", "[mission]") {
   const RigidBody body(cfg.inertia_B);
   Rk4Integrator rk(body, {0.5});  // four RK4 steps per period, all with the same u
   const SimulationResult r = simulate(cfg, rk);
-  const PdGains g = cfg.resolved_gains();
+  const double K = 1.0 / 180.0, P = 1.0 / 6.0;  // the published gains
   for (std::size_t k = 0; k + 1 < r.samples.size(); ++k) {
     const Sample& s = r.samples[k];
-    // u at a control instant is the PD law on the state and reference at that instant
-    const MissionGeometry::At at = cfg.geometry.at(s.t);
-    const TrackingError e = tracking_error(s.x.head<3>(), s.x.tail<3>(), cfg.geometry.reference(s.mode, at));
-    REQUIRE(max_abs_diff(s.u_B, pd_torque(g, e)) == 0.0);
+    // u at a control instant is the PD law written out, on the error against the reference
+    // at that instant: [BR] = [BN][RN]^T, omega_BR = omega_BN - [BN] omega_RN
+    const Mat3 BN = mrp_to_dcm(s.x.head<3>());
+    const Reference ref = cfg.geometry.reference(s.mode, cfg.geometry.at(s.t));
+    const Vec3 sigma_BR = mrp_short(dcm_to_mrp(BN * ref.dcm_RN.transpose()));
+    const Vec3 omega_BR = s.x.tail<3>() - BN * ref.omega_RN_N;
+    REQUIRE(max_abs_diff(s.u_B, -K * sigma_BR - P * omega_BR) < 1e-16);
     // the next sample is four RK4 steps with that u held, done by hand
     auto f = [&](double, const State& x) { return body.derivative(x, s.u_B); };
     State x = s.x;
-    for (int i = 0; i < 4; ++i) x = rk4_step(f, s.t + 0.5 * i, x, 0.5);
-    if (x.head<3>().squaredNorm() > 1.0) x.head<3>() = mrp_shadow(x.head<3>());
+    for (int i = 0; i < 4; ++i) x = test::rk4_by_hand(f, s.t + 0.5 * i, x, 0.5);
+    if (x.head<3>().squaredNorm() > 1.0) x.head<3>() = -x.head<3>() / x.head<3>().squaredNorm();
     REQUIRE(max_abs_diff(r.samples[k + 1].x, x) < 1e-15);
   }
 }
@@ -149,5 +153,56 @@ TEST_CASE("Tasks 8-11 with RK4 dt = 1 s against the converged solution of the sa
     INFO(mode_name(m) << " error " << err);
     CHECK(err < 3e-9);
     CHECK(err > 1e-11);  // it is a dt = 1 s solution, not the converged one
+  }
+}
+
+TEST_CASE("pd_torque is the law u = -K sigma_BR - P omega_BR, component by component", "[control]") {
+  const PdGains g{0.02, 0.3};
+  const TrackingError e{Vec3(0.1, -0.2, 0.3), Vec3(-0.01, 0.02, 0.005)};
+  const Vec3 u = pd_torque(g, e);
+  CHECK(u[0] == -0.02 * 0.1 - 0.3 * -0.01);
+  CHECK(u[1] == -0.02 * -0.2 - 0.3 * 0.02);
+  CHECK(u[2] == -0.02 * 0.3 - 0.3 * 0.005);
+}
+
+TEST_CASE("closed loop: each axis decays with T_i = 2 I_i / P and damping zeta_i = P / sqrt(K I_i)", "[control][physics]") {
+  // A small error about one principal axis i of the inertial sun frame, no rate: the motion is
+  // a rotation about that axis, sigma_dot = (1 + s^2)/4 omega exactly, so with s << 1 the loop
+  // is the linear oscillator 4 I_i s'' + 4 P s' + K s = 0 (O(s^3) terms dropped). Its exact
+  // solution, written out here, shares nothing with the library: omega_n = sqrt(K / (4 I_i)),
+  // zeta = P / sqrt(K I_i), and the envelope exp(-t / T_i) with T_i = 2 I_i / P.
+  const double K = 1.0 / 180.0, P = 1.0 / 6.0, eps = 1e-4;
+  const double I[] = {10.0, 5.0, 7.5};
+  for (int axis = 0; axis < 3; ++axis) {
+    SimulationConfig cfg;
+    cfg.fixed_mode = Mode::sun;
+    cfg.timing = ControlTiming::continuous;  // the law inside the RHS: no zero-order hold
+    cfg.final_time_s = 400.0;
+    cfg.output_interval_s = 10.0;
+    const Mat3 RsN = test::published::RsN();
+    const Vec3 sigma_BR0 = eps * Vec3::Unit(axis);
+    cfg.x0 = make_state(dcm_to_mrp(mrp_to_dcm(sigma_BR0) * RsN), Vec3::Zero());
+    const RigidBody body(cfg.inertia_B);
+    CvodeSettings cs;
+    cs.rtol = 1e-12;
+    CvodeIntegrator cv(body, cs);
+    const SimulationResult r = simulate(cfg, cv);
+    const double wn = std::sqrt(K / (4 * I[axis])), zeta = P / std::sqrt(K * I[axis]);
+    auto s_exact = [&](double t) {
+      if (std::abs(zeta - 1.0) < 1e-12) return eps * (1 + wn * t) * std::exp(-wn * t);
+      const double wd = wn * std::sqrt(1 - zeta * zeta);
+      return eps * std::exp(-zeta * wn * t) * (std::cos(wd * t) + zeta * wn / wd * std::sin(wd * t));
+    };
+    double worst = 0;
+    for (const Sample& s : r.samples) {
+      worst = std::max(worst, std::abs(s.error.sigma_BR[axis] - s_exact(s.t)));
+      // the other axes stay untouched (a pure single-axis motion) up to rounding (measured 8e-15)
+      CHECK(std::abs(s.error.sigma_BR[(axis + 1) % 3]) < 1e-13);  // rounding of the DCM products at the 180-degree sun frame
+    }
+    INFO("axis " << axis << ": T = " << 2 * I[axis] / P << " s, zeta = " << zeta << ", worst " << worst);
+    // dropped terms: s^3 / s ~ eps^2 = 1e-8 relative; CVODE at 1e-12: far below
+    CHECK(worst < 1e-6 * eps);
+    // and the designed decay: after 3 T_i the error is within exp(-3) (1 + zeta-dependent) of eps
+    CHECK(std::abs(r.at(std::round(3 * 2 * I[axis] / P / 10) * 10).error.sigma_BR[axis]) < 0.2 * eps);
   }
 }

@@ -3,7 +3,8 @@
 #include <catch2/catch.hpp>
 
 #include "helpers.hpp"
-#include "marsatt/integrators/cvode.hpp"
+#include "marsatt/euler_poinsot.hpp"
+#include "marsatt/integrators.hpp"
 #include "marsatt/kinematics.hpp"
 #include "marsatt/integrators/rk4.hpp"
 #include "marsatt/simulation.hpp"
@@ -210,4 +211,116 @@ TEST_CASE("failure paths give clear exceptions", "[cvode][errors]") {
   cv2.reset(0.0, capstone_initial_state());
   cv2.advance(10.0);
   CHECK(cv2.time() == 10.0);
+}
+
+TEST_CASE("continuous control over the whole mission: CVODE against fine RK4 at every second", "[cvode][events]") {
+  // The same continuous law in both; RK4 at 0.01 s switches modes and the MRP branch after the
+  // step that crosses, so its error is dominated by the steps that straddle a discontinuity:
+  // first order in dt (measured 2.9e-4 rad at dt = 0.02 s, 1.5e-4 at 0.01 s).
+  // Sampled every second, so the samples just after each mode change are compared too.
+  SimulationConfig cfg;
+  cfg.timing = ControlTiming::continuous;
+  CvodeIntegrator cv(body, tight(1e-11));
+  Rk4Integrator rk(body, {0.01});
+  const SimulationResult a = simulate(cfg, cv), b = simulate(cfg, rk);
+  REQUIRE(a.samples.size() == b.samples.size());
+  REQUIRE(a.mode_switches.size() == 5);
+  REQUIRE(b.mode_switches.size() == 5);
+  double worst = 0, worst_t = 0;
+  for (std::size_t i = 0; i < a.samples.size(); ++i) {
+    const double d = attitude_diff(a.samples[i].x.head<3>(), b.samples[i].x.head<3>());
+    if (d > worst) worst = d, worst_t = a.samples[i].t;
+    REQUIRE(a.samples[i].mode == b.samples[i].mode);
+  }
+  INFO("worst attitude difference " << worst << " rad at t = " << worst_t << " s");
+  CHECK(worst < 5e-4);  // a missed event costs degrees (a disabled branch event: 138 degrees)
+  for (std::size_t i = 1; i < 5; ++i) CHECK(std::abs(a.mode_switches[i].t - b.mode_switches[i].t) <= 0.01 + 1e-9);
+  // Events: every root restarts CVODE (and installing the law once); the roots are the MRP
+  // switches, the four mode changes and the 180-degree flips of sigma_B/R's branch, of which
+  // this mission has at least one.
+  CHECK(a.stats.restarts == a.stats.root_events + 1);
+  const long long branch_flips = a.stats.root_events - a.stats.mrp_switches - 4;
+  CHECK(branch_flips >= 1);
+  // as many MRP switches as RK4 makes on the same trajectory
+  CHECK(a.stats.mrp_switches == b.stats.mrp_switches);
+}
+
+TEST_CASE("|sigma_BN| <= 1 at every sample of every integrator", "[events]") {
+  for (const ControlTiming timing : {ControlTiming::sampled, ControlTiming::continuous}) {
+    SimulationConfig cfg;
+    cfg.timing = timing;
+    cfg.final_time_s = timing == ControlTiming::sampled ? 6500.0 : 2500.0;
+    for (IntegratorKind kind : kAllIntegrators) {
+      IntegratorConfig ic;
+      ic.kind = kind;
+      auto integ = make_integrator(ic, body);
+      const SimulationResult r = simulate(cfg, *integ);
+      double worst = 0;
+      for (const Sample& s : r.samples) worst = std::max(worst, s.x.head<3>().norm());
+      INFO(integ->name() << (timing == ControlTiming::sampled ? " sampled" : " continuous"));
+      CHECK(worst <= 1.0 + 1e-12);  // a located switch lands on |sigma| = 1 to the root tolerance
+      CHECK(r.stats.mrp_switches > 0);
+    }
+  }
+}
+
+TEST_CASE("MRP switch times against the exact solution's crossings of |sigma| = 1", "[cvode][events]") {
+  // The exact attitude's quaternion, followed continuously, changes the sign of beta0 where
+  // the short MRP set flips (|sigma| = 1). Bracket each crossing to 1e-9 s by bisection, then
+  // check that CVODE (root-finding) and CVODE BDF have switched just after it and not just before.
+  const EulerPoinsot exact(capstone_inertia(), capstone_initial_state());
+  std::vector<double> crossings;
+  Vec4 prev = dcm_to_quat(exact.dcm_BN(0.0));
+  for (double t = 0.5; t <= 1500.0; t += 0.5) {
+    Vec4 q = dcm_to_quat(exact.dcm_BN(t));
+    if (q.dot(prev) < 0) q = -q;
+    if (q[0] * prev[0] < 0) {
+      double lo = t - 0.5, hi = t;
+      const double sign_lo = prev[0];
+      Vec4 ql = prev;
+      while (hi - lo > 1e-9) {
+        const double mid = 0.5 * (lo + hi);
+        Vec4 qm = dcm_to_quat(exact.dcm_BN(mid));
+        if (qm.dot(ql) < 0) qm = -qm;
+        if (qm[0] * sign_lo > 0) lo = mid, ql = qm;
+        else hi = mid;
+      }
+      crossings.push_back(0.5 * (lo + hi));
+    }
+    prev = q;
+  }
+  REQUIRE(crossings.size() >= 3);
+  CvodeSettings bdf = tight(1e-11);
+  bdf.method = CvodeMethod::bdf;
+  for (const CvodeSettings& s : {tight(1e-11), bdf}) {
+    CvodeIntegrator cv(body, s);
+    cv.reset(0.0, capstone_initial_state());
+    long long seen = 0;
+    for (double tc : crossings) {
+      // the trajectory's error (~1e-9 rad at rate ~0.05 rad/s) moves the crossing by ~1e-7 s
+      cv.advance(tc - 1e-5);
+      INFO(method_name(s.method) << ": crossing at " << tc << " s");
+      CHECK(cv.stats().mrp_switches == seen);
+      cv.advance(tc + 1e-5);
+      CHECK(cv.stats().mrp_switches == seen + 1);
+      seen = cv.stats().mrp_switches;
+      CHECK(cv.state().head<3>().norm() <= 1.0 + 1e-9);
+    }
+  }
+}
+
+TEST_CASE("error-test failures are counted, CVODE and ARKODE", "[cvode][arkode]") {
+  // Torque-free over 6500 s in one call at rtol 1e-6: the step-size controllers overshoot now
+  // and then (measured: CVODE Adams and ARKODE dopri5 both reject a few dozen steps).
+  ArkodeSettings as;
+  as.rtol = 1e-6;
+  CvodeIntegrator cv(body, tight(1e-6));
+  ArkodeIntegrator ark(body, as);
+  for (Integrator* integ : {static_cast<Integrator*>(&cv), static_cast<Integrator*>(&ark)}) {
+    integ->reset(0.0, capstone_initial_state());
+    integ->advance(6500.0);
+    INFO(integ->name() << ": " << integ->stats().error_test_failures << " failures in " << integ->stats().steps << " steps");
+    CHECK(integ->stats().error_test_failures > 0);
+    CHECK(integ->stats().error_test_failures < integ->stats().steps / 10);
+  }
 }

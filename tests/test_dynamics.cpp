@@ -84,12 +84,12 @@ TEST_CASE("the last RK4 step is clipped to the final time", "[rk4]") {
   CHECK(rk.time() == 10.5);
   CHECK(rk.stats().steps == 11);
   CHECK(rk.stats().rhs_evals == 44);
-  // equal to ten steps of 1 s and one of 0.5 s done by hand
+  // equal to ten steps of 1 s and one of 0.5 s done by hand (rounded differently: a few ulps)
   auto f = [](double, const State& x) { return body.derivative(x, Vec3::Zero()); };
   State x = capstone_initial_state();
-  for (int i = 0; i < 10; ++i) x = rk4_step(f, i, x, 1.0);
-  x = rk4_step(f, 10.0, x, 0.5);
-  CHECK(max_abs_diff(rk.state(), x) == 0.0);
+  for (int i = 0; i < 10; ++i) x = test::rk4_by_hand(f, i, x, 1.0);
+  x = test::rk4_by_hand(f, 10.0, x, 0.5);
+  CHECK(max_abs_diff(rk.state(), x) < 1e-15);
 }
 
 TEST_CASE("torque-free RK4 dt = 1 s over 6500 s: the energy loss", "[rk4][invariants]") {
@@ -109,16 +109,21 @@ TEST_CASE("torque-free RK4 dt = 1 s over 6500 s: the energy loss", "[rk4][invari
   CHECK(rk.state().head<3>().norm() <= 1.0);
 }
 
-TEST_CASE("analytic Jacobian against central differences", "[dynamics]") {
+TEST_CASE("analytic Jacobian against central differences, principal and general inertia", "[dynamics]") {
   const State x = make_state(Vec3(0.3, -0.2, 0.5), Vec3(0.02, -0.03, 0.01));
-  const Mat6 j = body.jacobian(x);
-  const double h = 1e-6;
-  for (int c = 0; c < 6; ++c) {
-    State e = State::Zero();
-    e[c] = h;
-    const State col = (body.derivative(x + e, Vec3::Zero()) - body.derivative(x - e, Vec3::Zero())) / (2 * h);
-    // truncation O(h^2) ~ 1e-12, rounding eps/h ~ 1e-10 times |f| ~ 1e-2
-    CHECK(max_abs_diff(col, j.col(c)) < 1e-10);
+  const Mat3 C = mrp_to_dcm(Vec3(0.1, 0.2, -0.3));
+  const RigidBody turned(C * capstone_inertia() * C.transpose());  // a full (non-diagonal) [I]
+  for (const RigidBody* b : {&body, &turned}) {
+    const Mat6 j = b->jacobian(x);
+    const double h = 1e-6;
+    for (int c = 0; c < 6; ++c) {
+      State e = State::Zero();
+      e[c] = h;
+      const State col = (b->derivative(x + e, Vec3::Zero()) - b->derivative(x - e, Vec3::Zero())) / (2 * h);
+      // truncation O(h^2) ~ 1e-12, rounding eps/h ~ 1e-10 times |f| ~ 1e-2
+      INFO((b == &body ? "principal" : "general") << " inertia, column " << c);
+      CHECK(max_abs_diff(col, j.col(c)) < 1e-10);
+    }
   }
 }
 
@@ -150,6 +155,14 @@ TEST_CASE("the right-hand side is Euler's equations and the MRP kinematics, any 
   const State general = turned.derivative(xt, C * u);
   // [I]^-1 of a full matrix: conditioning 2, so a few ulps more than above
   CHECK(max_abs_diff(general.tail<3>(), C * omega_dot) < 1e-16);
+  // and the MRP kinematics on the general path, written out for the turned rate
+  const Vec3 wt = C * w;
+  const double swt = s.dot(wt);
+  Vec3 sigma_dot_t;
+  sigma_dot_t << (1 - ss) * wt[0] + 2 * (s[1] * wt[2] - s[2] * wt[1]) + 2 * swt * s[0],
+      (1 - ss) * wt[1] + 2 * (s[2] * wt[0] - s[0] * wt[2]) + 2 * swt * s[1],
+      (1 - ss) * wt[2] + 2 * (s[0] * wt[1] - s[1] * wt[0]) + 2 * swt * s[2];
+  CHECK(max_abs_diff(general.head<3>(), 0.25 * sigma_dot_t) < 1e-17);
 }
 
 TEST_CASE("RK4 reports the largest rotation per step, max |omega| dt", "[rk4]") {

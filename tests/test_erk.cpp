@@ -165,6 +165,7 @@ TEST_CASE("MRP switches: erk and arkode switch as often as RK4, and sigma stays 
     CHECK(i->stats().mrp_switches == rk.stats().mrp_switches);
     CHECK(max_norm <= 1.0);
     CHECK(i->stats().root_events == 0);  // switched after a step, not at a located root
+    CHECK(i->stats().restarts == 0);     // and a switch is not a restart (the input never changed)
   }
 }
 
@@ -287,4 +288,30 @@ TEST_CASE("continuous control runs on erk and arkode and agrees with CVODE", "[e
     CHECK(b.mode_switches[i].t == Approx(a.mode_switches[i].t).margin(1e-6));
   // ARKODE locates the events on its degree-5 interpolant: ~1e-8 there, not 1e-11
   CHECK(attitude_diff(a.samples.back().x.head<3>(), b.samples.back().x.head<3>()) < 1e-6);
+}
+
+TEST_CASE("erk evaluates each stage at its own time: a time-dependent torque", "[erk]") {
+  // A smooth torque u(t) inside the right-hand side, no events: erk at h = 1 s must agree with
+  // CVODE at rtol 1e-13 to their truncation errors (measured 4e-11 for dopri5, 6e-12 for
+  // fehlberg8: CVODE's share); every stage taken at the step's start time misses by 4e-2.
+  struct Sine final : ContinuousLaw {
+    Vec3 torque(double t, const State&) const override { return Vec3(1e-3 * std::sin(0.05 * t), -5e-4 * std::cos(0.03 * t), 0.0); }
+    int num_events() const override { return 0; }
+    void event_functions(double, const State&, double*) const override {}
+    void update(double, const State&) override {}
+  } law;
+  CvodeSettings cs;
+  cs.rtol = 1e-13;
+  CvodeIntegrator cv(body, cs);
+  cv.reset(0.0, capstone_initial_state());
+  cv.set_law(&law);
+  cv.advance(500.0);
+  for (ErkMethod m : kMethods) {
+    auto erk = fixed(true, m, 1.0);
+    erk->reset(0.0, capstone_initial_state());
+    erk->set_law(&law);
+    erk->advance(500.0);
+    INFO(erk_method_name(m));
+    CHECK(attitude_diff(erk->state().head<3>(), cv.state().head<3>()) < 1e-10);
+  }
 }
