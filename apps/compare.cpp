@@ -35,7 +35,7 @@ IntegratorConfig integrator_spec(Scenario scenario, const std::string& spec, con
   const auto colon = spec.find(':');
   const std::string kind = spec.substr(0, colon);
   if (!integrator_from_name(kind))
-    throw InputError(fmt::format("{}: \"{}\" is not an integrator (rk4, erk, cvode, arkode)", option, kind));
+    throw InputError(fmt::format("{}: \"{}\" is not an integrator (rk4, erk, cvode, arkode, splitting)", option, kind));
   if (kind != scenario.integrator) scenario.method.reset();  // the file's method belonged to its integrator
   scenario.integrator = kind;
   if (colon != std::string::npos) scenario.method = spec.substr(colon + 1);

@@ -25,12 +25,14 @@ struct Overrides {
   void add_to(CLI::App* cmd) {
     if (!runs_two)
       cmd->add_option("--integrator", integrator,
-                      "rk4 (the course's reference) | erk (native high-order RK) | cvode | arkode")
-          ->check(CLI::IsMember({"rk4", "erk", "cvode", "arkode"}));
+                      "rk4 (the course's reference) | erk (native high-order RK) | cvode | arkode | splitting "
+                      "(Lie-Poisson)")
+          ->check(CLI::IsMember({"rk4", "erk", "cvode", "arkode", "splitting"}));
     if (!runs_two)
-      cmd->add_option("--method", method, "cvode: adams | bdf; erk and arkode: dopri5 | verner6 | fehlberg8")
-          ->check(CLI::IsMember({"adams", "bdf", "dopri5", "verner6", "fehlberg8"}));
-    cmd->add_option("--dt", dt, "rk4 and erk step [s] (default 1)");
+      cmd->add_option("--method", method,
+                      "cvode: adams | bdf; erk and arkode: dopri5 | verner6 | fehlberg8; splitting: lp2 | lp4 | exact")
+          ->check(CLI::IsMember({"adams", "bdf", "dopri5", "verner6", "fehlberg8", "lp2", "lp4", "exact"}));
+    cmd->add_option("--dt", dt, "rk4, erk and splitting step [s] (default 1)");
     cmd->add_option("--rtol", rtol, "cvode and arkode relative tolerance (default 1e-10)");
     cmd->add_option("--atol", atol, "cvode and arkode absolute tolerance of sigma and omega (default 1e-2 rtol, 1e-4 rtol)");
     cmd->add_option("--atol-omega", atol_omega, "cvode and arkode absolute tolerance of omega only [rad/s]");
@@ -77,8 +79,8 @@ struct Overrides {
       only_for(atol.has_value(), "--atol", "--integrator cvode or arkode");
       only_for(atol_omega.has_value(), "--atol-omega", "--integrator cvode or arkode");
     }
-    if (!fixed) only_for(dt.has_value(), "--dt", "--integrator rk4 or erk");
-    if (!methods) only_for(!method.empty(), "--method", "--integrator erk, cvode or arkode");
+    if (!fixed) only_for(dt.has_value(), "--dt", "--integrator rk4, erk or splitting");
+    if (!methods) only_for(!method.empty(), "--method", "--integrator erk, cvode, arkode or splitting");
   }
 };
 
@@ -153,8 +155,9 @@ int cmd_run(const Scenario& s, const std::string& label, const std::string& out_
 int main(int argc, char** argv) {
   CLI::App app{
       "marsatt: a high-accuracy attitude propagator for a nano-satellite in low Mars orbit.\n"
-      "One right-hand side, four integrators: rk4 (the course's reference), erk (native fixed-step\n"
-      "high-order Runge-Kutta on SUNDIALS' tables), and SUNDIALS cvode and arkode (error-controlled)."};
+      "One right-hand side, five integrators: rk4 (the course's reference), erk (native fixed-step\n"
+      "high-order Runge-Kutta on SUNDIALS' tables), SUNDIALS cvode and arkode (error-controlled), and\n"
+      "splitting (Lie-Poisson, structure-preserving)."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "marsatt 0.1.0");
 

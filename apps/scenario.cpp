@@ -82,13 +82,17 @@ std::vector<Section> bind(Scenario& s) {
          {}, C::positive}}},
       {"integrator",
        "rk4 (the course's reference), erk (native fixed-step high-order RK), cvode or arkode (SUNDIALS,\n"
-       "# error-controlled).",
-       {{"kind", &s.integrator, "rk4 | erk | cvode | arkode", {"rk4", "erk", "cvode", "arkode"}},
-        {"dt_s", &s.dt_s, "rk4 and erk step [s] (erk: must divide period_s)", {}, C::positive},
+       "# error-controlled), splitting (Lie-Poisson, structure-preserving; sampled control only).",
+       {{"kind", &s.integrator, "rk4 | erk | cvode | arkode | splitting", {"rk4", "erk", "cvode", "arkode", "splitting"}},
+        {"dt_s", &s.dt_s, "rk4, erk and splitting step [s] (erk, splitting: must divide period_s)", {}, C::positive},
         {"switch_mrp", &s.switch_mrp, "switch sigma_B/N to the shadow set when |sigma| > 1"},
         {"method", &s.method,
-         "cvode: adams | bdf (default adams); erk, arkode: dopri5 | verner6 | fehlberg8 (default verner6, dopri5)",
-         {"adams", "bdf", "dopri5", "verner6", "fehlberg8"}},
+         "cvode: adams | bdf (default adams); erk, arkode: dopri5 | verner6 | fehlberg8 (default verner6, dopri5); "
+         "splitting: lp2 | lp4 | exact (default lp2)",
+         {"adams", "bdf", "dopri5", "verner6", "fehlberg8", "lp2", "lp4", "exact"}},
+        {"axis_order", &s.axis_order,
+         "splitting: the principal axes of the Strang composition, outermost first, by moment (min, mid, max joined "
+         "by '-')"},
         {"rtol", &s.rtol, "cvode and arkode relative tolerance", {}, C::positive},
         {"atol_sigma", &s.atol_sigma, "cvode and arkode absolute tolerance of sigma (default 1e-2 rtol)", {},
          C::positive},
@@ -243,6 +247,8 @@ std::string key_of_setting(const std::string& setting) {
       {"max_damping", "control.max_damping"},
       {"rk4.dt_s", "integrator.dt_s"},
       {"erk.dt_s", "integrator.dt_s"},
+      {"splitting.dt_s", "integrator.dt_s"},
+      {"splitting.axis_order", "integrator.axis_order"},
       {"cvode.rtol", "integrator.rtol"},
       {"cvode.atol_sigma", "integrator.atol_sigma"},
       {"cvode.atol_omega", "integrator.atol_omega_rad_s"},
@@ -415,6 +421,9 @@ IntegratorConfig Scenario::integrator_config() const {
   c.arkode.max_total_steps = max_total_steps;
   c.arkode.max_step_s = max_step_s;
   c.arkode.switch_mrp = switch_mrp;
+  if (method && c.kind == IntegratorKind::splitting) c.splitting.method = *splitting_method_from_name(*method);
+  c.splitting.dt_s = dt_s;
+  c.splitting.axis_order = axis_order;
   try {
     c.validate();
   } catch (const InvalidSetting& e) {
@@ -422,11 +431,13 @@ IntegratorConfig Scenario::integrator_config() const {
   } catch (const std::invalid_argument& e) {  // a check that names no setting
     throw error("scenario", e.what());
   }
-  if (c.kind == IntegratorKind::erk && timing == "sampled") {
+  if (!takes_continuous_law(c.kind) && timing == "continuous")
+    throw error("control.timing", integrator + " takes sampled control only (a torque held over each step)");
+  if ((c.kind == IntegratorKind::erk || c.kind == IntegratorKind::splitting) && timing == "sampled") {
     const double n = std::round(control_period_s / dt_s);
     if (!(n >= 1.0 && std::abs(n * dt_s - control_period_s) <= 1e-9 * control_period_s))
-      throw error("integrator.dt_s", fmt::format("erk step h ({} s) must divide the control period ({} s)", num(dt_s),
-                                                 num(control_period_s)));
+      throw error("integrator.dt_s", fmt::format("{} step h ({} s) must divide the control period ({} s)", integrator,
+                                                 num(dt_s), num(control_period_s)));
   }
   // ~100 ns per RK4 step (~300 for erk): 1e9 steps is minutes; refuse more rather than hang.
   if (is_fixed_step(c.kind) && final_time_s / std::min(dt_s, control_period_s) > 1e9)

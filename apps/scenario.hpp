@@ -52,12 +52,13 @@ struct Scenario {
   double final_time_s = 6500.0;
   double output_interval_s = 1.0;
 
-  std::string integrator = "rk4";  // rk4 | erk | cvode | arkode
+  std::string integrator = "rk4";  // rk4 | erk | cvode | arkode | splitting
   double dt_s = 1.0;
   bool switch_mrp = true;
-  /// adams | bdf (cvode), dopri5 | verner6 | fehlberg8 (erk, arkode); unset: the integrator's
-  /// default (adams, verner6, dopri5); rk4 has none.
+  /// adams | bdf (cvode), dopri5 | verner6 | fehlberg8 (erk, arkode), lp2 | lp4 | exact
+  /// (splitting); unset: the integrator's default (adams, verner6, dopri5, lp2); rk4 has none.
   std::optional<std::string> method;
+  std::string axis_order = "min-max-mid";  // splitting
   double rtol = 1e-10;
   std::optional<double> atol_sigma;
   std::optional<double> atol_omega_rad_s;

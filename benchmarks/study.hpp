@@ -120,6 +120,10 @@ inline IntegratorConfig make_config(IntegratorKind kind, const std::string& meth
       if (!method.empty()) c.arkode.method = *erk_method_from_name(method);
       c.arkode.rtol = setting;
       break;
+    case IntegratorKind::splitting:
+      if (!method.empty()) c.splitting.method = *splitting_method_from_name(method);
+      c.splitting.dt_s = setting;
+      break;
   }
   return c;
 }

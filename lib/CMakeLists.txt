@@ -15,6 +15,7 @@ add_library(marsatt
   src/integrators/sundials.cpp
   src/integrators/cvode.cpp
   src/integrators/arkode.cpp
+  src/integrators/splitting.cpp
 )
 target_include_directories(marsatt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(marsatt PUBLIC Eigen3::Eigen PRIVATE Boost::headers fmt::fmt)

@@ -12,6 +12,7 @@ add_executable(marsatt_tests
   test_euler_poinsot.cpp
   test_erk.cpp
   test_app.cpp
+  test_splitting.cpp
 )
 target_link_libraries(marsatt_tests PRIVATE marsatt marsatt_app Catch2::Catch2)
 # GCC 12 with the sanitizers warns about std::regex inside Catch2's own main (a known false

@@ -16,7 +16,7 @@
 namespace {
 
 // The scenario's run, shortened so that one input costs milliseconds: at most 20 control
-// periods and 2000 fixed steps (rk4, erk), and a step budget of 20 000 (cvode, arkode).
+// periods and 2000 fixed steps (rk4, erk, splitting), and a step budget of 20 000 (cvode, arkode).
 void short_run(const marsatt::app::Scenario& s) {
   marsatt::SimulationConfig cfg = s.simulation();
   marsatt::IntegratorConfig ic = s.integrator_config();

@@ -241,6 +241,9 @@ std::map<std::string, double> fields(const Scenario& s) {
   f["arkode.max_total_steps"] = static_cast<double>(i.arkode.max_total_steps);
   f["arkode.max_step"] = i.arkode.max_step_s;
   f["arkode.switch"] = i.arkode.switch_mrp;
+  f["splitting.method"] = static_cast<double>(i.splitting.method);
+  f["splitting.dt"] = i.splitting.dt_s;
+  f["splitting.axis_order"] = static_cast<double>(std::hash<std::string>{}(i.splitting.axis_order) % 1000003);
   return f;
 }
 
@@ -285,7 +288,12 @@ TEST_CASE("every scenario key changes exactly its own fields", "[app][scenario]"
       {"[simulation]\nfinal_time_s = 100.0", {{"final_time", 100.0}}},
       {"[simulation]\noutput_interval_s = 2.0", {{"output_interval", 2.0}}},
       {"[integrator]\nkind = \"cvode\"", {{"kind", static_cast<double>(IntegratorKind::cvode)}}},
-      {"[integrator]\ndt_s = 0.5", {{"rk4.dt", 0.5}, {"erk.dt", 0.5}}},
+      {"[integrator]\ndt_s = 0.5", {{"rk4.dt", 0.5}, {"erk.dt", 0.5}, {"splitting.dt", 0.5}}},
+      {"[integrator]\naxis_order = \"min-mid-max\"",
+       {{"splitting.axis_order", static_cast<double>(std::hash<std::string>{}("min-mid-max") % 1000003)}}},
+      {"[integrator]\nkind = \"splitting\"\nmethod = \"lp4\"",
+       {{"kind", static_cast<double>(IntegratorKind::splitting)},
+        {"splitting.method", static_cast<double>(SplittingMethod::lp4)}}},
       {"[integrator]\nswitch_mrp = false",
        {{"rk4.switch", 0}, {"erk.switch", 0}, {"cvode.switch", 0}, {"arkode.switch", 0}}},
       {"[integrator]\nkind = \"erk\"\nmethod = \"fehlberg8\"",

@@ -251,6 +251,7 @@ TEST_CASE("|sigma_BN| <= 1 at every sample of every integrator", "[events]") {
     cfg.timing = timing;
     cfg.final_time_s = timing == ControlTiming::sampled ? 6500.0 : 2500.0;
     for (IntegratorKind kind : kAllIntegrators) {
+      if (timing == ControlTiming::continuous && !takes_continuous_law(kind)) continue;
       IntegratorConfig ic;
       ic.kind = kind;
       auto integ = make_integrator(ic, body);

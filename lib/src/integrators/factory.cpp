@@ -10,6 +10,7 @@ std::string_view integrator_name(IntegratorKind k) {
     case IntegratorKind::erk: return "erk";
     case IntegratorKind::cvode: return "cvode";
     case IntegratorKind::arkode: return "arkode";
+    case IntegratorKind::splitting: return "splitting";
   }
   return "?";
 }
@@ -26,6 +27,7 @@ std::vector<std::string> integrator_methods(IntegratorKind k) {
     case IntegratorKind::cvode: return {"adams", "bdf"};
     case IntegratorKind::erk:
     case IntegratorKind::arkode: return {"dopri5", "verner6", "fehlberg8"};
+    case IntegratorKind::splitting: return {"lp2", "lp4", "exact"};
   }
   return {};
 }
@@ -36,6 +38,7 @@ void IntegratorConfig::validate() const {
     case IntegratorKind::erk: erk.validate(); break;
     case IntegratorKind::cvode: cvode.validate(); break;
     case IntegratorKind::arkode: arkode.validate(); break;
+    case IntegratorKind::splitting: splitting.validate(); break;
   }
 }
 
@@ -45,6 +48,7 @@ std::string IntegratorConfig::method() const {
     case IntegratorKind::erk: return std::string(erk_method_name(erk.method));
     case IntegratorKind::cvode: return std::string(method_name(cvode.method));
     case IntegratorKind::arkode: return std::string(erk_method_name(arkode.method));
+    case IntegratorKind::splitting: return std::string(splitting_method_name(splitting.method));
   }
   return "";
 }
@@ -57,6 +61,7 @@ std::string IntegratorConfig::label() const {
     case IntegratorKind::arkode:
       return arkode.fixed_step_s > 0.0 ? fmt::format("arkode {} h={}s", method(), arkode.fixed_step_s)
                                        : fmt::format("arkode {} rtol={}", method(), arkode.rtol);
+    case IntegratorKind::splitting: return fmt::format("splitting {} dt={}s", method(), splitting.dt_s);
   }
   return "";
 }
@@ -67,6 +72,7 @@ std::unique_ptr<Integrator> make_integrator(const IntegratorConfig& config, cons
     case IntegratorKind::erk: return std::make_unique<ErkIntegrator>(body, config.erk);
     case IntegratorKind::cvode: return std::make_unique<CvodeIntegrator>(body, config.cvode);
     case IntegratorKind::arkode: return std::make_unique<ArkodeIntegrator>(body, config.arkode);
+    case IntegratorKind::splitting: return std::make_unique<SplittingIntegrator>(body, config.splitting);
   }
   return nullptr;
 }

@@ -1,0 +1,221 @@
+#include "marsatt/integrators/splitting.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "marsatt/errors.hpp"
+#include "marsatt/euler_poinsot.hpp"
+#include "marsatt/kinematics.hpp"
+
+namespace marsatt {
+
+namespace {
+
+// MRP -> quaternion (beta0 scalar first): no square root.
+Vec4 quat_of_mrp(const Vec3& s) {
+  const double s2 = s.squaredNorm(), d = 1.0 / (1.0 + s2);
+  return Vec4((1.0 - s2) * d, 2.0 * s[0] * d, 2.0 * s[1] * d, 2.0 * s[2] * d);
+}
+
+// The short MRP set of a quaternion: no square root.
+Vec3 short_mrp_of_quat(const Vec4& q) {
+  const double sign = q[0] < 0.0 ? -1.0 : 1.0;
+  return (sign / (1.0 + sign * q[0])) * q.tail<3>();
+}
+
+// beta(FN) of [FN] = [FB][BN] from a = beta(FB), b = beta(BN) (Schaub & Junkins' product).
+Vec4 compose(const Vec4& a, const Vec4& b) {
+  Vec4 r;
+  r[0] = a[0] * b[0] - a.tail<3>().dot(b.tail<3>());
+  r.tail<3>() = a[0] * b.tail<3>() + b[0] * a.tail<3>() - a.tail<3>().cross(b.tail<3>());
+  return r;
+}
+
+// The exact flow of H_i = Pi_i^2 / (2 I_i) for time h: the body frame turns about principal
+// axis i by phi = h Pi_i / I_i, so Pi <- M_i(phi) Pi and [PN] <- M_i(phi) [PN] (M_i the
+// elementary rotation DCM), the quaternion by beta_i(phi) = (cos phi/2, sin phi/2 e_i).
+void rotate(int i, double h, const Vec3& moments, Vec3& Pi, Vec4& q) {
+  const double half = 0.5 * h * Pi[i] / moments[i];
+  const double sh = std::sin(half), ch = std::cos(half);
+  const double s = 2.0 * sh * ch, c = 1.0 - 2.0 * sh * sh;  // sin, cos of the full angle
+  const int j = (i + 1) % 3, k = (i + 2) % 3;
+  const double pj = Pi[j], pk = Pi[k];
+  Pi[j] = c * pj + s * pk;
+  Pi[k] = -s * pj + c * pk;
+  const double q0 = q[0], qi = q[1 + i], qj = q[1 + j], qk = q[1 + k];
+  q[0] = ch * q0 - sh * qi;
+  q[1 + i] = ch * qi + sh * q0;
+  q[1 + j] = ch * qj + sh * qk;
+  q[1 + k] = ch * qk - sh * qj;
+}
+
+// The symmetric Strang step of the free body: A_a(h/2) A_b(h/2) A_c(h) A_b(h/2) A_a(h/2).
+void strang(const std::array<int, 3>& ax, double h, const Vec3& moments, Vec3& Pi, Vec4& q) {
+  rotate(ax[0], 0.5 * h, moments, Pi, q);
+  rotate(ax[1], 0.5 * h, moments, Pi, q);
+  rotate(ax[2], h, moments, Pi, q);
+  rotate(ax[1], 0.5 * h, moments, Pi, q);
+  rotate(ax[0], 0.5 * h, moments, Pi, q);
+}
+
+}  // namespace
+
+std::string_view splitting_method_name(SplittingMethod m) {
+  switch (m) {
+    case SplittingMethod::lp2: return "lp2";
+    case SplittingMethod::lp4: return "lp4";
+    case SplittingMethod::exact: return "exact";
+  }
+  return "?";
+}
+
+std::optional<SplittingMethod> splitting_method_from_name(std::string_view name) {
+  for (SplittingMethod m : {SplittingMethod::lp2, SplittingMethod::lp4, SplittingMethod::exact})
+    if (name == splitting_method_name(m)) return m;
+  return std::nullopt;
+}
+
+namespace {
+// "max-min-mid" -> the ranks (0 = min, 1 = mid, 2 = max), outermost first; nullopt when it is
+// not a permutation of min, mid, max.
+std::optional<std::array<int, 3>> parse_axis_order(const std::string& text) {
+  std::array<int, 3> ranks{};
+  std::size_t pos = 0;
+  for (int n = 0; n < 3; ++n) {
+    const std::size_t dash = text.find('-', pos);
+    const std::string word = text.substr(pos, dash == std::string::npos ? std::string::npos : dash - pos);
+    if (word == "min") ranks[n] = 0;
+    else if (word == "mid") ranks[n] = 1;
+    else if (word == "max") ranks[n] = 2;
+    else return std::nullopt;
+    if ((n < 2) != (dash != std::string::npos)) return std::nullopt;
+    pos = dash + 1;
+  }
+  if (ranks[0] == ranks[1] || ranks[1] == ranks[2] || ranks[0] == ranks[2]) return std::nullopt;
+  return ranks;
+}
+}  // namespace
+
+void SplittingSettings::validate() const {
+  if (!(std::isfinite(dt_s) && dt_s > 0.0))
+    throw InvalidSetting("splitting.dt_s", "splitting step dt must be a finite number > 0, got " + std::to_string(dt_s));
+  if (!parse_axis_order(axis_order))
+    throw InvalidSetting("splitting.axis_order", "splitting axis_order must be min, mid and max in some order joined "
+                                                 "by '-' (e.g. max-min-mid), got \"" + axis_order + "\"");
+}
+
+SplittingIntegrator::SplittingIntegrator(const RigidBody& body, const SplittingSettings& settings)
+    : Integrator(body), settings_(settings) {
+  settings_.validate();
+  const Mat3& I = body.inertia();
+  principal_is_body_ = I.isDiagonal(0.0);
+  if (principal_is_body_) {
+    dcm_BP_ = Mat3::Identity();
+    moments_ = I.diagonal();
+  } else {
+    const Eigen::SelfAdjointEigenSolver<Mat3> eig(I);
+    dcm_BP_ = eig.eigenvectors();
+    if (dcm_BP_.determinant() < 0.0) dcm_BP_.col(2) = -dcm_BP_.col(2);
+    moments_ = eig.eigenvalues();
+  }
+  q_BP_ = dcm_to_quat(dcm_BP_);
+  std::array<int, 3> by_size = {0, 1, 2};  // principal axes from the smallest moment up
+  std::stable_sort(by_size.begin(), by_size.end(), [&](int a, int b) { return moments_[a] < moments_[b]; });
+  const std::array<int, 3> ranks = *parse_axis_order(settings_.axis_order);
+  for (int n = 0; n < 3; ++n) axes_[n] = by_size[ranks[n]];
+}
+
+SplittingIntegrator::~SplittingIntegrator() = default;
+
+std::vector<std::pair<std::string, std::string>> SplittingIntegrator::settings() const {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", settings_.dt_s);
+  return {{"method", std::string(splitting_method_name(settings_.method))},
+          {"dt_s", buf},
+          {"axis_order", settings_.axis_order}};
+}
+
+void SplittingIntegrator::reset(double t0, const State& x0) {
+  t_ = t0;
+  x_ = x0;
+  stats_ = {};
+  max_rate_squared_ = 0.0;
+}
+
+void SplittingIntegrator::set_law(ContinuousLaw* law) {
+  if (law != nullptr)
+    throw std::invalid_argument("splitting takes sampled control only (a torque held over each step), not a continuous law");
+  law_ = nullptr;
+}
+
+void SplittingIntegrator::step_exact(double h) {
+  // kick h/2, the exact free flow for h, kick h/2, all in the body frame
+  const Vec3 dw = body_.inertia().ldlt().solve(0.5 * h * u_held_);
+  State x = x_;
+  x.tail<3>() += dw;
+  try {
+    x = EulerPoinsot(body_.inertia(), x).state(h);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(std::string("splitting exact: ") + e.what() + " at t = " + std::to_string(t_) + " s");
+  }
+  x.tail<3>() += dw;
+  x_ = x;  // EulerPoinsot hands back the short set
+}
+
+void SplittingIntegrator::advance(double t_end) {
+  if (t_end < t_) throw std::invalid_argument("splitting: cannot advance backwards in time");
+  const double dt = settings_.dt_s;
+  const bool exact = settings_.method == SplittingMethod::exact;
+  // lp2, lp4: the steps run on the principal-frame momentum Pi_P and the attitude quaternion
+  // beta(PN), followed continuously; sigma_BN (short set) and omega_BN_B are made from them at
+  // the end. A short-set switch is a sign change of beta(BN)'s scalar part.
+  Vec4 q = quat_of_mrp(x_.head<3>());  // beta(BN), beta0 >= 0
+  if (!principal_is_body_) q = compose(Vec4(q_BP_[0], -q_BP_[1], -q_BP_[2], -q_BP_[3]), q);
+  Vec3 Pi = moments_.cwiseProduct(dcm_BP_.transpose() * x_.tail<3>());
+  const Vec3 u_P = dcm_BP_.transpose() * u_held_;
+  auto scalar_BN = [&](const Vec4& q_PN) { return principal_is_body_ ? q_PN[0] : compose(q_BP_, q_PN)[0]; };
+  double beta0 = scalar_BN(q);
+  auto kick_drift_kick = [&](double hh) {
+    Pi += 0.5 * hh * u_P;
+    strang(axes_, hh, moments_, Pi, q);
+    Pi += 0.5 * hh * u_P;
+  };
+  const double cbrt2 = std::cbrt(2.0), g1 = 1.0 / (2.0 - cbrt2), g2 = -cbrt2 / (2.0 - cbrt2);  // Yoshida
+  while (t_ < t_end) {
+    const double remaining = t_end - t_;
+    const bool last = remaining <= dt * (1.0 + 1e-12);
+    const double h = last ? remaining : dt;
+    if (exact) {
+      max_rate_squared_ = std::max(max_rate_squared_, x_.tail<3>().squaredNorm());
+      const Vec4 q_before = quat_of_mrp(x_.head<3>());
+      step_exact(h);
+      // the short set switched when the quaternion, followed through the step (a turn of less
+      // than pi), changed sign: then the two short sets' quaternions have a negative dot
+      if (quat_of_mrp(x_.head<3>()).dot(q_before) < 0.0) ++stats_.mrp_switches;
+    } else {
+      max_rate_squared_ = std::max(max_rate_squared_, Pi.cwiseQuotient(moments_).squaredNorm());
+      if (settings_.method == SplittingMethod::lp2) {
+        kick_drift_kick(h);
+      } else {  // the triple jump: gamma1 + gamma2 + gamma1 = 1, symmetric, order 4
+        kick_drift_kick(g1 * h);
+        kick_drift_kick(g2 * h);
+        kick_drift_kick(g1 * h);
+      }
+      const double b0 = scalar_BN(q);
+      if ((b0 < 0.0) != (beta0 < 0.0)) ++stats_.mrp_switches;
+      beta0 = b0;
+    }
+    t_ = last ? t_end : t_ + h;
+    ++stats_.steps;
+  }
+  if (!exact) {
+    const Vec4 q_BN = principal_is_body_ ? q : compose(q_BP_, q);
+    x_.head<3>() = short_mrp_of_quat(q_BN / q_BN.norm());  // one normalisation per advance
+    x_.tail<3>() = dcm_BP_ * Pi.cwiseQuotient(moments_);
+  }
+  stats_.max_step_rotation_rad = std::sqrt(max_rate_squared_) * dt;
+}
+
+}  // namespace marsatt
