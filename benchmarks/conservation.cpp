@@ -31,9 +31,21 @@ int main(int argc, char** argv) try {
       {K::cvode, "adams", {1e-8, 1e-10, 1e-12}},
       {K::arkode, "dopri5", {1e-8, 1e-10, 1e-12}},
       {K::arkode, "fehlberg8", {1e-10, 1e-12}},
+      {K::splitting, "lp2", {0.25, 0.5, 1.0}},
+      {K::splitting, "lp4", {1.0, 2.0}},
+      {K::splitting, "exact", {10.0}},
   };
   const std::vector<SweepPoint> cases = sweep(series);
-  const std::vector<double> horizons = args.quick ? std::vector<double>{1300.0} : std::vector<double>{6500.0, 1e5};
+  // The long horizon: one setting per method, of comparable cost per simulated second
+  // (85-300 ns for the fixed steps, ~1.5 us for CVODE and ARKODE, ~1 us for exact at 10 s).
+  const std::vector<Series> long_series = {
+      {K::rk4, "", {1.0}},          {K::erk, "verner6", {2.0}},  {K::erk, "fehlberg8", {2.0}},
+      {K::cvode, "adams", {1e-10}}, {K::arkode, "dopri5", {1e-10}}, {K::splitting, "lp2", {1.0}},
+      {K::splitting, "lp4", {2.0}}, {K::splitting, "exact", {10.0}},
+  };
+  const double long_horizon = 1e6;
+  const std::vector<double> horizons =
+      args.quick ? std::vector<double>{1300.0} : std::vector<double>{6500.0, 1e5, long_horizon};
 
   std::string summary =
       "integrator,method,setting,horizon_s,rel_energy_error,rel_H_error,H_N_error,attitude_error_rad,omega_error_rad_s,"
@@ -42,12 +54,13 @@ int main(int argc, char** argv) try {
   std::string md = "| integrator | method | setting | horizon [s] | rel. energy error | rel. \\|H\\| error | attitude error [rad] | omega error [rad/s] | RHS evals | wall [s] |\n|---|---|---|---|---|---|---|---|---|---|\n";
   std::map<std::pair<std::string, double>, double> attitude;  // (label, horizon) -> max error
   std::map<std::pair<std::string, double>, double> energy_change;  // signed, at the horizon
+  std::map<std::pair<std::string, double>, double> h_n_error, energy_max;
   for (double tf : horizons) {
     // About 650 samples per run, every whole multiple of 10 s: every fixed step divides the
     // sampling interval, so no step is clipped at a sample time (the runs are exactly "dt = ...").
     const double dt_out = 10.0 * std::ceil(tf / 6500.0);
     const auto n_samples = static_cast<int>(std::ceil(tf / dt_out - 1e-9));
-    for (const SweepPoint& c : cases) {
+    for (const SweepPoint& c : tf == long_horizon ? sweep(long_series) : cases) {
       auto integ = make_integrator(c.ic, body);
       integ->reset(0.0, x0);
       double e_T = 0, e_H = 0, e_HN = 0, e_att = 0, e_w = 0;
@@ -70,6 +83,8 @@ int main(int argc, char** argv) try {
       }
       const double wall = seconds_since(t0);
       attitude[{c.ic.label(), tf}] = e_att;
+      h_n_error[{c.ic.label(), tf}] = e_HN;
+      energy_max[{c.ic.label(), tf}] = e_T;
       energy_change[{c.ic.label(), tf}] = body.kinetic_energy(integ->state()) / T0 - 1.0;
       const IntegratorStats& s = integ->stats();
       summary += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", integ->name(), c.ic.method(), g(c.setting), g(tf), g(e_T), g(e_H),
@@ -94,19 +109,28 @@ int main(int argc, char** argv) try {
   checks.within(attitude[{"cvode adams rtol=1e-12", h0}], 0.0, 2e-9 * h0 / 6500.0 + 1e-10,
                 "CVODE rtol 1e-12 attitude error [rad]");
   checks.within(attitude[{"erk fehlberg8 dt=2s", h0}], 0.0, 1e-12, "erk fehlberg8 dt 2 s attitude error [rad]");
+  // splitting: |H| and N_H to roundoff, the energy error bounded over every horizon
+  for (double tf : horizons) {
+    checks.within(h_n_error[{"splitting lp2 dt=1s", tf}], 0.0, 1e-12, fmt::format("splitting lp2 N_H error to {} s", g(tf)));
+    checks.within(energy_max[{"splitting lp2 dt=1s", tf}] / energy_max[{"splitting lp2 dt=1s", h0}], 0.0, 1.5,
+                  fmt::format("splitting lp2 energy error to {} s over that to {} s (bounded: ~1)", g(tf), g(h0)));
+  }
   write(args, "conservation.csv", summary);
   write(args, "conservation_series.csv", series_csv);
-  const double tf = horizons.front();
-  // One curve per integrator and method, at its middle setting, over the first horizon.
+  // Relative energy error and |H| error over the longest horizon, log-log, one curve per
+  // method (the long-horizon settings: comparable cost). Bounded errors are flat, drifting
+  // ones climb.
+  const double tf = horizons.back();
+  const std::vector<Series>& shown = args.quick ? series : long_series;
   std::string plots;
-  for (const char* col : {"6", "8"}) {
+  for (const char* col : {"6", "7"}) {
     plots += "plot ";
     bool first = true;
-    for (const Series& sr : series) {
+    for (const Series& sr : shown) {
       const double setting = sr.settings[sr.settings.size() / 2];
       const std::string name(integrator_name(sr.kind));
       const IntegratorConfig ic = make_config(sr.kind, sr.method, setting);
-      plots += fmt::format("{}{} skip 1 u (strcol(1) eq '{}' && strcol(2) eq '{}' && $3 == {} && $4 == {} ? $5 : 1/0):(${} > 0 ? ${} : 1/0) w l t '{} {}'",
+      plots += fmt::format("{}{} skip 1 u (strcol(1) eq '{}' && strcol(2) eq '{}' && $3 == {} && $4 == {} ? $5 : 1/0):(${} > 0 ? ${} : 1/0) w l lw 1.5 t '{} {}'",
                            first ? "" : ", ", first ? app::gnuplot_quoted(args.out_dir + "/conservation_series.csv") : "''",
                            name, sr.method, g(setting), g(tf), col, col, series_name(ic), setting_label(ic, setting));
       first = false;
@@ -116,21 +140,24 @@ int main(int argc, char** argv) try {
   plot(args, "conservation.png", fmt::format(R"(set terminal pngcairo size 1100,900 font ',10'
 set output @OUT@
 set datafile separator ','
-set multiplot layout 2,1 title 'Torque-free, {} s: errors against the exact Euler-Poinsot solution'
-set logscale y
+set multiplot layout 2,1 title 'Torque-free, {} s: invariants against the exact Euler-Poinsot solution' noenhanced
+set logscale xy
 set format y '%g'
+set format x '%g'
 set grid
 set key outside right noenhanced
-set ylabel 'relative energy error'
+set ylabel 'relative energy error |T/T0 - 1|' noenhanced
 {}
-set ylabel 'attitude error [rad]'
+set ylabel 'relative |H| error' noenhanced
 set xlabel 't [s]'
 {}
 unset multiplot
 )", g(tf), plots.substr(0, plots.find('\n')), plots.substr(plots.find('\n') + 1)));
   write(args, "conservation.md", "### Conservation (torque-free)\n\nMaximum over each run of the error against the exact solution, "
-        "sampled every 10 s over 6500 s and every 160 s over 1e5 s, multiples of every RK4 dt so that no step is clipped "
-        "(`build/benchmarks/study_conservation`). Machine: " + machine() + ".\n\n" + md +
+        "sampled every 10 s over 6500 s, every 160 s over 1e5 s and every 1540 s over 1e6 s (one setting per method "
+        "there), multiples of every fixed step so that no step is clipped (`build/benchmarks/study_conservation`). "
+        "Splitting and erk count no RHS evaluations in the same way: splitting evaluates none (its flows are "
+        "rotations). Machine: " + machine() + ".\n\n" + md +
         "\n![conservation](results/conservation.png)\n");
   return checks.exit_code();
 } catch (const std::exception& e) {

@@ -171,14 +171,14 @@ double best_wall_s(int repeats, F&& fn) {
 inline std::string plot_series(const std::string& path, const std::vector<Series>& series, const std::string& x,
                                const std::string& y, const std::string& filter = "1", int kind_col = 1) {
   std::string out;
-  const char* points[] = {"7", "5", "9", "11", "13", "4", "6", "8"};
+  const char* points[] = {"7", "5", "9", "11", "13", "4", "6", "8", "10", "12"};
   for (std::size_t i = 0; i < series.size(); ++i) {
     const Series& s = series[i];
     const std::string kind(integrator_name(s.kind));
     const std::string title = s.method.empty() ? kind : kind + " " + s.method;
     out += fmt::format("{}{} skip 1 u (strcol({}) eq '{}' && strcol({}) eq '{}' && {} ? {} : 1/0):{} w lp pt {} t '{}'",
                        i ? ", " : "", i ? "''" : app::gnuplot_quoted(path), kind_col, kind, kind_col + 1, s.method,
-                       filter, x, y, points[i % 8], title);
+                       filter, x, y, points[i % 10], title);
   }
   return out;
 }

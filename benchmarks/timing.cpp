@@ -44,7 +44,10 @@ IntegratorConfig config(int index) {
     case 5: c.kind = IntegratorKind::arkode, c.arkode.rtol = 1e-12; break;
     case 6: c.kind = IntegratorKind::cvode, c.cvode.rtol = 1e-10; break;
     case 7: c.kind = IntegratorKind::arkode, c.arkode.rtol = 1e-10; break;
-    default: c.kind = IntegratorKind::erk, c.erk.method = ErkMethod::fehlberg8, c.erk.dt_s = 2.0; break;
+    case 8: c.kind = IntegratorKind::erk, c.erk.method = ErkMethod::fehlberg8, c.erk.dt_s = 2.0; break;
+    case 9: c.kind = IntegratorKind::splitting, c.splitting.method = SplittingMethod::lp2; break;
+    case 10: c.kind = IntegratorKind::splitting, c.splitting.method = SplittingMethod::lp4; break;
+    default: c.kind = IntegratorKind::splitting, c.splitting.method = SplittingMethod::exact; break;
   }
   return c;
 }
@@ -63,10 +66,10 @@ void BM_Step(benchmark::State& st) {
     benchmark::DoNotOptimize(integ->state());
   }
   st.SetLabel(ic.label());
-  st.counters["rhs_per_step"] =
+  st.counters["rhs_per_step"] =  // splitting: none (its flows are rotations)
       static_cast<double>(integ->stats().rhs_evals) / static_cast<double>(integ->stats().steps);
 }
-BENCHMARK(BM_Step)->DenseRange(0, 3);
+BENCHMARK(BM_Step)->DenseRange(0, 3)->DenseRange(9, 11);
 
 // A peer a user could pick instead: Boost.Odeint's Fehlberg 7(8) stepper (13 stages, all
 // evaluated) on the same right-hand side, one 1 s step per iteration.
@@ -98,7 +101,7 @@ void BM_TorqueFree(benchmark::State& st) {
   }
   st.SetLabel(ic.label());
 }
-BENCHMARK(BM_TorqueFree)->DenseRange(0, 3)->Arg(8)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TorqueFree)->DenseRange(0, 3)->DenseRange(8, 10)->Unit(benchmark::kMillisecond);
 
 // The torque-free run from 0 to 6500 s in one call, per CVODE step.
 void BM_CvodeTorqueFree(benchmark::State& st) {
@@ -200,7 +203,7 @@ void BM_Mission(benchmark::State& st) {
   st.SetLabel(ic.label() + (st.range(1) == 0 ? ", 2 samples" : ", 6501 samples"));
   st.counters["rhs_evals"] = static_cast<double>(rhs);
 }
-BENCHMARK(BM_Mission)->ArgsProduct({{0, 1, 2, 3, 4, 5, 6, 7}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Mission)->ArgsProduct({{0, 1, 2, 3, 4, 5, 6, 7, 9, 10}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 // ARKODE through the bare C API against the adapter, on the same job: torque-free 6500 s in
 // 1 s segments with a Reset each (an input that changes every second, as the mission's does),

@@ -52,6 +52,9 @@ int main(int argc, char** argv) try {
       {K::cvode, "adams", rtols},
       {K::arkode, "dopri5", arkode_rtols},
       {K::arkode, "fehlberg8", arkode_rtols},
+      {K::splitting, "lp2", q ? std::vector<double>{1.0, 0.5} : std::vector<double>{1.0, 0.5, 0.25, 0.125}},
+      {K::splitting, "lp4", q ? std::vector<double>{2.0, 1.0} : std::vector<double>{2.0, 1.0, 0.5, 0.25}},
+      {K::splitting, "exact", q ? std::vector<double>{10.0} : std::vector<double>{10.0, 5.0}},
   };
   // Mission: the 1 s sampled control; fixed steps must divide it.
   const std::vector<Series> mission_series = {
@@ -62,6 +65,9 @@ int main(int argc, char** argv) try {
       {K::cvode, "adams", rtols},
       {K::arkode, "dopri5", arkode_rtols},
       {K::arkode, "fehlberg8", q ? std::vector<double>{1e-10} : std::vector<double>{1e-8, 1e-12}},
+      {K::splitting, "lp2", q ? std::vector<double>{1.0, 0.5} : std::vector<double>{1.0, 0.5, 0.25, 0.125}},
+      {K::splitting, "lp4", q ? std::vector<double>{1.0, 0.5} : std::vector<double>{1.0, 0.5, 0.25}},
+      {K::splitting, "exact", q ? std::vector<double>{1.0} : std::vector<double>{1.0, 0.5}},
   };
   const int repeats = q ? 1 : 3;
   SimulationConfig free_cfg;
@@ -124,6 +130,10 @@ int main(int argc, char** argv) try {
   checks.within(error_of("mission", "erk verner6 dt=1s"), 0.0, 2e-13, "mission erk verner6 dt 1 s error [rad] (measured 8.9e-14)");
   checks.within(d_finer, 0.0, 1e-13, "mission truth: distance to h/2 [rad]");
   checks.within(d_rk4, 0.0, 1e-13, "mission truth: distance to RK4 dt 1/64 s [rad]");
+  checks.within(error_of("torque_free", "splitting lp2 dt=1s") / error_of("torque_free", "splitting lp2 dt=0.5s"), 3, 5,
+                "torque-free splitting lp2 error ratio dt 1 s / 0.5 s (order 2: 4)");
+  checks.within(error_of("mission", "splitting lp4 dt=1s") / error_of("mission", "splitting lp4 dt=0.5s"), 11, 21,
+                "mission splitting lp4 error ratio dt 1 s / 0.5 s (order 4: 16)");
   std::string csv = "problem,integrator,method,setting,attitude_error_rad,rhs_evals,wall_s\n";
   std::string md = "| problem | integrator | setting | max attitude error [rad] | RHS evals | wall [ms] |\n|---|---|---|---|---|---|\n";
   for (const Point& p : pts) {
@@ -147,7 +157,8 @@ set ylabel 'max attitude error [rad]'
 )";
   for (const auto& [problem, title, series] :
        {std::tuple{"torque_free", "torque-free", &free_series}, std::tuple{"mission", "mission", &mission_series}})
-    for (const auto& [col, label] : {std::pair{"$6", "RHS evaluations"}, std::pair{"$7", "wall time [s]"}})
+    for (const auto& [col, label] : {std::pair{"($6 > 0 ? $6 : 1/0)", "RHS evaluations (splitting: none)"},
+                                     std::pair{"$7", "wall time [s]"}})
       script += fmt::format("set title '{}' noenhanced\nset xlabel '{}'\nset key {} right\nplot {}\n", title, label,
                             std::string(problem) == "mission" ? "bottom" : "top",
                             plot_series(path, *series, col, "5", fmt::format("strcol(1) eq '{}'", problem), 2));

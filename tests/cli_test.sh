@@ -98,6 +98,7 @@ expect_error "too much work" "CV_TOO_MUCH_WORK" run "$data/too_much_work.toml" -
 expect_error "method with rk4" "--method: applies to --integrator erk, cvode, arkode or splitting only" run --method verner6 --out "$tmp/out.csv"
 expect_error "cvode method for erk" 'integrator.method: "bdf" is not a method of erk' run --integrator erk --method bdf --out "$tmp/out.csv"
 expect_error "erk step not dividing the period" "erk step h (0.3 s) must divide the control period (1 s)" run --integrator erk --dt 0.3 --out "$tmp/out.csv"
+expect_error "splitting with continuous control" "control.timing: splitting takes sampled control only" run --integrator splitting --control continuous --out "$tmp/out.csv"
 expect_error "rtol with erk" "--rtol: applies to --integrator cvode or arkode only (this run uses erk)" run --integrator erk --rtol 1e-9 --out "$tmp/out.csv"
 expect_error "compare: unknown integrator" '--first: "euler" is not an integrator' compare --first euler --out "$tmp/out.csv"
 expect_error "compare: bad method" '--second arkode:adams: integrator.method: "adams" is not a method of arkode' compare --second arkode:adams --out "$tmp/out.csv"
@@ -156,15 +157,16 @@ awk -v m="$max" 'BEGIN { exit !(m + 0 < 1e-12) }' || fail "compare erk/arkode fe
 
 # 6. the high-order integrators: tasks --json names integrator and method, and Task 11 lands
 # on the published values (six solutions agree to ~1e-9; erk and tight arkode are ~1e-14 from
-# the converged solution, RK4 at 1 s ~6e-9 from it)
-for args in "--integrator erk --method fehlberg8 --dt 1" "--integrator arkode --method fehlberg8 --rtol 1e-12"; do
+# the converged solution, splitting lp4 at 0.25 s 2.4e-10, RK4 at 1 s ~6e-9 from it)
+for args in "--integrator erk --method fehlberg8 --dt 1" "--integrator arkode --method fehlberg8 --rtol 1e-12" \
+            "--integrator splitting --method lp4 --dt 0.25"; do
   # shellcheck disable=SC2086
   "$bin" tasks --json $args > "$tmp/t.json" || fail "tasks $args"
   python3 - "$tmp/t.json" "$args" <<'PY' || fail "tasks $args: integrator or Task 11 wrong"
 import json, sys
 j = json.load(open(sys.argv[1]))
-kind = sys.argv[2].split()[1]
-assert j["integrator"]["name"] == kind and j["integrator"]["method"] == "fehlberg8", j["integrator"]
+kind, method = sys.argv[2].split()[1], sys.argv[2].split()[3]
+assert j["integrator"]["name"] == kind and j["integrator"]["method"] == method, j["integrator"]
 published = {"300": (-0.044220567430, -0.738550626520, -0.630653109872),
              "2100": (-0.745765087341, 0.113922867889, 0.158123707515),
              "3400": (0.013172697132, 0.039800232923, 0.390695213463),
