@@ -1,8 +1,11 @@
 #pragma once
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <stdexcept>
 #include <vector>
 
+#include "marsatt/integrator.hpp"
 #include "marsatt/simulation.hpp"
 #include "marsatt/types.hpp"
 
@@ -34,6 +37,28 @@ inline Mat3 RcN_330() {
   return m;
 }
 }  // namespace published
+
+/// Least-squares slope of log2(error) against log2(h): a measured convergence order.
+inline double fitted_order(const std::vector<double>& hs, const std::vector<double>& errs) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double n = static_cast<double>(hs.size());
+  for (std::size_t i = 0; i < hs.size(); ++i) {
+    const double x = std::log2(hs[i]), y = std::log2(errs[i]);
+    sx += x, sy += y, sxx += x * x, sxy += x * y;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+/// A continuous law whose torque model throws after t = 3 s: the adapters must latch it.
+struct ThrowingLaw final : ContinuousLaw {
+  Vec3 torque(double t, const State&) const override {
+    if (t > 3.0) throw std::domain_error("torque model failed");
+    return Vec3::Zero();
+  }
+  int num_events() const override { return 0; }
+  void event_functions(double, const State&, double*) const override {}
+  void update(double, const State&) override {}
+};
 
 /// The classical RK4 step written out here, independently of the library's rk4_step.
 template <class F>

@@ -193,15 +193,7 @@ TEST_CASE("failure paths give clear exceptions", "[cvode][errors]") {
   }
 
   // an exception inside the RHS is latched and rethrown after CVode returns
-  struct Throwing final : ContinuousLaw {
-    Vec3 torque(double t, const State&) const override {
-      if (t > 3.0) throw std::domain_error("torque model failed");
-      return Vec3::Zero();
-    }
-    int num_events() const override { return 0; }
-    void event_functions(double, const State&, double*) const override {}
-    void update(double, const State&) override {}
-  } law;
+  test::ThrowingLaw law;
   CvodeIntegrator cv2(body, tight(1e-8));
   cv2.reset(0.0, capstone_initial_state());
   cv2.set_law(&law);

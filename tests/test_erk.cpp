@@ -33,16 +33,6 @@ std::unique_ptr<Integrator> fixed(bool native, ErkMethod m, double h) {
   return std::make_unique<ArkodeIntegrator>(body, s);
 }
 
-// Least-squares slope of log2(error) against log2(h): the measured order.
-double fitted_order(const std::vector<double>& hs, const std::vector<double>& errs) {
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  const double n = static_cast<double>(hs.size());
-  for (std::size_t i = 0; i < hs.size(); ++i) {
-    const double x = std::log2(hs[i]), y = std::log2(errs[i]);
-    sx += x, sy += y, sxx += x * x, sxy += x * y;
-  }
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-}
 }  // namespace
 
 TEST_CASE("the tables come from SUNDIALS with their nominal orders and consistent nodes", "[erk]") {
@@ -87,7 +77,7 @@ TEST_CASE("measured convergence order of each table, erk and fixed-step arkode",
         errs.push_back(attitude_diff(integ->state().head<3>(), truth));
         CHECK(integ->stats().steps == static_cast<long long>(512.0 / h));  // fixed means fixed
       }
-      const double p = fitted_order(hs[i], errs);
+      const double p = test::fitted_order(hs[i], errs);
       INFO((native ? "erk " : "arkode ") << erk_method_name(kMethods[i]) << ": measured order " << p);
       CHECK(std::abs(p - nominal[i]) < 0.3);
     }
@@ -252,15 +242,7 @@ TEST_CASE("erk and arkode failure paths give clear errors", "[erk][arkode][error
                        }));
 
   // an exception inside the RHS is latched and rethrown after ARKStepEvolve returns
-  struct Throwing final : ContinuousLaw {
-    Vec3 torque(double t, const State&) const override {
-      if (t > 3.0) throw std::domain_error("torque model failed");
-      return Vec3::Zero();
-    }
-    int num_events() const override { return 0; }
-    void event_functions(double, const State&, double*) const override {}
-    void update(double, const State&) override {}
-  } law;
+  test::ThrowingLaw law;
   ArkodeIntegrator ark4(body, ArkodeSettings{});
   ark4.reset(0.0, capstone_initial_state());
   ark4.set_law(&law);

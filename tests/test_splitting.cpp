@@ -26,15 +26,6 @@ SplittingSettings settings(SplittingMethod m, double h, const std::string& order
   return s;
 }
 double attitude_diff(const Vec3& a, const Vec3& b) { return mrp_principal_angle(sub_mrp(a, b)); }
-double fitted_order(const std::vector<double>& hs, const std::vector<double>& errs) {
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  const double n = static_cast<double>(hs.size());
-  for (std::size_t i = 0; i < hs.size(); ++i) {
-    const double x = std::log2(hs[i]), y = std::log2(errs[i]);
-    sx += x, sy += y, sxx += x * x, sxy += x * y;
-  }
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-}
 // max over samples every 10 s of |T/T0 - 1| and of |N_H - N_H0| / |H0|, up to tf
 std::pair<double, double> invariant_errors(Integrator& integ, double tf, double every = 10.0) {
   const State x0 = capstone_initial_state();
@@ -63,7 +54,7 @@ TEST_CASE("splitting: measured order 2 (lp2, every axis order) and 4 (lp4)", "[s
       s.advance(512.0);
       errs.push_back(attitude_diff(s.state().head<3>(), truth));
     }
-    return fitted_order(hs, errs);
+    return test::fitted_order(hs, errs);
   };
   for (const char* axes : kOrders) {
     INFO("lp2 " << axes);
