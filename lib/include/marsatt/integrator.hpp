@@ -35,7 +35,7 @@ struct IntegratorStats {
   long long root_events = 0;   ///< located events of any kind (MRP switches, law events)
   long long mrp_switches = 0;  ///< shadow-set switches of sigma_BN
   long long restarts = 0;      ///< re-initialisations after a discontinuity (not counting reset)
-  /// Fixed-step integrators (rk4, erk): the largest angle the body turns in one step, the
+  /// Fixed-step integrators (rk4, erk, splitting): the largest angle the body turns in one step, the
   /// largest |omega| at a step start times dt [rad]. It measures whether dt resolves the motion
   /// (see kRk4StepRotationWarning). cvode and arkode: 0, their steps are error-controlled.
   double max_step_rotation_rad = 0.0;
@@ -56,8 +56,8 @@ class Integrator {
   virtual std::string name() const = 0;
   /// Settings as (key, value) text pairs, for reports.
   virtual std::vector<std::pair<std::string, std::string>> settings() const = 0;
-  /// A fixed step that must divide the control period of sampled control, and the setting that
-  /// names it ("erk.dt_s"); 0 when the integrator has no such constraint.
+  /// A fixed step that must divide the control period of sampled control (erk, splitting; the
+  /// setting "<name>.dt_s"); 0 when the integrator has no such constraint.
   virtual double required_step_s() const { return 0.0; }
 
   /// Start a new problem at (t0, x0); statistics restart from zero.
