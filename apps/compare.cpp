@@ -50,9 +50,9 @@ int run_compare(const Scenario& scenario, const IntegratorConfig& first, const I
                 const std::string& label, const std::string& csv_path) {
   const SimulationConfig cfg = scenario.simulation();
   const Timed rk = timed_run(cfg, first);  // both configurations were checked before either runs
-  warn_if_unresolved(rk.result.stats.max_step_rotation_rad);
+  warn_if_unresolved(rk.result.stats.max_step_rotation_rad, std::string(integrator_name(first.kind)));
   const Timed cv = timed_run(cfg, second);
-  warn_if_unresolved(cv.result.stats.max_step_rotation_rad);
+  warn_if_unresolved(cv.result.stats.max_step_rotation_rad, std::string(integrator_name(second.kind)));
   const auto& a = rk.result.samples;
   const auto& b = cv.result.samples;
   double max_angle = 0.0, max_domega = 0.0;

@@ -107,7 +107,7 @@ int cmd_run(const Scenario& s, const std::string& label, const std::string& out_
   const SimulationResult r = simulate(cfg, *integ, progress);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (long_run && !quiet) std::fprintf(stderr, "\r%60s\r", "");
-  warn_if_unresolved(r.stats.max_step_rotation_rad);
+  warn_if_unresolved(r.stats.max_step_rotation_rad, integ->name());
   // The plot first (gnuplot is the likelier to fail); a failed CSV then takes the plot with it,
   // so a failed run leaves neither file.
   if (!out_png.empty()) plot_history(r, out_png, label);
@@ -200,7 +200,8 @@ int main(int argc, char** argv) {
   try {
     if (*tasks) {
       const auto j = compute_tasks(scenario_from("", tasks_o));
-      warn_if_unresolved(j["integrator"]["statistics"]["max_step_rotation_rad"].get<double>());
+      warn_if_unresolved(j["integrator"]["statistics"]["max_step_rotation_rad"].get<double>(),
+                         j["integrator"]["name"].get<std::string>());
       std::cout << (json ? j.dump(2) + "\n" : tasks_table(j));
     } else if (*run) {
       const Scenario s = scenario_from(run_file, run_o);

@@ -17,12 +17,12 @@ namespace marsatt::app {
 
 namespace fs = std::filesystem;
 
-void warn_if_unresolved(double max_step_rotation_rad) {
+void warn_if_unresolved(double max_step_rotation_rad, const std::string& integrator) {
   if (max_step_rotation_rad > kRk4StepRotationWarning)
     std::fprintf(stderr,
-                 "marsatt: warning: RK4 turned the body by up to %.3g rad in one step (max |omega| dt > %g): "
+                 "marsatt: warning: %s turned the body by up to %.3g rad in one step (max |omega| dt > %g): "
                  "the step does not resolve the motion; lower dt_s or check with --integrator cvode\n",
-                 max_step_rotation_rad, kRk4StepRotationWarning);
+                 integrator == "rk4" ? "RK4" : integrator.c_str(), max_step_rotation_rad, kRk4StepRotationWarning);
 }
 
 namespace {

@@ -10,9 +10,10 @@ namespace marsatt::app {
 /// Writes text to path atomically; throws InputError naming the path when it cannot.
 void write_file_atomically(const std::string& path, const std::string& text);
 
-/// One line on stderr when an RK4 run's step did not resolve the motion (the largest rotation
-/// per step above kRk4StepRotationWarning): the numbers are then far less accurate than usual.
-void warn_if_unresolved(double max_step_rotation_rad);
+/// One line on stderr when a fixed-step run's step did not resolve the motion (the largest
+/// rotation per step above kRk4StepRotationWarning): the numbers are then far less accurate
+/// than usual. integrator: its name ("rk4", "erk", "splitting"), for the message.
+void warn_if_unresolved(double max_step_rotation_rad, const std::string& integrator);
 
 /// The time history as CSV (one row per recorded sample).
 std::string history_csv(const SimulationResult& r);

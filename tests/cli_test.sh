@@ -108,6 +108,8 @@ expect_error "compare: dt for two adaptive" "--dt: applies to --integrator rk4, 
 # 4b. an RK4 step that does not resolve the motion is reported, a normal run is not
 "$bin" run "$data/fast_spin.toml" --quiet 2> "$tmp/err" || fail "fast spin run failed"
 grep -q "warning: RK4 turned the body by up to 1.75 rad" "$tmp/err" || fail "fast spin: no warning ($(cat "$tmp/err"))"
+"$bin" run "$data/fast_spin.toml" --quiet --integrator erk 2> "$tmp/err" || fail "fast spin erk run failed"
+grep -q "warning: erk turned the body by up to 1.75 rad" "$tmp/err" || fail "fast spin erk: no warning ($(cat "$tmp/err"))"
 "$bin" run --quiet 2> "$tmp/err" || fail "default run failed"
 [ ! -s "$tmp/err" ] || fail "default run printed on stderr: $(cat "$tmp/err")"
 
