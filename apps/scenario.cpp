@@ -403,24 +403,22 @@ IntegratorConfig Scenario::integrator_config() const {
   c.erk.dt_s = dt_s;
   c.erk.switch_mrp = switch_mrp;
   if (method && c.kind == IntegratorKind::erk) c.erk.method = *erk_method_from_name(*method);
+  // The settings cvode and arkode share come from the same keys.
+  auto adaptive = [this](auto& a) {
+    a.rtol = rtol;
+    a.atol_sigma = atol_sigma;
+    a.atol_omega = atol_omega_rad_s;
+    a.max_steps = static_cast<long>(max_steps);
+    a.max_total_steps = max_total_steps;
+    a.max_step_s = max_step_s;
+    a.switch_mrp = switch_mrp;
+  };
   if (method && c.kind == IntegratorKind::cvode) c.cvode.method = *method_from_name(*method);
-  c.cvode.rtol = rtol;
-  c.cvode.atol_sigma = atol_sigma;
-  c.cvode.atol_omega = atol_omega_rad_s;
-  c.cvode.max_steps = static_cast<long>(max_steps);
-  c.cvode.max_total_steps = max_total_steps;
+  adaptive(c.cvode);
   c.cvode.max_order = static_cast<int>(std::min<long long>(max_order, 1000));
-  c.cvode.max_step_s = max_step_s;
   c.cvode.analytic_jacobian = analytic_jacobian;
-  c.cvode.switch_mrp = switch_mrp;
   if (method && c.kind == IntegratorKind::arkode) c.arkode.method = *erk_method_from_name(*method);
-  c.arkode.rtol = rtol;
-  c.arkode.atol_sigma = atol_sigma;
-  c.arkode.atol_omega = atol_omega_rad_s;
-  c.arkode.max_steps = static_cast<long>(max_steps);
-  c.arkode.max_total_steps = max_total_steps;
-  c.arkode.max_step_s = max_step_s;
-  c.arkode.switch_mrp = switch_mrp;
+  adaptive(c.arkode);
   if (method && c.kind == IntegratorKind::splitting) c.splitting.method = *splitting_method_from_name(*method);
   c.splitting.dt_s = dt_s;
   c.splitting.axis_order = axis_order;
