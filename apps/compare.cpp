@@ -13,7 +13,7 @@ namespace marsatt::app {
 namespace {
 
 struct Timed {
-  SimulationResult result;
+  Recording result;
   double wall_s;
   std::string name;
 };
@@ -22,7 +22,7 @@ Timed timed_run(const SimulationConfig& cfg, const IntegratorConfig& ic) {
   const RigidBody body(cfg.inertia_B);
   auto integ = make_integrator(ic, body);
   const auto t0 = std::chrono::steady_clock::now();
-  SimulationResult r = simulate(cfg, *integ);
+  Recording r = simulate_recorded(cfg, *integ);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return {std::move(r), wall, ic.label()};
 }

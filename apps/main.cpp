@@ -104,16 +104,23 @@ int cmd_run(const Scenario& s, const std::string& label, const std::string& out_
   ProgressFn progress;
   if (long_run && !quiet)
     progress = [&](double t) { std::fprintf(stderr, "\r  t = %.0f / %.0f s (%.0f%%)", t, cfg.final_time_s, 100.0 * t / cfg.final_time_s); };
-  const SimulationResult r = simulate(cfg, *integ, progress);
+  // The history streams to its file as the run makes it; the plot's data to a temporary file.
+  std::optional<CsvHistoryWriter> csv;
+  std::optional<HistoryPlotData> plot_data;
+  std::vector<SampleSink*> sinks;
+  if (!out_csv.empty()) sinks.push_back(&csv.emplace(out_csv));
+  if (!out_png.empty()) sinks.push_back(&plot_data.emplace());
+  Fanout fanout(sinks);
+  const SimulationResult r = simulate(cfg, *integ, sinks.empty() ? nullptr : &fanout, progress);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (long_run && !quiet) std::fprintf(stderr, "\r%60s\r", "");
   warn_if_unresolved(r.stats.max_step_rotation_rad, integ->name());
   // The plot first (gnuplot is the likelier to fail); a failed CSV then takes the plot with it,
   // so a failed run leaves neither file.
-  if (!out_png.empty()) plot_history(r, out_png, label);
-  if (!out_csv.empty()) {
+  if (!out_png.empty()) plot_history(*plot_data, r, out_png, label);
+  if (csv) {
     try {
-      write_file_atomically(out_csv, history_csv(r));
+      csv->commit();
     } catch (...) {
       if (!out_png.empty()) std::remove(out_png.c_str());
       throw;
@@ -133,8 +140,8 @@ int cmd_run(const Scenario& s, const std::string& label, const std::string& out_
     const double t1 = i + 1 < r.mode_switches.size() ? r.mode_switches[i + 1].t : cfg.final_time_s;
     o += fmt::format("    {:>9.1f} .. {:>9.1f} s  {}\n", r.mode_switches[i].t, t1, mode_name(r.mode_switches[i].mode));
   }
-  const Sample& a = r.samples.front();
-  const Sample& b = r.samples.back();
+  const Sample& a = r.first;
+  const Sample& b = r.last;
   o += fmt::format("  final t = {} s: mode {}, pointing error {:.6g} deg\n", b.t, mode_name(b.mode), b.pointing_error_deg);
   o += fmt::format("    sigma_BN   = {}\n    omega_BN_B = {} rad/s\n", vec3(b.x.head<3>()), vec3(b.x.tail<3>()));
   o += fmt::format("  invariants: T {:.12g} -> {:.12g} J, |H| {:.12g} -> {:.12g} kg m^2/s\n", a.T, b.T, a.H_N.norm(),
@@ -144,7 +151,7 @@ int cmd_run(const Scenario& s, const std::string& label, const std::string& out_
   if (is_fixed_step(ic.kind))
     o += fmt::format("  largest rotation in one step: {:.3g} rad (max |omega| dt)\n", r.stats.max_step_rotation_rad);
   o += fmt::format("  wall time: {:.3f} ms\n", wall * 1e3);
-  if (!out_csv.empty()) o += fmt::format("  wrote {} ({} samples)\n", out_csv, r.samples.size());
+  if (!out_csv.empty()) o += fmt::format("  wrote {} ({} samples)\n", out_csv, csv->rows());
   if (!out_png.empty()) o += fmt::format("  wrote {}\n", out_png);
   std::fputs(o.c_str(), stdout);
   return 0;
@@ -189,6 +196,7 @@ int main(int argc, char** argv) {
   cmp_o.runs_two = true;
   cmp_o.add_to(cmp);
 
+  install_interrupt_cleanup();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -4,11 +4,13 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "marsatt/kinematics.hpp"
 #include "scenario.hpp"
@@ -34,47 +36,134 @@ std::string temp_beside(const std::string& path) {
 }  // namespace
 
 void write_file_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = temp_beside(path);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path + ": cannot write the output file (" + std::strerror(errno) + ")");
-    out << text;
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(tmp.c_str());
-      throw InputError(path + ": writing the output file failed");
+  AtomicFile f(path);
+  f.write(text);
+  f.commit();
+}
+
+std::string history_csv_header() {
+  return "t,mode,sigma_BN_1,sigma_BN_2,sigma_BN_3,omega_BN_B_1,omega_BN_B_2,omega_BN_B_3,"
+         "sigma_BR_1,sigma_BR_2,sigma_BR_3,omega_BR_B_1,omega_BR_B_2,omega_BR_B_3,"
+         "u_B_1,u_B_2,u_B_3,H_N_1,H_N_2,H_N_3,T,pointing_error_deg,"
+         "sigma_RN_1,sigma_RN_2,sigma_RN_3,omega_RN_N_1,omega_RN_N_2,omega_RN_N_3\n";
+}
+
+void append_history_row(std::string& out, const Sample& s) {
+  auto it = std::back_inserter(out);
+  fmt::format_to(it, "{},{}", s.t, mode_name(s.mode));
+  for (int i = 0; i < 6; ++i) fmt::format_to(it, ",{}", s.x[i]);
+  for (int i = 0; i < 3; ++i) fmt::format_to(it, ",{}", s.error.sigma_BR[i]);
+  for (int i = 0; i < 3; ++i) fmt::format_to(it, ",{}", s.error.omega_BR_B[i]);
+  for (int i = 0; i < 3; ++i) fmt::format_to(it, ",{}", s.u_B[i]);
+  for (int i = 0; i < 3; ++i) fmt::format_to(it, ",{}", s.H_N[i]);
+  fmt::format_to(it, ",{},{}", s.T, s.pointing_error_deg);
+  const Vec3 sigma_RN = dcm_to_mrp(s.ref.dcm_RN);  // the short set; |sigma| = 1 for the sun frame
+  for (int i = 0; i < 3; ++i) fmt::format_to(it, ",{}", sigma_RN[i]);
+  for (int i = 0; i < 3; ++i) fmt::format_to(it, ",{}", s.ref.omega_RN_N[i]);
+  out += '\n';
+}
+
+namespace {
+
+// The temporary files an interrupt must remove: fixed storage, read by the signal handler.
+constexpr int kSlots = 16;
+constexpr std::size_t kPathMax = 4096;
+char g_temp_paths[kSlots][kPathMax];
+volatile std::sig_atomic_t g_temp_used[kSlots];
+
+int register_temp(const std::string& path) {
+  if (path.size() >= kPathMax) return -1;
+  for (int i = 0; i < kSlots; ++i)
+    if (!g_temp_used[i]) {
+      std::memcpy(g_temp_paths[i], path.c_str(), path.size() + 1);
+      g_temp_used[i] = 1;
+      return i;
     }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw InputError(path + ": cannot write the output file (" + ec.message() + ")");
+  return -1;
+}
+void unregister_temp(int slot) {
+  if (slot >= 0) g_temp_used[slot] = 0;
+}
+
+extern "C" void remove_temps_and_reraise(int sig) {
+  for (int i = 0; i < kSlots; ++i)
+    if (g_temp_used[i]) ::unlink(g_temp_paths[i]);  // async-signal-safe
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+constexpr std::size_t kFlushBytes = 1 << 16;
+
+}  // namespace
+
+void install_interrupt_cleanup() {
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, remove_temps_and_reraise);
+}
+
+AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), tmp_(temp_beside(path_)) {
+  slot_ = register_temp(tmp_);
+  file_ = std::fopen(tmp_.c_str(), "wb");
+  if (file_ == nullptr) {
+    const int err = errno;
+    unregister_temp(slot_);
+    throw InputError(path_ + ": cannot write the output file (" + std::strerror(err) + ")");
   }
 }
 
-std::string history_csv(const SimulationResult& r) {
-  std::string out =
-      "t,mode,sigma_BN_1,sigma_BN_2,sigma_BN_3,omega_BN_B_1,omega_BN_B_2,omega_BN_B_3,"
-      "sigma_BR_1,sigma_BR_2,sigma_BR_3,omega_BR_B_1,omega_BR_B_2,omega_BR_B_3,"
-      "u_B_1,u_B_2,u_B_3,H_N_1,H_N_2,H_N_3,T,pointing_error_deg,"
-      "sigma_RN_1,sigma_RN_2,sigma_RN_3,omega_RN_N_1,omega_RN_N_2,omega_RN_N_3\n";
-  out.reserve(out.size() + r.samples.size() * 420);
-  for (const Sample& s : r.samples) {
-    out += fmt::format("{},{}", s.t, mode_name(s.mode));
-    for (int i = 0; i < 6; ++i) out += fmt::format(",{}", s.x[i]);
-    for (int i = 0; i < 3; ++i) out += fmt::format(",{}", s.error.sigma_BR[i]);
-    for (int i = 0; i < 3; ++i) out += fmt::format(",{}", s.error.omega_BR_B[i]);
-    for (int i = 0; i < 3; ++i) out += fmt::format(",{}", s.u_B[i]);
-    for (int i = 0; i < 3; ++i) out += fmt::format(",{}", s.H_N[i]);
-    out += fmt::format(",{},{}", s.T, s.pointing_error_deg);
-    const Vec3 sigma_RN = dcm_to_mrp(s.ref.dcm_RN);  // the short set; |sigma| = 1 for the sun frame
-    for (int i = 0; i < 3; ++i) out += fmt::format(",{}", sigma_RN[i]);
-    for (int i = 0; i < 3; ++i) out += fmt::format(",{}", s.ref.omega_RN_N[i]);
-    out += "\n";
+AtomicFile::~AtomicFile() {
+  if (file_ != nullptr) {
+    std::fclose(file_);
+    std::remove(tmp_.c_str());
   }
-  return out;
+  unregister_temp(slot_);
+}
+
+void AtomicFile::write(const std::string& text) {
+  if (file_ == nullptr) throw std::logic_error("AtomicFile::write after commit");
+  if (std::fwrite(text.data(), 1, text.size(), file_) != text.size())
+    throw InputError(path_ + ": writing the output file failed (" + std::strerror(errno) + ")");
+}
+
+void AtomicFile::commit() {
+  if (file_ == nullptr) throw std::logic_error("AtomicFile::commit twice");
+  const bool ok = std::fflush(file_) == 0;
+  const int err = errno;
+  const bool closed = std::fclose(file_) == 0;
+  file_ = nullptr;
+  std::error_code ec;
+  if (ok && closed) fs::rename(tmp_, path_, ec);
+  if (!ok || !closed || ec) {
+    std::remove(tmp_.c_str());
+    unregister_temp(slot_);
+    slot_ = -1;
+    throw InputError(path_ + ": writing the output file failed (" + (ec ? ec.message() : std::strerror(err)) + ")");
+  }
+  unregister_temp(slot_);
+  slot_ = -1;
+}
+
+CsvHistoryWriter::CsvHistoryWriter(const std::string& path) : file_(path) {
+  buf_ = history_csv_header();
+  buf_.reserve(kFlushBytes + 1024);
+}
+
+void CsvHistoryWriter::record(const Sample& s) {
+  append_history_row(buf_, s);
+  ++rows_;
+  if (buf_.size() >= kFlushBytes) {
+    file_.write(buf_);
+    buf_.clear();
+  }
+}
+
+void CsvHistoryWriter::finish() {
+  file_.write(buf_);
+  buf_.clear();
+}
+
+void CsvHistoryWriter::commit() {
+  finish();
+  file_.commit();
 }
 
 namespace {
@@ -98,6 +187,17 @@ std::string last_line_of(const std::string& path) {
 }
 
 }  // namespace
+
+std::string gnuplot_escaped(const std::string& text) {
+  // In a single-quoted gnuplot string a backslash is literal to gnuplot's parser, and the
+  // enhanced-text processor then reads "\\_" as a plain underscore.
+  std::string e;
+  for (char c : text) {
+    if (std::strchr("_^{}@&~\\", c) != nullptr) e += '\\';
+    e += c;
+  }
+  return e;
+}
 
 std::string gnuplot_quoted(const std::string& text) {
   std::string q = "'";
@@ -139,16 +239,34 @@ void run_gnuplot(const std::string& script, const std::string& png_path) {
   }
 }
 
-void plot_history(const SimulationResult& r, const std::string& png_path, const std::string& title) {
-  if (r.samples.empty()) throw InputError(png_path + ": nothing to plot");
-  // Inline data blocks keep the plot self-contained (no second temporary file).
-  std::string data = "$H << EOD\n";
-  for (const Sample& s : r.samples)
-    data += fmt::format("{} {} {} {} {} {} {} {} {} {} {}\n", s.t, s.x[0], s.x[1], s.x[2], s.x[3], s.x[4],
-                        s.x[5], s.u_B[0], s.u_B[1], s.u_B[2], std::max(s.pointing_error_deg, 1e-12));
-  data += "EOD\n";
+HistoryPlotData::HistoryPlotData() : path_(private_temp(".dat")) {
+  file_ = std::fopen(path_.c_str(), "wb");
+  if (file_ == nullptr) throw InputError(path_ + ": cannot write a temporary plot data file");
+}
+
+HistoryPlotData::~HistoryPlotData() {
+  if (file_ != nullptr) std::fclose(file_);
+  std::remove(path_.c_str());
+}
+
+void HistoryPlotData::record(const Sample& s) {
+  fmt::format_to(std::back_inserter(buf_), "{} {} {} {} {} {} {} {} {} {} {}\n", s.t, s.x[0], s.x[1], s.x[2], s.x[3],
+                 s.x[4], s.x[5], s.u_B[0], s.u_B[1], s.u_B[2], std::max(s.pointing_error_deg, 1e-12));
+  if (buf_.size() >= kFlushBytes) finish();
+}
+
+void HistoryPlotData::finish() {
+  if (std::fwrite(buf_.data(), 1, buf_.size(), file_) != buf_.size() || std::fflush(file_) != 0)
+    throw InputError(path_ + ": writing the temporary plot data failed");
+  buf_.clear();
+}
+
+void plot_history(const HistoryPlotData& data, const SimulationResult& r, const std::string& png_path,
+                  const std::string& title) {
+  if (r.samples_recorded == 0) throw InputError(png_path + ": nothing to plot");
+  const std::string H = gnuplot_quoted(data.data_path());
   std::string shading;
-  const double tf = r.samples.back().t;
+  const double tf = r.last.t;
   for (std::size_t i = 0; i < r.mode_switches.size(); ++i) {
     const double t0 = r.mode_switches[i].t;
     const double t1 = i + 1 < r.mode_switches.size() ? r.mode_switches[i + 1].t : tf;
@@ -159,7 +277,7 @@ void plot_history(const SimulationResult& r, const std::string& png_path, const 
         "set object {} rect from {},graph 0 to {},graph 1 behind fc rgb '{}' fs transparent solid 0.15 noborder\n",
         i + 1, t0, t1, color);
   }
-  const std::string script = data + fmt::format(R"(set terminal pngcairo size 1200,1000 font ',10'
+  std::string script = fmt::format(R"(set terminal pngcairo size 1200,1000 font ',10'
 set output @OUT@
 set multiplot layout 4,1 title {} noenhanced
 set grid
@@ -169,20 +287,21 @@ set rmargin at screen 0.88
 set xrange [0:{}]
 {}
 set ylabel 'sigma_{{B/N}}'
-plot $H u 1:2 w l t 's1', '' u 1:3 w l t 's2', '' u 1:4 w l t 's3'
+plot @H@ u 1:2 w l t 's1', '' u 1:3 w l t 's2', '' u 1:4 w l t 's3'
 set ylabel 'omega_{{B/N}} [deg/s]'
-plot $H u 1:($5*180/pi) w l t 'w1', '' u 1:($6*180/pi) w l t 'w2', '' u 1:($7*180/pi) w l t 'w3'
+plot @H@ u 1:($5*180/pi) w l t 'w1', '' u 1:($6*180/pi) w l t 'w2', '' u 1:($7*180/pi) w l t 'w3'
 set ylabel 'u_B [N m]'
-plot $H u 1:8 w l t 'u1', '' u 1:9 w l t 'u2', '' u 1:10 w l t 'u3'
+plot @H@ u 1:8 w l t 'u1', '' u 1:9 w l t 'u2', '' u 1:10 w l t 'u3'
 set ylabel 'pointing error [deg]'
 set xlabel 't [s]'
 set logscale y
 set format y '%g'
-plot $H u 1:11 w l lc rgb 'black' t 'angle(B,R)'
+plot @H@ u 1:11 w l lc rgb 'black' t 'angle(B,R)'
 unset multiplot
 )",
                                                      gnuplot_quoted(title + "  (shading: sun yellow, nadir green, gmo blue)"),
                                                      tf, shading);
+  for (std::size_t p; (p = script.find("@H@")) != std::string::npos;) script.replace(p, 3, H);
   run_gnuplot(script, png_path);
 }
 

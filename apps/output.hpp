@@ -1,5 +1,6 @@
 #pragma once
 // Output files: written whole to a temporary file and renamed, so no half-written file is left.
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -15,12 +16,69 @@ void write_file_atomically(const std::string& path, const std::string& text);
 /// than usual. integrator: its name ("rk4", "erk", "splitting"), for the message.
 void warn_if_unresolved(double max_step_rotation_rad, const std::string& integrator);
 
-/// The time history as CSV (one row per recorded sample).
-std::string history_csv(const SimulationResult& r);
+/// The time history's CSV header line (with its newline) and one sample's row.
+std::string history_csv_header();
+void append_history_row(std::string& out, const Sample& s);
+
+/// A file written through a temporary beside it: commit() renames it into place. Destroyed
+/// uncommitted (a failed run) it removes the temporary; an interrupt (SIGINT, SIGTERM, SIGHUP)
+/// removes it too, so no finished-looking file is ever left half-written.
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::string path);  ///< throws InputError naming the path
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  void write(const std::string& text);  ///< throws InputError when the disk refuses
+  void commit();
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_, tmp_;
+  std::FILE* file_ = nullptr;
+  int slot_ = -1;  // in the interrupt handler's list
+};
+
+/// Streams the time history as CSV as the run makes it: memory stays flat, the disk is the limit.
+class CsvHistoryWriter final : public SampleSink {
+ public:
+  explicit CsvHistoryWriter(const std::string& path);
+  void record(const Sample& s) override;
+  void finish() override;  ///< flushes; the file appears only at commit()
+  void commit();
+  long long rows() const { return rows_; }
+
+ private:
+  AtomicFile file_;
+  std::string buf_;
+  long long rows_ = 0;
+};
+
+/// Collects what plot_history draws in a private temporary file, as the run makes it.
+class HistoryPlotData final : public SampleSink {
+ public:
+  HistoryPlotData();
+  ~HistoryPlotData() override;
+  void record(const Sample& s) override;
+  void finish() override;
+  const std::string& data_path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::FILE* file_ = nullptr;
+  std::string buf_;
+};
 
 /// Draws attitude, rates, torque and pointing error against time with the mode intervals
 /// shaded, through gnuplot. Throws InputError when gnuplot is missing or fails.
-void plot_history(const SimulationResult& r, const std::string& png_path, const std::string& title);
+void plot_history(const HistoryPlotData& data, const SimulationResult& r, const std::string& png_path,
+                  const std::string& title);
+
+/// Removes the registered temporary files and re-raises on SIGINT, SIGTERM and SIGHUP.
+void install_interrupt_cleanup();
+
+/// text with gnuplot's enhanced-text specials (_ ^ { } @ & ~ \) escaped, for titles and labels.
+std::string gnuplot_escaped(const std::string& text);
 
 /// Throws InputError naming png_path when gnuplot is not installed (checked before a long run).
 void require_gnuplot(const std::string& png_path);

@@ -1,4 +1,5 @@
 #include "scenario.hpp"
+#include "scenario_toml.hpp"
 
 #include <fmt/format.h>
 
@@ -7,7 +8,6 @@
 #include <fstream>
 #include <map>
 #include <sstream>
-#include <toml++/toml.h>
 #include <variant>
 #include <vector>
 
@@ -274,13 +274,36 @@ CircularOrbit to_orbit(const OrbitSpec& o) {
 
 }  // namespace
 
-Scenario parse_scenario(const std::string& text, const std::string& name) {
-  toml::table root;
+toml::table parse_toml(const std::string& text, const std::string& name) {
   try {
-    root = toml::parse(text, name);
+    return toml::parse(text, name);
   } catch (const toml::parse_error& e) {
     throw InputError(fmt::format("{}:{}: {}", name, e.source().begin.line, e.description()));
   }
+}
+
+std::string read_text_file(const std::string& path, const char* what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot read the " + what);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(path + ": cannot read the " + what);
+  return text.str();
+}
+
+std::vector<std::string> scenario_keys() {
+  Scenario s;
+  std::vector<std::string> keys;
+  for (const Section& sec : bind(s))
+    for (const Field& f : sec.fields) keys.push_back(std::string(sec.name) + "." + f.key);
+  return keys;
+}
+
+Scenario parse_scenario(const std::string& text, const std::string& name) {
+  return scenario_from_table(parse_toml(text, name), name);
+}
+
+Scenario scenario_from_table(const toml::table& root, const std::string& name) {
   Scenario s;
   s.source = name;
   const std::vector<Section> sections = bind(s);
@@ -321,12 +344,7 @@ Scenario parse_scenario(const std::string& text, const std::string& name) {
 }
 
 Scenario load_scenario(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot read the scenario file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(path + ": cannot read the scenario file");
-  return parse_scenario(text.str(), path);
+  return parse_scenario(read_text_file(path, "scenario file"), path);
 }
 
 std::string dump_scenario(const Scenario& scenario) {

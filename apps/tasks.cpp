@@ -40,7 +40,7 @@ json compute_tasks(const Scenario& scenario) {
   auto integ = make_integrator(ic, body);
   IntegratorStats total;
   auto run = [&](SimulationConfig c) {
-    SimulationResult r = simulate(c, *integ);
+    Recording r = simulate_recorded(c, *integ);
     add_stats(total, r.stats);
     return r;
   };
@@ -86,7 +86,7 @@ json compute_tasks(const Scenario& scenario) {
     c.law = ControlLaw::pd;
     c.fixed_mode = modes[i];
     c.final_time_s = 400.0;
-    const SimulationResult r = run(c);
+    const Recording r = run(c);
     json sig;
     for (double t : {15.0, 100.0, 200.0, 400.0}) sig[key_of(t)] = vec(r.at(t).x.head<3>());
     out[names[i]]["sigma_BN"] = sig;
@@ -100,7 +100,7 @@ json compute_tasks(const Scenario& scenario) {
   c11.law = ControlLaw::pd;
   c11.fixed_mode.reset();
   c11.final_time_s = 6500.0;
-  const SimulationResult r11 = run(c11);
+  const Recording r11 = run(c11);
   json sig;
   for (double t : {300.0, 2100.0, 3400.0, 4400.0, 5600.0}) sig[key_of(t)] = vec(r11.at(t).x.head<3>());
   json switches = json::array();

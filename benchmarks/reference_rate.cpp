@@ -75,7 +75,7 @@ plot {0} skip 1 u (strcol(1) eq 'forward' ? $2 : 1/0):3 w lp pt 7 t 'forward (O(
       c.geometry.gmo_rate = method;
       c.geometry.gmo_rate_h_s = h > 0 ? h : 1e-3;
       const SimulationResult r = simulate(c, *integ);
-      const Vec3 s = r.samples.back().x.head<3>();
+      const Vec3 s = r.last.x.head<3>();
       if (method == RateMethod::closed_form) sigma_closed = s;
       const double d = (s - sigma_closed).cwiseAbs().maxCoeff();
       loop += fmt::format("{},{},{},{},{},{}\n", name, g(h), integ->name(), ic.method(), g(d), r.stats.rhs_evals);

@@ -196,7 +196,8 @@ void BM_Mission(benchmark::State& st) {
   auto integ = make_integrator(ic, body);
   long long rhs = 0;
   for (auto _ : st) {
-    SimulationResult r = simulate(cfg, *integ);
+    Recorder rec;  // arg 1 = 1: every sample kept in memory, as the studies and bindings keep them
+    SimulationResult r = simulate(cfg, *integ, st.range(1) == 0 ? nullptr : &rec);
     rhs = r.stats.rhs_evals;
     benchmark::DoNotOptimize(r);
   }
@@ -286,7 +287,7 @@ void BM_MissionRk4Recording(benchmark::State& st) {
   Rk4Integrator integ(body, Rk4Settings{});
   std::size_t samples = 0;
   for (auto _ : st) {
-    SimulationResult r = simulate(cfg, integ);
+    Recording r = simulate_recorded(cfg, integ);
     samples = r.samples.size();
     benchmark::DoNotOptimize(r);
   }

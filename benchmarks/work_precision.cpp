@@ -21,16 +21,16 @@ struct Point {
   long long rhs;
 };
 
-double max_attitude_error(const SimulationResult& a, const SimulationResult& b) {
+double max_attitude_error(const Recording& a, const Recording& b) {
   double e = 0.0;
   for (std::size_t i = 0; i < std::min(a.samples.size(), b.samples.size()); ++i)
     e = std::max(e, mrp_principal_angle(sub_mrp(a.samples[i].x.head<3>(), b.samples[i].x.head<3>())));
   return e;
 }
 
-SimulationResult run(const SimulationConfig& cfg, const IntegratorConfig& ic, const RigidBody& body) {
+Recording run(const SimulationConfig& cfg, const IntegratorConfig& ic, const RigidBody& body) {
   auto integ = make_integrator(ic, body);
-  return simulate(cfg, *integ);
+  return simulate_recorded(cfg, *integ);
 }
 }  // namespace
 
@@ -83,7 +83,7 @@ int main(int argc, char** argv) try {
 
   std::vector<Point> pts;
   auto measure = [&](const std::string& problem, const SimulationConfig& cfg, const SweepPoint& p, auto&& error_of) {
-    SimulationResult r;
+    Recording r;
     const double wall = best_wall_s(repeats, [&] { r = run(cfg, p.ic, body); });
     const double e = error_of(r);
     pts.push_back({problem, p.ic, p.setting, e, wall, r.stats.rhs_evals});
@@ -92,7 +92,7 @@ int main(int argc, char** argv) try {
   };
   // torque-free: against the exact solution at every sample
   for (const SweepPoint& p : sweep(free_series))
-    measure("torque_free", free_cfg, p, [&](const SimulationResult& r) {
+    measure("torque_free", free_cfg, p, [&](const Recording& r) {
       double e = 0.0;
       for (const Sample& s : r.samples)
         e = std::max(e, mrp_principal_angle(sub_mrp(s.x.head<3>(), exact.state(s.t).head<3>())));
@@ -103,7 +103,7 @@ int main(int argc, char** argv) try {
   // fehlberg8 at 1/16 s (the next finer step), to RK4 at 1/64 s (another engine, truncation
   // ~1e-16) and to fixed-step ARKODE fehlberg8 at 1/8 s (SUNDIALS' engine on the same table).
   const double h_truth = 0.125;
-  const SimulationResult truth = run(mission, make_config(K::erk, "fehlberg8", h_truth), body);
+  const Recording truth = run(mission, make_config(K::erk, "fehlberg8", h_truth), body);
   const double d_finer = max_attitude_error(truth, run(mission, make_config(K::erk, "fehlberg8", h_truth / 2), body));
   const double d_rk4 = max_attitude_error(truth, run(mission, make_config(K::rk4, "", 1.0 / 64.0), body));
   IntegratorConfig ark_fixed = make_config(K::arkode, "fehlberg8", 1e-10);
@@ -112,7 +112,7 @@ int main(int argc, char** argv) try {
   progress(fmt::format("mission truth erk fehlberg8 h = {} s: {:.2g} rad from h/2, {:.2g} from rk4 1/64 s, {:.2g} from "
                        "arkode fixed h", g(h_truth), d_finer, d_rk4, d_arkode));
   for (const SweepPoint& p : sweep(mission_series))
-    measure("mission", mission, p, [&](const SimulationResult& r) { return max_attitude_error(r, truth); });
+    measure("mission", mission, p, [&](const Recording& r) { return max_attitude_error(r, truth); });
 
   // The physics: convergence orders on the torque-free problem (against the exact solution) and
   // the mission's error levels against its truth.

@@ -13,6 +13,7 @@ add_executable(marsatt_tests
   test_erk.cpp
   test_app.cpp
   test_splitting.cpp
+  test_sinks.cpp
 )
 target_link_libraries(marsatt_tests PRIVATE marsatt marsatt_app Catch2::Catch2)
 # GCC 12 with the sanitizers warns about std::regex inside Catch2's own main (a known false

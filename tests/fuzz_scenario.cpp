@@ -25,7 +25,7 @@ void short_run(const marsatt::app::Scenario& s) {
   ic.arkode.max_total_steps = std::min(ic.arkode.max_total_steps, 20000LL);
   const marsatt::RigidBody body(cfg.inertia_B);
   auto integ = marsatt::make_integrator(ic, body);
-  const marsatt::SimulationResult r = marsatt::simulate(cfg, *integ);
+  const marsatt::Recording r = marsatt::simulate_recorded(cfg, *integ);
   for (const marsatt::Sample& x : r.samples)  // what a run returns is finite (else it throws)
     if (!x.x.allFinite() || !x.u_B.allFinite()) __builtin_trap();
 }

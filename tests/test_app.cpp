@@ -4,10 +4,14 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <set>
+#include <cstdio>
+#include <fstream>
 #include <sstream>
+#include <unistd.h>
 
 #include "helpers.hpp"
 #include "marsatt/kinematics.hpp"
@@ -120,6 +124,18 @@ TEST_CASE("tasks: Tasks 8-11 and the mode timeline against the published answers
   }
 }
 
+namespace {
+std::string temp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("marsatt-test-" + std::to_string(::getpid()) + "-" + name)).string();
+}
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+}  // namespace
+
 TEST_CASE("each CSV column is its definition", "[app][csv]") {
   // The definitions written out here: H_N = [BN]^T [I] omega, T = 1/2 omega^T [I] omega, the
   // pointing angle 4 atan |sigma_BR| in degrees, u = -K sigma_BR - P omega_BR with the published
@@ -128,8 +144,17 @@ TEST_CASE("each CSV column is its definition", "[app][csv]") {
   const SimulationConfig cfg = scenario.simulation();
   const RigidBody body(cfg.inertia_B);
   auto integ = make_integrator(scenario.integrator_config(), body);
-  const SimulationResult r = simulate(cfg, *integ);
-  std::istringstream csv(history_csv(r));
+  // Streamed through the CSV writer that `marsatt run --out` uses, beside an in-memory Recorder.
+  const std::string path = temp_path("history.csv");
+  Recorder r;
+  {
+    CsvHistoryWriter writer(path);
+    Fanout both({&writer, &r});
+    (void)simulate(cfg, *integ, &both);
+    writer.commit();
+  }
+  std::istringstream csv(read_text(path));
+  std::remove(path.c_str());
   std::string line;
   std::getline(csv, line);
   CHECK(line ==

@@ -65,7 +65,7 @@ TEST_CASE("the mission's mode timeline is where the geometry puts it", "[mission
 
   SimulationConfig cfg;
   Rk4Integrator rk(RigidBody(cfg.inertia_B), {});
-  const SimulationResult r = simulate(cfg, rk);
+  const Recording r = simulate_recorded(cfg, rk);
   // The mode is chosen at each control instant (every 1 s): the switch is the first instant
   // after the boundary.
   REQUIRE(r.mode_switches.size() == 5);
@@ -91,7 +91,7 @@ TEST_CASE("sampled control holds u over each control period", "[mission]") {
   cfg.output_interval_s = 2.0;
   const RigidBody body(cfg.inertia_B);
   Rk4Integrator rk(body, {0.5});  // four RK4 steps per period, all with the same u
-  const SimulationResult r = simulate(cfg, rk);
+  const Recording r = simulate_recorded(cfg, rk);
   const double K = 1.0 / 180.0, P = 1.0 / 6.0;  // the published gains
   for (std::size_t k = 0; k + 1 < r.samples.size(); ++k) {
     const Sample& s = r.samples[k];
@@ -128,7 +128,7 @@ TEST_CASE("each sample records the reference it tracked, and the error is taken 
     for (const ControlTiming timing : {ControlTiming::sampled, ControlTiming::continuous}) {
       cfg.timing = timing;
       Rk4Integrator rk(body, {1.0});
-      const SimulationResult r = simulate(cfg, rk);
+      const Recording r = simulate_recorded(cfg, rk);
       const Sample& s = r.at(330.0);
       INFO(mode_name(c.mode) << (timing == ControlTiming::sampled ? " sampled" : " continuous"));
       CHECK(max_abs_diff(s.ref.dcm_RN, c.dcm_RN) < kDcmTol);
@@ -147,7 +147,7 @@ TEST_CASE("Tasks 8-11 with RK4 dt = 1 s against the converged solution of the sa
   for (Mode m : {Mode::sun, Mode::nadir, Mode::gmo}) {
     cfg.fixed_mode = m;
     cfg.final_time_s = 400;
-    const SimulationResult a = simulate(cfg, coarse), b = simulate(cfg, fine);
+    const Recording a = simulate_recorded(cfg, coarse), b = simulate_recorded(cfg, fine);
     double err = 0;
     for (double t : {15.0, 100.0, 200.0, 400.0}) err = std::max(err, max_abs_diff(a.at(t).x.head<3>(), b.at(t).x.head<3>()));
     INFO(mode_name(m) << " error " << err);
@@ -186,7 +186,7 @@ TEST_CASE("closed loop: each axis decays with T_i = 2 I_i / P and damping zeta_i
     CvodeSettings cs;
     cs.rtol = 1e-12;
     CvodeIntegrator cv(body, cs);
-    const SimulationResult r = simulate(cfg, cv);
+    const Recording r = simulate_recorded(cfg, cv);
     const double wn = std::sqrt(K / (4 * I[axis])), zeta = P / std::sqrt(K * I[axis]);
     auto s_exact = [&](double t) {
       if (std::abs(zeta - 1.0) < 1e-12) return eps * (1 + wn * t) * std::exp(-wn * t);

@@ -42,7 +42,7 @@ TEST_CASE("tight CVODE against the converged sampled-control solution, Tasks 7-1
   Rk4Integrator fine(body, {1.0 / 64.0});
   CvodeIntegrator cv(body, tight());
   for (const test::TaskCase& k : test::task_cases()) {
-    const SimulationResult a = simulate(k.cfg, fine), b = simulate(k.cfg, cv);
+    const Recording a = simulate_recorded(k.cfg, fine), b = simulate_recorded(k.cfg, cv);
     double err = 0;
     for (double t : k.times) err = std::max(err, max_abs_diff(a.at(t).x.head<3>(), b.at(t).x.head<3>()));
     INFO(k.name << ": max |sigma error| " << err);
@@ -145,7 +145,7 @@ TEST_CASE("continuous control: mode changes are located events", "[cvode][events
   cfg.output_interval_s = 10;
   CvodeIntegrator cv(body, tight(1e-11));
   Rk4Integrator rk(body, {0.02});
-  const SimulationResult a = simulate(cfg, cv), b = simulate(cfg, rk);
+  const Recording a = simulate_recorded(cfg, cv), b = simulate_recorded(cfg, rk);
   REQUIRE(a.mode_switches.size() >= 2);
   // sunset located by the root finder: r_LMO . n2 = 0 there to the root tolerance
   const double t_set = a.mode_switches[1].t;
@@ -214,7 +214,7 @@ TEST_CASE("continuous control over the whole mission: CVODE against fine RK4 at 
   cfg.timing = ControlTiming::continuous;
   CvodeIntegrator cv(body, tight(1e-11));
   Rk4Integrator rk(body, {0.01});
-  const SimulationResult a = simulate(cfg, cv), b = simulate(cfg, rk);
+  const Recording a = simulate_recorded(cfg, cv), b = simulate_recorded(cfg, rk);
   REQUIRE(a.samples.size() == b.samples.size());
   REQUIRE(a.mode_switches.size() == 5);
   REQUIRE(b.mode_switches.size() == 5);
@@ -247,7 +247,7 @@ TEST_CASE("|sigma_BN| <= 1 at every sample of every integrator", "[events]") {
       IntegratorConfig ic;
       ic.kind = kind;
       auto integ = make_integrator(ic, body);
-      const SimulationResult r = simulate(cfg, *integ);
+      const Recording r = simulate_recorded(cfg, *integ);
       double worst = 0;
       for (const Sample& s : r.samples) worst = std::max(worst, s.x.head<3>().norm());
       INFO(integ->name() << (timing == ControlTiming::sampled ? " sampled" : " continuous"));

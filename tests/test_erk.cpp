@@ -120,9 +120,9 @@ TEST_CASE("erk and tight arkode against the converged sampled-control solution, 
   tight.method = ErkMethod::dopri5;  // the default (measured <= 2.5e-13)
   runs.push_back({std::make_unique<ArkodeIntegrator>(body, tight), 1.5e-12, 1.5e-12, 1.5e-12});
   for (const test::TaskCase& k : test::task_cases()) {
-    const SimulationResult truth = simulate(k.cfg, fine);
+    const Recording truth = simulate_recorded(k.cfg, fine);
     for (Run& run : runs) {
-      const SimulationResult r = simulate(k.cfg, *run.integ);
+      const Recording r = simulate_recorded(k.cfg, *run.integ);
       double err = 0;
       for (double t : k.times) err = std::max(err, attitude_diff(truth.at(t).x.head<3>(), r.at(t).x.head<3>()));
       INFO(k.name << " " << run.integ->name() << " " << run.integ->settings().front().second << ": max error " << err);
@@ -207,7 +207,7 @@ TEST_CASE("erk and arkode failure paths give clear errors", "[erk][arkode][error
   ErkIntegrator erk(body, odd);
   SimulationConfig cfg;
   cfg.final_time_s = 10;
-  CHECK_THROWS_WITH(simulate(cfg, erk), Catch::Contains("erk step h (0.3 s) must divide the control period (1 s)"));
+  CHECK_THROWS_WITH(simulate_recorded(cfg, erk), Catch::Contains("erk step h (0.3 s) must divide the control period (1 s)"));
 
   ArkodeSettings bad;
   bad.rtol = 1e-16;
@@ -264,7 +264,7 @@ TEST_CASE("continuous control runs on erk and arkode and agrees with CVODE", "[e
   ArkodeSettings as;
   as.rtol = 1e-11;
   ArkodeIntegrator ark(body, as);
-  const SimulationResult a = simulate(cfg, cv), b = simulate(cfg, ark);
+  const Recording a = simulate_recorded(cfg, cv), b = simulate_recorded(cfg, ark);
   REQUIRE(b.mode_switches.size() == a.mode_switches.size());
   for (std::size_t i = 0; i < a.mode_switches.size(); ++i)
     CHECK(b.mode_switches[i].t == Approx(a.mode_switches[i].t).margin(1e-6));

@@ -113,7 +113,7 @@ TEST_CASE("splitting: Tasks 7-11 converge to the sampled-control solution as h f
   es.dt_s = 0.125;
   ErkIntegrator truth_integ(body, es);
   for (const test::TaskCase& k : test::task_cases()) {
-    const SimulationResult truth = simulate(k.cfg, truth_integ);
+    const Recording truth = simulate_recorded(k.cfg, truth_integ);
     struct M {
       SplittingMethod m;
       double ratio;  // 2^order
@@ -122,7 +122,7 @@ TEST_CASE("splitting: Tasks 7-11 converge to the sampled-control solution as h f
       std::vector<double> errs;
       for (double h : {0.5, 0.25, 0.125}) {
         SplittingIntegrator s(body, settings(m.m, h));
-        const SimulationResult r = simulate(k.cfg, s);
+        const Recording r = simulate_recorded(k.cfg, s);
         double e = 0;
         for (double t : k.times) e = std::max(e, attitude_diff(truth.at(t).x.head<3>(), r.at(t).x.head<3>()));
         errs.push_back(e);
@@ -195,8 +195,8 @@ TEST_CASE("splitting: MRP switches as RK4's, sigma short, refusals", "[splitting
   SplittingIntegrator s(body, settings(SplittingMethod::lp2, 0.3));
   SimulationConfig cfg;
   cfg.final_time_s = 10;
-  CHECK_THROWS_WITH(simulate(cfg, s), Catch::Contains("splitting step h (0.3 s) must divide the control period"));
+  CHECK_THROWS_WITH(simulate_recorded(cfg, s), Catch::Contains("splitting step h (0.3 s) must divide the control period"));
   cfg.timing = ControlTiming::continuous;
   SplittingIntegrator s2(body, settings(SplittingMethod::lp2, 1.0));
-  CHECK_THROWS_WITH(simulate(cfg, s2), Catch::Contains("sampled control only"));
+  CHECK_THROWS_WITH(simulate_recorded(cfg, s2), Catch::Contains("sampled control only"));
 }

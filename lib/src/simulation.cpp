@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <fmt/format.h>
+
 #include "marsatt/errors.hpp"
 #include "marsatt/kinematics.hpp"
 
@@ -131,8 +133,13 @@ void check_finite(const Reference& r, const Vec3& u, double t) {
 
 // Bounds that keep every accepted run finite in time and memory.
 constexpr double kMaxControlPeriods = 1e8;  // ~10 s of RK4, ~5 min of CVODE per 1e7
-constexpr double kMaxSamples = 1e7;         // ~2.3 GB of samples at most
 constexpr double kMaxInertiaCondition = 1e10;
+
+const Sample& sample_at(const std::vector<Sample>& samples, double t) {
+  for (const Sample& s : samples)
+    if (std::abs(s.t - t) <= 1e-9) return s;
+  throw std::out_of_range("no sample recorded at t = " + std::to_string(t) + " s");
+}
 
 }  // namespace
 
@@ -157,8 +164,6 @@ void SimulationConfig::validate() const {
                 seconds(control_period_s) + ")");
   require(final_time_s / control_period_s <= kMaxControlPeriods, "final_time_s",
           "final time / control period exceeds 1e8 control periods: raise the control period or shorten the run");
-  require(final_time_s / output_interval_s <= kMaxSamples, "output_interval_s",
-          "final time / output interval exceeds 1e7 recorded samples: raise the output interval");
   for (const auto& [name, o] : {std::pair{"lmo", &geometry.lmo}, std::pair{"gmo", &geometry.gmo}}) {
     require(std::isfinite(o->radius_km()) && o->radius_km() > 0.0, name, "orbit radius must be a finite number > 0");
     require(std::isfinite(o->rate_rad_s()) && std::isfinite(o->raan_rad()) &&
@@ -179,13 +184,49 @@ GainReport SimulationConfig::gain_report() const {
   return gains ? analyse_gains(inertia_B, *gains) : design_gains(inertia_B, requirements);
 }
 
-const Sample& SimulationResult::at(double t) const {
-  for (const Sample& s : samples)
-    if (std::abs(s.t - t) <= 1e-9) return s;
-  throw std::out_of_range("no sample recorded at t = " + std::to_string(t) + " s");
+void Recorder::begin(long long expected_samples) {
+  if (expected_samples > max_samples_)
+    throw std::invalid_argument(fmt::format(
+        "the run records {} samples, more than the {} an in-memory history holds: raise the output interval",
+        expected_samples, max_samples_));
+  samples.reserve(samples.size() + static_cast<std::size_t>(expected_samples));
 }
 
-SimulationResult simulate(const SimulationConfig& cfg, Integrator& integ, const ProgressFn& progress) {
+const Sample& Recorder::at(double t) const { return sample_at(samples, t); }
+const Sample& Recording::at(double t) const { return sample_at(samples, t); }
+
+Decimator::Decimator(SampleSink& next, long long every) : next_(next), every_(every) {
+  if (every < 1) throw std::invalid_argument("decimation factor must be >= 1");
+}
+void Decimator::begin(long long expected_samples) {
+  count_ = 0;
+  held_ = false;
+  next_.begin(expected_samples <= 0 ? 0 : (expected_samples - 1) / every_ + 1 + ((expected_samples - 1) % every_ != 0));
+}
+void Decimator::record(const Sample& s) {
+  if (count_++ % every_ == 0) {
+    next_.record(s);
+    held_ = false;
+  } else {
+    last_ = s;
+    held_ = true;
+  }
+}
+void Decimator::finish() {
+  if (held_) next_.record(last_);
+  held_ = false;
+  next_.finish();
+}
+
+Recording simulate_recorded(const SimulationConfig& config, Integrator& integrator, const ProgressFn& progress) {
+  Recorder rec;
+  Recording r;
+  static_cast<SimulationResult&>(r) = simulate(config, integrator, &rec, progress);
+  r.samples = std::move(rec.samples);
+  return r;
+}
+
+SimulationResult simulate(const SimulationConfig& cfg, Integrator& integ, SampleSink* sink, const ProgressFn& progress) {
   cfg.validate();
   const double h = integ.required_step_s();
   if (cfg.timing == ControlTiming::sampled && h > 0.0 && multiple_of(cfg.control_period_s, h) <= 0)
@@ -198,13 +239,19 @@ SimulationResult simulate(const SimulationConfig& cfg, Integrator& integ, const 
   const RigidBody& body = integ.body();
   const double tf = cfg.final_time_s;
   integ.reset(0.0, cfg.x0);
+  // The result keeps the first and last samples; everything else goes to the sink.
+  auto emit = [&res, sink](const Sample& s) {
+    if (res.samples_recorded++ == 0) res.first = s;
+    res.last = s;
+    if (sink != nullptr) sink->record(s);
+  };
 
   if (cfg.timing == ControlTiming::sampled) {
     integ.set_law(nullptr);
     const double tc = cfg.control_period_s;
     const long long every = multiple_of(cfg.output_interval_s, tc);
     const auto n_periods = static_cast<long long>(std::ceil(tf / tc - 1e-9));
-    res.samples.reserve(static_cast<std::size_t>(n_periods / every + 2));
+    if (sink != nullptr) sink->begin((n_periods + every - 1) / every + 1);
     long long until_sample = 0;  // control periods to the next recorded sample (no division per step)
     for (long long k = 0;; ++k) {
       const double t = std::min(static_cast<double>(k) * tc, tf);
@@ -221,7 +268,7 @@ SimulationResult simulate(const SimulationConfig& cfg, Integrator& integ, const 
         res.mode_switches.push_back({t, mode});
       const bool done = k >= n_periods;
       if (until_sample == 0 || done) {
-        res.samples.push_back(make_sample(body, dcm_BN, t, mode, x, ref, e, u));
+        emit(make_sample(body, dcm_BN, t, mode, x, ref, e, u));
         until_sample = every;
       }
       --until_sample;
@@ -236,6 +283,7 @@ SimulationResult simulate(const SimulationConfig& cfg, Integrator& integ, const 
     integ.set_law(&law);
     const double dt_out = cfg.output_interval_s;
     const auto n_out = static_cast<long long>(std::ceil(tf / dt_out - 1e-9));
+    if (sink != nullptr) sink->begin(n_out + 1);
     for (long long k = 0;; ++k) {
       const double t = std::min(static_cast<double>(k) * dt_out, tf);
       if (t > integ.time()) integ.advance(t);
@@ -247,13 +295,14 @@ SimulationResult simulate(const SimulationConfig& cfg, Integrator& integ, const 
       const Vec3 u = ctl.torque(branch);
       if (!u.allFinite()) throw std::runtime_error("non-finite control torque u_B" + at_time(t));
       const TrackingError e{mrp_short(branch.sigma_BR), branch.omega_BR_B};
-      res.samples.push_back(make_sample(body, mrp_to_dcm(x.head<3>()), t, law.mode(), x, ref, e, u));
+      emit(make_sample(body, mrp_to_dcm(x.head<3>()), t, law.mode(), x, ref, e, u));
       if (k >= n_out) break;
       if (progress && k % 4096 == 0) progress(t);
     }
     integ.set_law(nullptr);
   }
   res.stats = integ.stats();
+  if (sink != nullptr) sink->finish();
   return res;
 }
 

@@ -7,6 +7,7 @@
 #include "marsatt/control.hpp"
 #include "marsatt/integrator.hpp"
 #include "marsatt/mission.hpp"
+#include "marsatt/sinks.hpp"
 
 namespace marsatt {
 
@@ -42,28 +43,23 @@ struct SimulationConfig {
   GainReport gain_report() const;
 };
 
-struct Sample {
-  double t = 0.0;
-  Mode mode = Mode::sun;
-  State x = State::Zero();  ///< [sigma_BN; omega_BN_B]
-  Reference ref;            ///< the mode's reference frame R at t: [RN] and N_omega_R/N
-  TrackingError error;
-  Vec3 u_B = Vec3::Zero();
-  Vec3 H_N = Vec3::Zero();
-  double T = 0.0;
-  double pointing_error_deg = 0.0;  ///< principal angle of sigma_BR
-};
-
 struct ModeSwitch {
   double t;
   Mode mode;
 };
 
 struct SimulationResult {
-  std::vector<Sample> samples;
+  Sample first;                           ///< the sample at t = 0
+  Sample last;                            ///< the sample at the final time
+  long long samples_recorded = 0;         ///< how many the sink was handed
   std::vector<ModeSwitch> mode_switches;  ///< starts with t = 0
   GainReport gains;
   IntegratorStats stats;
+};
+
+/// A run together with every sample it recorded (simulate with a Recorder).
+struct Recording : SimulationResult {
+  std::vector<Sample> samples;
   /// The sample at time t (within 1e-9 s); throws std::out_of_range when not recorded.
   const Sample& at(double t) const;
 };
@@ -71,8 +67,13 @@ struct SimulationResult {
 /// Called now and then with the simulated time, for progress reports of long runs.
 using ProgressFn = std::function<void(double t_s)>;
 
-/// Runs the configured scenario with the given integrator from t = 0.
-SimulationResult simulate(const SimulationConfig& config, Integrator& integrator,
+/// Runs the configured scenario with the given integrator from t = 0, handing each recorded
+/// sample to `sink` (none: only the first and last are kept, in the result). Memory does not
+/// grow with the horizon unless the sink makes it.
+SimulationResult simulate(const SimulationConfig& config, Integrator& integrator, SampleSink* sink = nullptr,
                           const ProgressFn& progress = {});
+
+/// simulate() with a Recorder: every sample in memory (at most Recorder::kDefaultMaxSamples).
+Recording simulate_recorded(const SimulationConfig& config, Integrator& integrator, const ProgressFn& progress = {});
 
 }  // namespace marsatt
