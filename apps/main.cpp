@@ -5,10 +5,13 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <thread>
 
+#include "cluster.hpp"
 #include "compare.hpp"
 #include "output.hpp"
 #include "scenario.hpp"
+#include "sweep.hpp"
 #include "tasks.hpp"
 
 using namespace marsatt;
@@ -157,9 +160,117 @@ int cmd_run(const Scenario& s, const std::string& label, const std::string& out_
   return 0;
 }
 
+struct SweepOptions {
+  std::string spec, out, png, truth;
+  std::optional<double> truth_dt, truth_rtol;
+  int threads = 0;
+  bool quiet = false, example = false;
+};
+
+// One sweep on this process's share of the cases: rank r of R runs cases r, r + R, ... on its
+// threads; rank 0 gathers them all and writes the same file as a single process would.
+int cmd_sweep(const Cluster& cluster, const SweepOptions& o) {
+  if (o.example) {
+    std::fputs(example_sweep().c_str(), stdout);
+    return 0;
+  }
+  if (o.spec.empty()) throw InputError("sweep: give a spec file (marsatt sweep --example prints one)");
+  const bool root = cluster.rank() == 0;
+  const auto start = std::chrono::steady_clock::now();
+  const SweepSpec spec = load_sweep(o.spec);
+  std::optional<TruthSpec> truth;
+  if (!o.truth.empty()) {
+    truth = TruthSpec{o.truth, o.truth_dt, o.truth_rtol};
+    check_truth(spec, *truth);
+  } else if (o.truth_dt || o.truth_rtol) {
+    throw InputError(std::string(o.truth_dt ? "--truth-dt" : "--truth-rtol") + ": applies with --truth only");
+  }
+  std::optional<AtomicFile> csv;  // opened now: a bad path fails before the run, not after it
+  if (root && !o.out.empty()) csv.emplace(o.out);
+  if (root && !o.png.empty()) require_gnuplot(o.png);
+
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, hw / static_cast<unsigned>(cluster.local_size())));
+  std::vector<long long> mine;
+  for (long long i = cluster.rank(); i < spec.total_cases(); i += cluster.size()) mine.push_back(i);
+  const bool show = root && !o.quiet;
+  std::function<void(long long)> progress;
+  if (show)
+    progress = [&](long long done) {
+      std::fprintf(stderr, "\r  sweep: %lld / %zu cases%s (%.0f%%)", done, mine.size(), cluster.active() ? " on rank 0" : "",
+                   100.0 * static_cast<double>(done) / static_cast<double>(std::max<std::size_t>(mine.size(), 1)));
+    };
+
+  // Every rank takes part in the gathers, failed or not; rank 0 reports the lowest failing case.
+  std::vector<double> packed = {0.0, -1.0};  // [status: 0 ok | 1 input | 2 run, failing index]
+  std::string failure;
+  try {
+    const std::vector<CaseResult> results = run_cases(spec, truth, mine, threads, progress);
+    for (const CaseResult& r : results) pack(r, packed);
+  } catch (const CaseError& e) {
+    packed = {e.input_error ? 1.0 : 2.0, static_cast<double>(e.index)};
+    failure = e.what();
+  }
+  if (show) std::fprintf(stderr, "\r%70s\r", "");
+  const std::vector<double> all = cluster.gather(packed);
+  const std::vector<std::string> failures = cluster.gather(failure);
+  if (!root) return 0;
+
+  // Each rank's block: [status, failing index, its cases...]; a block ends where the next
+  // rank's status pair starts, which the case count tells.
+  std::vector<CaseResult> results;
+  results.reserve(static_cast<std::size_t>(spec.total_cases()));
+  const double* p = all.data();
+  const double* end = all.data() + all.size();
+  long long worst = -1;
+  int worst_status = 0;
+  std::string worst_what;
+  for (int r = 0; r < cluster.size() && p < end; ++r) {
+    const int status = static_cast<int>(*p++);
+    const auto index = static_cast<long long>(*p++);
+    const long long share = (spec.total_cases() - r + cluster.size() - 1) / cluster.size();
+    if (status != 0) {
+      if (worst < 0 || index < worst) worst = index, worst_status = status, worst_what = failures[static_cast<std::size_t>(r)];
+      continue;
+    }
+    for (long long k = 0; k < share; ++k) results.push_back(unpack(p));
+  }
+  if (worst >= 0) {
+    if (worst_status == 1) throw InputError(worst_what);
+    throw std::runtime_error(worst_what);
+  }
+  std::sort(results.begin(), results.end(), [](const CaseResult& a, const CaseResult& b) { return a.index < b.index; });
+  const bool with_truth = truth.has_value();
+  if (!o.png.empty()) plot_sweep(spec, results, with_truth, o.png);
+  if (csv) {
+    try {
+      csv->write(sweep_csv(spec, results, with_truth));
+      csv->commit();
+    } catch (...) {
+      if (!o.png.empty()) std::remove(o.png.c_str());
+      throw;
+    }
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (o.quiet) return 0;
+  std::string text = fmt::format("marsatt sweep: {}: {} grid point{} x {} cases{}\n", o.spec, spec.points.size(),
+                                 spec.points.size() == 1 ? "" : "s", spec.cases,
+                                 with_truth ? ", against the truth " + o.truth : "");
+  text += sweep_summary(spec, results, with_truth);
+  text += fmt::format("{} cases in {:.3f} s wall ({:.0f} cases/s) on {} thread{} x {} rank{}\n", results.size(), wall,
+                      static_cast<double>(results.size()) / wall, threads, threads == 1 ? "" : "s", cluster.size(),
+                      cluster.size() == 1 ? "" : "s");
+  if (csv) text += fmt::format("wrote {} ({} rows)\n", o.out, results.size());
+  if (!o.png.empty()) text += fmt::format("wrote {}\n", o.png);
+  std::fputs(text.c_str(), stdout);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  // MPI starts before anything else reads argv, and only for a sweep under mpirun or srun.
+  const Cluster cluster(argc, argv, argc > 1 && std::string(argv[1]) == "sweep");
   CLI::App app{
       "marsatt: a high-accuracy attitude propagator for a nano-satellite in low Mars orbit.\n"
       "One right-hand side, five integrators: rk4 (the course's reference), erk (native fixed-step\n"
@@ -197,6 +308,20 @@ int main(int argc, char** argv) {
   cmp_o.add_to(cmp);
 
   install_interrupt_cleanup();
+  SweepOptions sw_o;
+  auto* sw = app.add_subcommand("sweep", "Many runs from one spec: dispersed cases over a grid, on every core (and MPI ranks)");
+  sw->add_option("spec", sw_o.spec, "sweep spec: a scenario plus [sweep] (see --example)");
+  sw->add_flag("--example", sw_o.example, "print a commented example spec");
+  sw->add_option("--out", sw_o.out, "write one CSV row per case");
+  sw->add_option("--truth", sw_o.truth, "KIND[:METHOD] reference run per case, e.g. erk:fehlberg8; adds its attitude error");
+  sw->add_option("--truth-dt", sw_o.truth_dt, "fixed-step truth step [s] (default: the control period / 8)")
+      ->check(CLI::PositiveNumber);
+  sw->add_option("--truth-rtol", sw_o.truth_rtol, "adaptive truth tolerance (default 1e-12)")->check(CLI::PositiveNumber);
+  sw->add_option("--threads", sw_o.threads, "threads per process (default: all cores, shared among the ranks on a machine)")
+      ->check(CLI::PositiveNumber);
+  sw->add_option("--plot", sw_o.png, "draw the error distribution per grid point (PNG, gnuplot)");
+  sw->add_flag("--quiet", sw_o.quiet, "print no summary or progress");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -224,12 +349,14 @@ int main(int argc, char** argv) {
       const IntegratorConfig second = integrator_spec(s, cmp_second, "--second");
       cmp_o.check_applies({first.kind, second.kind});
       return run_compare(s, first, second, cmp_file.empty() ? "built-in capstone Mars mission" : cmp_file, cmp_csv);
+    } else if (*sw) {
+      return cmd_sweep(cluster, sw_o);
     }
   } catch (const InputError& e) {
-    std::fprintf(stderr, "marsatt: error: %s\n", e.what());
+    if (cluster.rank() == 0) std::fprintf(stderr, "marsatt: error: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "marsatt: error: %s\n", e.what());
+    if (cluster.rank() == 0) std::fprintf(stderr, "marsatt: error: %s\n", e.what());
     return 1;
   }
   return 0;

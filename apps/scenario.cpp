@@ -303,12 +303,13 @@ Scenario parse_scenario(const std::string& text, const std::string& name) {
   return scenario_from_table(parse_toml(text, name), name);
 }
 
-Scenario scenario_from_table(const toml::table& root, const std::string& name) {
+Scenario scenario_from_table(const toml::table& root, const std::string& name, const std::string& skip_section) {
   Scenario s;
   s.source = name;
   const std::vector<Section> sections = bind(s);
   for (const auto& [key, node] : root) {
     const std::string skey(key.str());
+    if (!skip_section.empty() && skey == skip_section) continue;
     const Section* sec = nullptr;
     for (const auto& c : sections)
       if (skey == c.name) sec = &c;
@@ -336,11 +337,27 @@ Scenario scenario_from_table(const toml::table& root, const std::string& name) {
       s.key_lines[fkey] = static_cast<long>(v.source().begin.line);
     }
   }
+  check_scenario(s);
+  return s;
+}
+
+void check_scenario(const Scenario& s) {
   if (s.K.has_value() != s.P.has_value())
     throw s.error(s.K ? "control.K" : "control.P", "give both explicit gains K and P, or neither");
   (void)s.simulation();  // semantic checks, with the key in the message
   (void)s.integrator_config();
-  return s;
+}
+
+void set_scenario_key(Scenario& s, const std::string& dotted, const toml::node& value) {
+  const auto dot = dotted.find('.');
+  for (const Section& sec : bind(s))
+    for (const Field& f : sec.fields)
+      if (dot != std::string::npos && dotted.compare(0, dot, sec.name) == 0 && dotted.substr(dot + 1) == f.key) {
+        assign(f, value, where(s.source, value, dotted));
+        s.key_lines[dotted] = static_cast<long>(value.source().begin.line);
+        return;
+      }
+  throw InputError(s.source + ": " + dotted + ": not a scenario key");
 }
 
 Scenario load_scenario(const std::string& path) {

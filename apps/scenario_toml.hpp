@@ -12,8 +12,13 @@ namespace marsatt::app {
 toml::table parse_toml(const std::string& text, const std::string& name);
 /// The whole file; InputError "path: cannot read the <what>" when it cannot.
 std::string read_text_file(const std::string& path, const char* what);
-/// A scenario from a parsed table (every key checked as parse_scenario checks it).
-Scenario scenario_from_table(const toml::table& root, const std::string& name);
+/// A scenario from a parsed table (every key checked as parse_scenario checks it), skipping
+/// one section that belongs to another reader (a sweep spec's [sweep]).
+Scenario scenario_from_table(const toml::table& root, const std::string& name, const std::string& skip_section = "");
+/// Sets "section.key" from a TOML value, checked as the loader checks it; the value's line is
+/// remembered for messages. check_scenario() then checks the whole.
+void set_scenario_key(Scenario& s, const std::string& dotted, const toml::node& value);
+void check_scenario(const Scenario& s);
 /// Every scenario key as "section.key", in the file's order.
 std::vector<std::string> scenario_keys();
 

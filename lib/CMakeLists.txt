@@ -8,6 +8,7 @@ add_library(marsatt
   src/mission.cpp
   src/simulation.cpp
   src/euler_poinsot.cpp
+  src/random.cpp
   # the integrator family: one folder, one factory
   src/integrators/factory.cpp
   src/integrators/rk4.cpp

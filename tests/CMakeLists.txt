@@ -14,6 +14,7 @@ add_executable(marsatt_tests
   test_app.cpp
   test_splitting.cpp
   test_sinks.cpp
+  test_sweep.cpp
 )
 target_link_libraries(marsatt_tests PRIVATE marsatt marsatt_app Catch2::Catch2)
 # GCC 12 with the sanitizers warns about std::regex inside Catch2's own main (a known false
@@ -24,3 +25,12 @@ catch_discover_tests(marsatt_tests)
 # End-to-end tests of the command line (bash, against the built binary).
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:marsatt_cli>
          ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+# End-to-end tests of `marsatt sweep` (threads, MPI ranks when built with MPI, bad specs).
+if(MARSATT_WITH_MPI AND MPI_CXX_FOUND)
+  set(marsatt_sweep_mpi ON)
+else()
+  set(marsatt_sweep_mpi OFF)
+endif()
+add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:marsatt_cli>
+         ${CMAKE_CURRENT_SOURCE_DIR}/data ${marsatt_sweep_mpi})

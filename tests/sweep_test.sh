@@ -1,0 +1,119 @@
+#!/usr/bin/env bash
+# End-to-end tests of `marsatt sweep`: byte-identical files for any thread or rank count, no
+# file after a failure or an interrupt, and one clear line for every bad spec.
+#   sweep_test.sh MARSATT DATA_DIR MPI(ON|OFF)
+set -uo pipefail
+bin=$1
+data=$2
+mpi=${3:-OFF}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fails=0
+fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+
+cat > "$tmp/spec.toml" <<'TOML'
+[simulation]
+final_time_s = 2000.0
+[sweep]
+cases = 24
+seed = 3
+[sweep.dispersion]
+sigma_BN0 = "uniform"
+omega_BN_B0_sigma_deg_s = [0.5, 0.5, 0.5]
+inertia_rel_sigma = 0.05
+inertia_misalignment_sigma_deg = 1.0
+gains_rel_uniform = 0.1
+control_period_s = [0.5, 1.0]
+[sweep.grid]
+"integrator.dt_s" = [0.5, 0.25]
+TOML
+
+# 1. one and two threads: the same bytes
+"$bin" sweep "$tmp/spec.toml" --threads 1 --out "$tmp/t1.csv" --quiet || fail "sweep --threads 1"
+"$bin" sweep "$tmp/spec.toml" --threads 2 --out "$tmp/t2.csv" > "$tmp/summary" 2> /dev/null || fail "sweep --threads 2"
+cmp -s "$tmp/t1.csv" "$tmp/t2.csv" || fail "1 and 2 threads wrote different files"
+rows=$(($(wc -l < "$tmp/t1.csv") - 1))
+[ "$rows" -eq 48 ] || fail "sweep wrote $rows rows, expected 2 grid points x 24 cases"
+# the grid order: the first 24 rows are dt = 0.5, the next 24 dt = 0.25, each case 0..23 in order
+awk -F, 'NR > 1 { want_dt = NR <= 25 ? "0.5" : "0.25"; if ($3 != want_dt || $2 != (NR - 2) % 24) bad = 1 } END { exit bad }' \
+  "$tmp/t1.csv" || fail "rows not in grid-point, case order"
+grep -q "grid point 2/2: integrator.dt_s = 0.25: 24 cases" "$tmp/summary" || fail "summary lacks the grid point"
+grep -q "48 cases in .* s wall" "$tmp/summary" || fail "summary lacks the wall time and throughput"
+
+# 2. two MPI ranks on this machine: the same bytes again
+if [ "$mpi" = ON ]; then
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+  mpirun -np 2 "$bin" sweep "$tmp/spec.toml" --out "$tmp/m2.csv" > "$tmp/msummary" 2> "$tmp/merr" ||
+    fail "mpirun -np 2: $(tail -3 "$tmp/merr")"
+  cmp -s "$tmp/t1.csv" "$tmp/m2.csv" || fail "2 MPI ranks wrote a different file from 1 thread"
+  grep -q "x 2 ranks" "$tmp/msummary" || fail "the MPI run did not say it used 2 ranks"
+  mpirun -np 2 "$bin" sweep "$data/bad_sweep/zero_cases.toml" > /dev/null 2> "$tmp/merr" && fail "mpirun: bad spec exit 0"
+  [ "$(grep -c "marsatt: error" "$tmp/merr")" -eq 1 ] || fail "mpirun: the error was not printed once"
+else
+  echo "note: marsatt was built without MPI; the rank comparison is skipped"
+fi
+
+# 3. truth: RK4's error against erk fehlberg8 drops ~16x per halving of dt (4th order)
+cat > "$tmp/truth.toml" <<'TOML'
+[simulation]
+final_time_s = 600.0
+[sweep]
+cases = 4
+[sweep.dispersion]
+omega_BN_B0_sigma_deg_s = 0.5
+[sweep.grid]
+"integrator.dt_s" = [1.0, 0.5]
+TOML
+"$bin" sweep "$tmp/truth.toml" --truth erk:fehlberg8 --out "$tmp/truth.csv" --quiet || fail "sweep --truth"
+python3 - "$tmp/truth.csv" <<'PY' || fail "truth errors do not fall as RK4's fourth order"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+e = {(r["integrator.dt_s"], r["case"]): float(r["max_attitude_error_rad"]) for r in rows}
+for c in "0123":
+    ratio = e[("1", c)] / e[("0.5", c)]
+    assert 12 < ratio < 20, (c, ratio)   # 2^4 = 16, within the pre-asymptotic spread
+    assert 1e-10 < e[("1", c)] < 1e-5, e[("1", c)]
+PY
+
+# 4. no finished-looking file after an interrupt or a failure
+sed 's/cases = 24/cases = 100000/' "$tmp/spec.toml" > "$tmp/long.toml"
+"$bin" sweep "$tmp/long.toml" --out "$tmp/long.csv" --quiet &
+pid=$!
+sleep 1
+kill -INT "$pid"
+wait "$pid" && fail "interrupted sweep exit 0"
+ls "$tmp"/long.csv* > /dev/null 2>&1 && fail "an interrupted sweep left $(ls "$tmp"/long.csv*)"
+
+expect_error() {  # expect_error "what" "stderr pattern" args...
+  local what=$1 pattern=$2
+  shift 2
+  rm -f "$tmp"/out.csv*
+  "$bin" "$@" > /dev/null 2> "$tmp/err"
+  [ $? -ne 0 ] || fail "$what: exit code 0"
+  grep -q -- "$pattern" "$tmp/err" || fail "$what: stderr '$(cat "$tmp/err")' lacks '$pattern'"
+  [ "$(wc -l < "$tmp/err")" -eq 1 ] || fail "$what: not one line on stderr: $(cat "$tmp/err")"
+  ls "$tmp"/out.csv* > /dev/null 2>&1 && fail "$what: left an output file behind"
+}
+for f in "$data"/bad_sweep/*.toml; do
+  expect_error "$(basename "$f")" "$(sed -n 's/^# expect: //p' "$f")" sweep "$f" --out "$tmp/out.csv" --quiet
+done
+cat > "$tmp/diverge.toml" <<'TOML'
+[spacecraft]
+inertia_kg_m2 = [[10.0, 0.0, 0.0], [0.0, 5.0, 0.0], [0.0, 0.0, 7.5]]
+[sweep]
+cases = 8
+[sweep.dispersion]
+inertia_rel_sigma = 3.0
+TOML
+expect_error "a case with a non-physical inertia" "case [0-9]* (grid point 1, case [0-9]*): .*inertia" \
+  sweep "$tmp/diverge.toml" --out "$tmp/out.csv" --quiet
+expect_error "no spec" "give a spec file" sweep --out "$tmp/out.csv"
+expect_error "truth-dt without truth" "--truth-dt: applies with --truth only" sweep "$tmp/spec.toml" --truth-dt 0.1 --out "$tmp/out.csv"
+expect_error "bad truth" "--truth" sweep "$tmp/spec.toml" --truth euler --out "$tmp/out.csv"
+expect_error "unwritable output" "cannot write" sweep "$tmp/spec.toml" --out /nonexistent/dir/out.csv
+"$bin" sweep --example > "$tmp/example.toml" || fail "sweep --example"
+sed -i 's/cases = 1000/cases = 2/' "$tmp/example.toml"
+"$bin" sweep "$tmp/example.toml" --quiet || fail "the example spec does not run"
+
+if [ "$fails" -ne 0 ]; then echo "$fails sweep check(s) failed"; exit 1; fi
+echo "all sweep checks passed"

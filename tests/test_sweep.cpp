@@ -1,0 +1,231 @@
+// marsatt sweep: the dispersion laws' statistics, determinism, and the grid.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numeric>
+
+#include "helpers.hpp"
+#include "marsatt/kinematics.hpp"
+#include "marsatt/random.hpp"
+#include "sweep.hpp"
+
+using namespace marsatt;
+using namespace marsatt::app;
+
+namespace {
+
+constexpr int kN = 4000;  // draws per statistic: sampling errors of ~1.6 % of sigma
+
+struct Moments {
+  double mean, sd;
+};
+Moments moments(const std::vector<double>& v) {
+  const double n = static_cast<double>(v.size());
+  const double mean = std::accumulate(v.begin(), v.end(), 0.0) / n;
+  double ss = 0.0;
+  for (double x : v) ss += (x - mean) * (x - mean);
+  return {mean, std::sqrt(ss / (n - 1.0))};
+}
+
+// Mean and standard deviation within 4 standard errors of the law's: a correct law fails this
+// about once in 16 000 seeds (the seeds here are fixed, so the test is deterministic), and a law
+// off by 7 % in its width or by 0.07 sigma in its mean fails it.
+void check_law(const std::vector<double>& v, double mean, double sd) {
+  const Moments m = moments(v);
+  const double n = static_cast<double>(v.size());
+  CHECK(std::abs(m.mean - mean) < 4.0 * sd / std::sqrt(n));
+  CHECK(std::abs(m.sd - sd) < 4.0 * sd / std::sqrt(2.0 * n));
+}
+
+// Pearson's chi-squared of counts against equal expected counts.
+double chi2_uniform(const std::vector<int>& counts) {
+  const double total = std::accumulate(counts.begin(), counts.end(), 0.0);
+  const double e = total / static_cast<double>(counts.size());
+  double c = 0.0;
+  for (int k : counts) c += (k - e) * (k - e) / e;
+  return c;
+}
+// 9 degrees of freedom (10 bins): P(chi2 > 27.88) = 0.001.
+constexpr double kChi2_9dof_p001 = 27.88;
+
+SweepSpec spec_of(const std::string& sweep_part, const std::string& scenario_part = "") {
+  return parse_sweep(scenario_part + "\n[sweep]\n" + sweep_part, "test.toml");
+}
+
+}  // namespace
+
+TEST_CASE("normal and uniform draws have their law's mean and spread", "[sweep][random]") {
+  std::vector<double> n, u;
+  for (std::uint64_t i = 0; i < kN; ++i) {
+    CaseStream r(11, i, 0);
+    n.push_back(r.normal());
+    u.push_back(r.uniform(-2.0, 2.0));
+  }
+  check_law(n, 0.0, 1.0);
+  check_law(u, 0.0, 4.0 / std::sqrt(12.0));
+  CHECK(*std::min_element(u.begin(), u.end()) >= -2.0);
+  CHECK(*std::max_element(u.begin(), u.end()) < 2.0);
+  // The deciles of the normal draws against Phi^-1: 10 equal-probability bins.
+  const double cuts[] = {-1.2816, -0.8416, -0.5244, -0.2533, 0.0, 0.2533, 0.5244, 0.8416, 1.2816};
+  std::vector<int> bins(10, 0);
+  for (double x : n) ++bins[static_cast<std::size_t>(std::upper_bound(std::begin(cuts), std::end(cuts), x) - std::begin(cuts))];
+  CHECK(chi2_uniform(bins) < kChi2_9dof_p001);
+}
+
+TEST_CASE("each dispersion draws its law around the scenario's value", "[sweep][random]") {
+  const SweepSpec spec = spec_of(
+      "cases = 4000\nseed = 5\n[sweep.dispersion]\nomega_BN_B0_sigma_deg_s = [0.5, 1.0, 2.0]\ninertia_rel_sigma = 0.05\n"
+      "gains_rel_uniform = 0.2\n");
+  const Scenario nominal;
+  const PdGains g0 = nominal.simulation().resolved_gains();
+  std::vector<std::vector<double>> w(3), I(3);
+  std::vector<double> K, P;
+  for (long long i = 0; i < spec.cases; ++i) {
+    const Scenario s = dispersed_scenario(spec, i);
+    for (int a = 0; a < 3; ++a) {
+      w[static_cast<std::size_t>(a)].push_back(s.omega_BN_B0_deg_s[a] - nominal.omega_BN_B0_deg_s[a]);
+      I[static_cast<std::size_t>(a)].push_back(s.inertia_kg_m2(a, a) / nominal.inertia_kg_m2(a, a) - 1.0);
+    }
+    CHECK(s.inertia_kg_m2(0, 1) == 0.0);  // a diagonal inertia stays diagonal
+    K.push_back(*s.K / g0.K - 1.0);
+    P.push_back(*s.P / g0.P - 1.0);
+  }
+  check_law(w[0], 0.0, 0.5);
+  check_law(w[1], 0.0, 1.0);
+  check_law(w[2], 0.0, 2.0);
+  for (const auto& v : I) check_law(v, 0.0, 0.05);
+  check_law(K, 0.0, 0.4 / std::sqrt(12.0));  // uniform on [-0.2, 0.2]
+  check_law(P, 0.0, 0.4 / std::sqrt(12.0));
+  CHECK(*std::max_element(K.begin(), K.end()) < 0.2);
+}
+
+TEST_CASE("uniformly random attitudes are uniform on SO(3)", "[sweep][random]") {
+  // Two chi-squared tests on 10 equal-probability bins: the principal angle phi of a uniform
+  // rotation has CDF (phi - sin phi) / pi; the image of a body axis is uniform on the sphere, so
+  // its z component is uniform on [-1, 1]. Uniform MRP components, or a quaternion with uniform
+  // components, fail both.
+  const SweepSpec spec = spec_of("cases = 4000\nseed = 9\n[sweep.dispersion]\nsigma_BN0 = \"uniform\"\n");
+  std::vector<int> angle_bins(10, 0), z_bins(10, 0);
+  for (long long i = 0; i < spec.cases; ++i) {
+    const Vec3 sigma = dispersed_scenario(spec, i).sigma_BN0;
+    REQUIRE(sigma.norm() <= 1.0 + 1e-15);  // the short set
+    const double phi = mrp_principal_angle(sigma);
+    const double cdf = (phi - std::sin(phi)) / kPi;
+    ++angle_bins[std::min<std::size_t>(9, static_cast<std::size_t>(cdf * 10.0))];
+    const double z = mrp_to_dcm(sigma)(0, 2);  // the inertial z component of body axis 1
+    ++z_bins[std::min<std::size_t>(9, static_cast<std::size_t>((z + 1.0) * 5.0))];
+  }
+  CHECK(chi2_uniform(angle_bins) < kChi2_9dof_p001);
+  CHECK(chi2_uniform(z_bins) < kChi2_9dof_p001);
+}
+
+TEST_CASE("a normal rotation about the attitude and an axis misalignment have their spread", "[sweep][random]") {
+  const SweepSpec spec = spec_of(
+      "cases = 4000\nseed = 2\n[sweep.dispersion]\nsigma_BN0_sigma_deg = 2.0\ninertia_misalignment_sigma_deg = 1.0\n");
+  const Scenario nominal;
+  const Mat3 BN0 = mrp_to_dcm(nominal.sigma_BN0);
+  std::vector<std::vector<double>> theta(3);
+  for (long long i = 0; i < spec.cases; ++i) {
+    const Scenario s = dispersed_scenario(spec, i);
+    // The error rotation [dBN] = [BN][BN0]^T; small: its rotation vector is ~ 2 x its MRP x 2.
+    const Vec3 q = dcm_to_mrp(mrp_to_dcm(s.sigma_BN0) * BN0.transpose());
+    for (int a = 0; a < 3; ++a) theta[static_cast<std::size_t>(a)].push_back(rad_to_deg(4.0 * std::atan(q.norm())) * q[a] / q.norm());
+    // A misaligned inertia keeps its principal moments.
+    const Eigen::SelfAdjointEigenSolver<Mat3> eig(s.inertia_kg_m2);
+    CHECK(eig.eigenvalues()[0] == Approx(5.0).epsilon(1e-12));
+    CHECK(eig.eigenvalues()[2] == Approx(10.0).epsilon(1e-12));
+    CHECK(s.inertia_kg_m2(0, 1) != 0.0);
+  }
+  for (const auto& v : theta) check_law(v, 0.0, 2.0);
+}
+
+TEST_CASE("control periods are chosen uniformly from the list", "[sweep][random]") {
+  const SweepSpec spec = spec_of("cases = 3000\n[sweep.dispersion]\ncontrol_period_s = [0.5, 1.0, 2.0]\n",
+                                 "[simulation]\noutput_interval_s = 2.0\n");
+  std::map<double, int> n;
+  for (long long i = 0; i < spec.cases; ++i) ++n[dispersed_scenario(spec, i).control_period_s];
+  REQUIRE(n.size() == 3);
+  // 3 bins, 2 degrees of freedom: P(chi2 > 13.82) = 0.001
+  CHECK(chi2_uniform({n[0.5], n[1.0], n[2.0]}) < 13.82);
+}
+
+TEST_CASE("a case's draws depend only on the seed and the case", "[sweep][random]") {
+  const SweepSpec a = spec_of("cases = 50\nseed = 4\n[sweep.dispersion]\nomega_BN_B0_sigma_deg_s = 1.0\n");
+  const SweepSpec b = spec_of(
+      "cases = 50\nseed = 4\n[sweep.dispersion]\nomega_BN_B0_sigma_deg_s = 1.0\nsigma_BN0 = \"uniform\"\n[sweep.grid]\n"
+      "\"integrator.dt_s\" = [0.5, 1.0]\n");
+  const SweepSpec c = spec_of("cases = 50\nseed = 5\n[sweep.dispersion]\nomega_BN_B0_sigma_deg_s = 1.0\n");
+  for (long long i = 0; i < 50; ++i) {
+    const Vec3 w = dispersed_scenario(a, i).omega_BN_B0_deg_s;
+    // the same rate with another input dispersed too, and at every grid point
+    CHECK(dispersed_scenario(b, i).omega_BN_B0_deg_s == w);
+    CHECK(dispersed_scenario(b, 50 + i).omega_BN_B0_deg_s == w);
+    CHECK(dispersed_scenario(c, i).omega_BN_B0_deg_s != w);  // another seed, other draws
+  }
+}
+
+TEST_CASE("the grid is the Cartesian product in the file's order, the last key fastest", "[sweep][grid]") {
+  // control.period_s comes first in the file though it sorts after integrator.dt_s.
+  const SweepSpec spec = spec_of("cases = 1\n[sweep.grid]\n\"control.period_s\" = [1.0, 2.0]\n"
+                                 "\"integrator.dt_s\" = [0.25, 0.5, 1.0]\n\"integrator.kind\" = [\"rk4\", \"erk\"]\n",
+                                 "[simulation]\noutput_interval_s = 2.0\n");
+  REQUIRE(spec.points.size() == 12);
+  REQUIRE(spec.grid.size() == 3);
+  CHECK(spec.grid[0].key == "control.period_s");
+  CHECK(spec.grid[2].key == "integrator.kind");
+  std::size_t p = 0;
+  for (double period : {1.0, 2.0})
+    for (double dt : {0.25, 0.5, 1.0})
+      for (const char* kind : {"rk4", "erk"}) {
+        CHECK(spec.points[p].control_period_s == period);
+        CHECK(spec.points[p].dt_s == dt);
+        CHECK(spec.points[p].integrator == kind);
+        CHECK(spec.point_labels[p][2] == kind);
+        ++p;
+      }
+  CHECK(spec.total_cases() == 12);
+  CHECK(spec_of("cases = 7\n").points.size() == 1);  // no grid: one point
+}
+
+TEST_CASE("runs on one or two threads and split over ranks give the same results", "[sweep]") {
+  const SweepSpec spec = spec_of(
+      "cases = 6\n[sweep.dispersion]\nsigma_BN0 = \"uniform\"\ninertia_rel_sigma = 0.05\n[sweep.grid]\n"
+      "\"integrator.kind\" = [\"rk4\", \"cvode\"]\n",
+      "[simulation]\nfinal_time_s = 1000.0\n");
+  std::vector<long long> all(12);
+  std::iota(all.begin(), all.end(), 0LL);
+  const std::string one = sweep_csv(spec, run_cases(spec, std::nullopt, all, 1), false);
+  CHECK(sweep_csv(spec, run_cases(spec, std::nullopt, all, 2), false) == one);
+  // two "ranks" (round-robin, as marsatt sweep splits them), packed, gathered and sorted
+  std::vector<double> packed;
+  for (int rank = 0; rank < 2; ++rank) {
+    std::vector<long long> mine;
+    for (long long i = rank; i < 12; i += 2) mine.push_back(i);
+    for (const CaseResult& r : run_cases(spec, std::nullopt, mine, 2)) pack(r, packed);
+  }
+  std::vector<CaseResult> merged;
+  for (const double* p = packed.data(); p < packed.data() + packed.size();) merged.push_back(unpack(p));
+  std::sort(merged.begin(), merged.end(), [](const auto& a, const auto& b) { return a.index < b.index; });
+  CHECK(sweep_csv(spec, merged, false) == one);
+}
+
+TEST_CASE("a case's truth error is its largest attitude difference from the reference run", "[sweep]") {
+  // Computed again here from two recorded runs, outside the sweep's streaming metrics.
+  const SweepSpec spec = spec_of("cases = 1\n", "[simulation]\nfinal_time_s = 800.0\n");
+  const CaseResult r = run_case(spec, TruthSpec{"erk:fehlberg8", 0.125, std::nullopt}, 0);
+  const SimulationConfig cfg = spec.points[0].simulation();
+  const RigidBody body(cfg.inertia_B);
+  Rk4Integrator rk(body, Rk4Settings{});
+  ErkSettings es;
+  es.method = ErkMethod::fehlberg8;
+  es.dt_s = 0.125;
+  ErkIntegrator erk(body, es);
+  const Recording a = simulate_recorded(cfg, rk), b = simulate_recorded(cfg, erk);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.samples.size(); ++i)
+    worst = std::max(worst, mrp_principal_angle(sub_mrp(a.samples[i].x.head<3>(), b.samples[i].x.head<3>())));
+  CHECK(r.max_attitude_error_rad == worst);
+  CHECK(worst > 1e-10);  // RK4 at 1 s is ~1e-8 off: a real difference, not zero against zero
+  CHECK(r.final_pointing_error_deg == a.samples.back().pointing_error_deg);
+  CHECK(r.steps == 800);
+}
