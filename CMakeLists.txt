@@ -3,6 +3,7 @@ project(marsatt VERSION 0.1.0 LANGUAGES CXX)
 
 option(MARSATT_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(MARSATT_BUILD_BENCHMARKS "Build the accuracy and timing studies" ON)
+option(MARSATT_WITH_PYTHON "Build the Python module (pybind11) when pybind11 and NumPy are found" ON)
 option(MARSATT_WITH_MPI "Spread marsatt sweep over MPI ranks when MPI is found" ON)
 option(MARSATT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
@@ -14,6 +15,11 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Position-independent code, so that the Python module can link the library; without semantic
+# interposition the calls inside the library stay direct.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-fno-semantic-interposition)
+include(GNUInstallDirs)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(MARSATT_FUZZ)
@@ -46,11 +52,48 @@ if(MARSATT_WITH_MPI)
   endif()
 endif()
 
+if(MARSATT_BUILD_TESTS)
+  enable_testing()
+endif()
 add_subdirectory(lib)
 add_subdirectory(apps)
 
+# The Python module: Debian's pybind11-dev, python3-dev and python3-numpy.
+if(MARSATT_WITH_PYTHON)
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG QUIET)
+  if(Python3_FOUND)
+    execute_process(COMMAND ${Python3_EXECUTABLE} -c "import numpy" RESULT_VARIABLE marsatt_numpy_missing
+                    OUTPUT_QUIET ERROR_QUIET)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND AND NOT marsatt_numpy_missing)
+    set(MARSATT_PYTHON_INSTALL_DIR
+        "${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages"
+        CACHE STRING "where `cmake --install` puts the Python module, under the prefix")
+    add_subdirectory(python)
+    set(MARSATT_PYTHON ON)
+    message(STATUS "marsatt: Python module for ${Python3_EXECUTABLE} (${Python3_VERSION})")
+  else()
+    message(STATUS "marsatt: no Python module (needs pybind11-dev, python3-dev, python3-numpy)")
+  endif()
+endif()
+
+# The CMake package: find_package(marsatt) gives marsatt::marsatt.
+include(CMakePackageConfigHelpers)
+install(TARGETS marsatt EXPORT marsattTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY lib/include/marsatt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS marsatt_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT marsattTargets NAMESPACE marsatt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/marsatt)
+configure_package_config_file(cmake/marsattConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/marsattConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/marsatt)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/marsattConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/marsattConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/marsattConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/marsatt)
+
 if(MARSATT_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(MARSATT_BUILD_BENCHMARKS)

@@ -4,6 +4,8 @@
 
 #include <chrono>
 #include <cstdio>
+#include <iterator>
+#include <tuple>
 
 #include "marsatt/kinematics.hpp"
 #include "output.hpp"
@@ -46,8 +48,7 @@ IntegratorConfig integrator_spec(Scenario scenario, const std::string& spec, con
   }
 }
 
-int run_compare(const Scenario& scenario, const IntegratorConfig& first, const IntegratorConfig& second,
-                const std::string& label, const std::string& csv_path) {
+CompareResult compare_runs(const Scenario& scenario, const IntegratorConfig& first, const IntegratorConfig& second) {
   const SimulationConfig cfg = scenario.simulation();
   const Timed rk = timed_run(cfg, first);  // both configurations were checked before either runs
   warn_if_unresolved(rk.result.stats.max_step_rotation_rad, std::string(integrator_name(first.kind)));
@@ -55,37 +56,53 @@ int run_compare(const Scenario& scenario, const IntegratorConfig& first, const I
   warn_if_unresolved(cv.result.stats.max_step_rotation_rad, std::string(integrator_name(second.kind)));
   const auto& a = rk.result.samples;
   const auto& b = cv.result.samples;
-  double max_angle = 0.0, max_domega = 0.0;
-  std::string csv = "t,attitude_difference_rad,omega_difference_rad_s,first_rel_energy_change,second_rel_energy_change\n";
+  CompareResult c;
+  c.first.name = rk.name;
+  c.second.name = cv.name;
+  c.csv = "t,attitude_difference_rad,omega_difference_rad_s,first_rel_energy_change,second_rel_energy_change\n";
   const std::size_t n = std::min(a.size(), b.size());
   for (std::size_t i = 0; i < n; ++i) {
     const double angle = mrp_principal_angle(sub_mrp(b[i].x.head<3>(), a[i].x.head<3>()));
     const double dw = (b[i].x.tail<3>() - a[i].x.tail<3>()).norm();
-    max_angle = std::max(max_angle, angle);
-    max_domega = std::max(max_domega, dw);
-    csv += fmt::format("{},{},{},{},{}\n", a[i].t, angle, dw, rel(a[0].T, a[i].T), rel(b[0].T, b[i].T));
+    c.max_attitude_rad = std::max(c.max_attitude_rad, angle);
+    c.max_omega_rad_s = std::max(c.max_omega_rad_s, dw);
+    fmt::format_to(std::back_inserter(c.csv), "{},{},{},{},{}\n", a[i].t, angle, dw, rel(a[0].T, a[i].T), rel(b[0].T, b[i].T));
   }
-  if (!csv_path.empty()) write_file_atomically(csv_path, csv);
+  c.samples = static_cast<long long>(n);
+  c.final_attitude_rad = mrp_principal_angle(sub_mrp(b[n - 1].x.head<3>(), a[n - 1].x.head<3>()));
+  c.final_omega_rad_s = (b[n - 1].x.tail<3>() - a[n - 1].x.tail<3>()).norm();
+  for (auto [side, t, r] : {std::tuple{&c.first, &rk, &a}, std::tuple{&c.second, &cv, &b}}) {
+    side->energy_rel_change = rel(r->front().T, r->back().T);
+    side->momentum_rel_change = rel(r->front().H_N.norm(), r->back().H_N.norm());
+    side->stats = t->result.stats;
+    side->wall_s = t->wall_s;
+  }
+  return c;
+}
 
-  const double final_angle = mrp_principal_angle(sub_mrp(b[n - 1].x.head<3>(), a[n - 1].x.head<3>()));
-  const double final_domega = (b[n - 1].x.tail<3>() - a[n - 1].x.tail<3>()).norm();
-  std::string o = fmt::format("marsatt compare: {} ({} s, {} control)\n", label, cfg.final_time_s, scenario.timing);
-  o += fmt::format("  {:<34} {:>24} {:>24}\n", "", rk.name, cv.name);
+int run_compare(const Scenario& scenario, const IntegratorConfig& first, const IntegratorConfig& second,
+                const std::string& label, const std::string& csv_path) {
+  const CompareResult c = compare_runs(scenario, first, second);
+  if (!csv_path.empty()) write_file_atomically(csv_path, c.csv);
+  std::string o = fmt::format("marsatt compare: {} ({} s, {} control)\n", label, scenario.final_time_s, scenario.timing);
+  o += fmt::format("  {:<34} {:>24} {:>24}\n", "", c.first.name, c.second.name);
   auto row = [&](const std::string& what, const std::string& x, const std::string& y) {
     o += fmt::format("  {:<34} {:>24} {:>24}\n", what, x, y);
   };
   auto g = [](double v) { return fmt::format("{:.6g}", v); };
-  row("relative energy change T(tf)/T(0)-1", g(rel(a.front().T, a.back().T)), g(rel(b.front().T, b.back().T)));
-  row("relative |H| change", g(rel(a.front().H_N.norm(), a.back().H_N.norm())),
-      g(rel(b.front().H_N.norm(), b.back().H_N.norm())));
-  row("RHS evaluations", std::to_string(rk.result.stats.rhs_evals), std::to_string(cv.result.stats.rhs_evals));
-  row("steps", std::to_string(rk.result.stats.steps), std::to_string(cv.result.stats.steps));
-  row("restarts", std::to_string(rk.result.stats.restarts), std::to_string(cv.result.stats.restarts));
-  row("MRP switches", std::to_string(rk.result.stats.mrp_switches), std::to_string(cv.result.stats.mrp_switches));
-  row("wall time [ms]", fmt::format("{:.3f}", rk.wall_s * 1e3), fmt::format("{:.3f}", cv.wall_s * 1e3));
-  o += fmt::format("  difference second - first ({} - {}) over {} samples:\n", cv.name, rk.name, n);
-  o += fmt::format("    attitude (principal angle): max {:.6g} rad, final {:.6g} rad\n", max_angle, final_angle);
-  o += fmt::format("    omega_BN_B:                 max {:.6g} rad/s, final {:.6g} rad/s\n", max_domega, final_domega);
+  const IntegratorStats &p = c.first.stats, &q = c.second.stats;
+  row("relative energy change T(tf)/T(0)-1", g(c.first.energy_rel_change), g(c.second.energy_rel_change));
+  row("relative |H| change", g(c.first.momentum_rel_change), g(c.second.momentum_rel_change));
+  row("RHS evaluations", std::to_string(p.rhs_evals), std::to_string(q.rhs_evals));
+  row("steps", std::to_string(p.steps), std::to_string(q.steps));
+  row("restarts", std::to_string(p.restarts), std::to_string(q.restarts));
+  row("MRP switches", std::to_string(p.mrp_switches), std::to_string(q.mrp_switches));
+  row("wall time [ms]", fmt::format("{:.3f}", c.first.wall_s * 1e3), fmt::format("{:.3f}", c.second.wall_s * 1e3));
+  o += fmt::format("  difference second - first ({} - {}) over {} samples:\n", c.second.name, c.first.name, c.samples);
+  o += fmt::format("    attitude (principal angle): max {:.6g} rad, final {:.6g} rad\n", c.max_attitude_rad,
+                   c.final_attitude_rad);
+  o += fmt::format("    omega_BN_B:                 max {:.6g} rad/s, final {:.6g} rad/s\n", c.max_omega_rad_s,
+                   c.final_omega_rad_s);
   if (!csv_path.empty()) o += fmt::format("  wrote {}\n", csv_path);
   std::fputs(o.c_str(), stdout);
   return 0;

@@ -10,6 +10,7 @@
 #include "cluster.hpp"
 #include "compare.hpp"
 #include "output.hpp"
+#include "overrides.hpp"
 #include "scenario.hpp"
 #include "sweep.hpp"
 #include "tasks.hpp"
@@ -19,78 +20,23 @@ using namespace marsatt::app;
 
 namespace {
 
-// Command-line overrides of the scenario's integrator and control settings.
-struct Overrides {
-  std::string integrator, method, control;
-  std::optional<double> rtol, atol, atol_omega, dt;
-  bool runs_two = false;  // compare: --first/--second choose (with their methods), the settings apply to either
-
-  void add_to(CLI::App* cmd) {
-    if (!runs_two)
-      cmd->add_option("--integrator", integrator,
-                      "rk4 (the course's reference) | erk (native high-order RK) | cvode | arkode | splitting "
-                      "(Lie-Poisson)")
-          ->check(CLI::IsMember({"rk4", "erk", "cvode", "arkode", "splitting"}));
-    if (!runs_two)
-      cmd->add_option("--method", method,
-                      "cvode: adams | bdf; erk and arkode: dopri5 | verner6 | fehlberg8; splitting: lp2 | lp4 | exact")
-          ->check(CLI::IsMember({"adams", "bdf", "dopri5", "verner6", "fehlberg8", "lp2", "lp4", "exact"}));
-    cmd->add_option("--dt", dt, "rk4, erk and splitting step [s] (default 1)");
-    cmd->add_option("--rtol", rtol, "cvode and arkode relative tolerance (default 1e-10)");
-    cmd->add_option("--atol", atol, "cvode and arkode absolute tolerance of sigma and omega (default 1e-2 rtol, 1e-4 rtol)");
-    cmd->add_option("--atol-omega", atol_omega, "cvode and arkode absolute tolerance of omega only [rad/s]");
-    cmd->add_option("--control", control, "sampled (zero-order hold, the course) | continuous (u in the RHS)")
-        ->check(CLI::IsMember({"sampled", "continuous"}));
-  }
-  void apply(Scenario& s) const {
-    // A value from the command line replaces the file's: its line no longer says where it came from.
-    auto set = [&s](auto& field, const auto& value, const char* key) {
-      field = value;
-      s.key_lines.erase(key);
-    };
-    if (!integrator.empty()) {
-      if (integrator != s.integrator) s.method.reset();  // the file's method belonged to its integrator
-      set(s.integrator, integrator, "integrator.kind");
-    }
-    if (!method.empty()) set(s.method, std::optional<std::string>(method), "integrator.method");
-    if (!control.empty()) set(s.timing, control, "control.timing");
-    if (rtol) set(s.rtol, *rtol, "integrator.rtol");
-    if (atol) set(s.atol_sigma, *atol, "integrator.atol_sigma");
-    if (atol) set(s.atol_omega_rad_s, *atol, "integrator.atol_omega_rad_s");
-    if (atol_omega) set(s.atol_omega_rad_s, *atol_omega, "integrator.atol_omega_rad_s");
-    if (dt) set(s.dt_s, *dt, "integrator.dt_s");
-    if (!runs_two) check_applies({*integrator_from_name(s.integrator)});
-    (void)s.simulation();
-    if (!runs_two) (void)s.integrator_config();
-  }
-  /// An option that none of the integrators that run uses is a mistake to report, not to drop
-  /// silently (a user who typed --rtol 1e-12 believes the run was at 1e-12).
-  void check_applies(const std::vector<IntegratorKind>& kinds) const {
-    bool fixed = false, adaptive = false, methods = false;
-    std::string names;
-    for (IntegratorKind k : kinds) {
-      fixed = fixed || is_fixed_step(k);
-      adaptive = adaptive || !is_fixed_step(k);
-      methods = methods || !integrator_methods(k).empty();
-      names += (names.empty() ? "" : " and ") + std::string(integrator_name(k));
-    }
-    auto only_for = [&names](bool given, const char* opt, const char* which) {
-      if (given) throw InputError(fmt::format("{}: applies to {} only (this run uses {})", opt, which, names));
-    };
-    if (!adaptive) {
-      only_for(rtol.has_value(), "--rtol", "--integrator cvode or arkode");
-      only_for(atol.has_value(), "--atol", "--integrator cvode or arkode");
-      only_for(atol_omega.has_value(), "--atol-omega", "--integrator cvode or arkode");
-    }
-    if (!fixed) only_for(dt.has_value(), "--dt", "--integrator rk4, erk or splitting");
-    if (!methods) only_for(!method.empty(), "--method", "--integrator erk, cvode, arkode or splitting");
-  }
-};
-
-Scenario scenario_from(const std::string& path, const Overrides& o) {
-  Scenario s = path.empty() ? Scenario{} : load_scenario(path);
-  o.apply(s);
-  return s;
+// The command-line face of the overrides (apps/overrides.hpp).
+void add_overrides(CLI::App* cmd, Overrides& o) {
+  if (!o.runs_two)
+    cmd->add_option("--integrator", o.integrator,
+                    "rk4 (the course's reference) | erk (native high-order RK) | cvode | arkode | splitting "
+                    "(Lie-Poisson)")
+        ->check(CLI::IsMember({"rk4", "erk", "cvode", "arkode", "splitting"}));
+  if (!o.runs_two)
+    cmd->add_option("--method", o.method,
+                    "cvode: adams | bdf; erk and arkode: dopri5 | verner6 | fehlberg8; splitting: lp2 | lp4 | exact")
+        ->check(CLI::IsMember({"adams", "bdf", "dopri5", "verner6", "fehlberg8", "lp2", "lp4", "exact"}));
+  cmd->add_option("--dt", o.dt, "rk4, erk and splitting step [s] (default 1)");
+  cmd->add_option("--rtol", o.rtol, "cvode and arkode relative tolerance (default 1e-10)");
+  cmd->add_option("--atol", o.atol, "cvode and arkode absolute tolerance of sigma and omega (default 1e-2 rtol, 1e-4 rtol)");
+  cmd->add_option("--atol-omega", o.atol_omega, "cvode and arkode absolute tolerance of omega only [rad/s]");
+  cmd->add_option("--control", o.control, "sampled (zero-order hold, the course) | continuous (u in the RHS)")
+      ->check(CLI::IsMember({"sampled", "continuous"}));
 }
 
 std::string vec3(const Vec3& v) { return fmt::format("({:+.9f}, {:+.9f}, {:+.9f})", v[0], v[1], v[2]); }
@@ -283,7 +229,7 @@ int main(int argc, char** argv) {
   bool json = false;
   auto* tasks = app.add_subcommand("tasks", "Print the capstone's Tasks 1-11 (table, or --json)");
   tasks->add_flag("--json", json, "one JSON object with task1 ... task11 and integrator");
-  tasks_o.add_to(tasks);
+  add_overrides(tasks, tasks_o);
 
   std::string run_file, run_csv, run_png;
   bool quiet = false;
@@ -292,7 +238,7 @@ int main(int argc, char** argv) {
   run->add_option("--out", run_csv, "write the time history as CSV");
   run->add_option("--plot", run_png, "draw attitude, rates, torque and pointing error (PNG, gnuplot)");
   run->add_flag("--quiet", quiet, "print no summary (warnings still go to stderr)");
-  run_o.add_to(run);
+  add_overrides(run, run_o);
 
   std::string dump_out;
   auto* scen = app.add_subcommand("scenario", "Print the default scenario as commented TOML");
@@ -305,7 +251,7 @@ int main(int argc, char** argv) {
   cmp->add_option("--second", cmp_second, "KIND[:METHOD], e.g. cvode:bdf, arkode:verner6 (default cvode)");
   cmp->add_option("--out", cmp_csv, "write the second-minus-first difference over time as CSV");
   cmp_o.runs_two = true;
-  cmp_o.add_to(cmp);
+  add_overrides(cmp, cmp_o);
 
   install_interrupt_cleanup();
   SweepOptions sw_o;
@@ -332,19 +278,19 @@ int main(int argc, char** argv) {
 
   try {
     if (*tasks) {
-      const auto j = compute_tasks(scenario_from("", tasks_o));
+      const auto j = compute_tasks(scenario_with("", tasks_o));
       warn_if_unresolved(j["integrator"]["statistics"]["max_step_rotation_rad"].get<double>(),
                          j["integrator"]["name"].get<std::string>());
       std::cout << (json ? j.dump(2) + "\n" : tasks_table(j));
     } else if (*run) {
-      const Scenario s = scenario_from(run_file, run_o);
+      const Scenario s = scenario_with(run_file, run_o);
       return cmd_run(s, run_file.empty() ? "built-in capstone Mars mission" : run_file, run_csv, run_png, quiet);
     } else if (*scen) {
       const std::string text = dump_scenario(Scenario{});
       if (dump_out.empty()) std::cout << text;
       else write_file_atomically(dump_out, text);
     } else if (*cmp) {
-      const Scenario s = scenario_from(cmp_file, cmp_o);
+      const Scenario s = scenario_with(cmp_file, cmp_o);
       const IntegratorConfig first = integrator_spec(s, cmp_first, "--first");
       const IntegratorConfig second = integrator_spec(s, cmp_second, "--second");
       cmp_o.check_applies({first.kind, second.kind});

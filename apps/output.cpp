@@ -188,17 +188,6 @@ std::string last_line_of(const std::string& path) {
 
 }  // namespace
 
-std::string gnuplot_escaped(const std::string& text) {
-  // In a single-quoted gnuplot string a backslash is literal to gnuplot's parser, and the
-  // enhanced-text processor then reads "\\_" as a plain underscore.
-  std::string e;
-  for (char c : text) {
-    if (std::strchr("_^{}@&~\\", c) != nullptr) e += '\\';
-    e += c;
-  }
-  return e;
-}
-
 std::string gnuplot_quoted(const std::string& text) {
   std::string q = "'";
   for (char c : text) q += c == '\'' ? std::string("''") : std::string(1, c);

@@ -77,8 +77,6 @@ void plot_history(const HistoryPlotData& data, const SimulationResult& r, const 
 /// Removes the registered temporary files and re-raises on SIGINT, SIGTERM and SIGHUP.
 void install_interrupt_cleanup();
 
-/// text with gnuplot's enhanced-text specials (_ ^ { } @ & ~ \) escaped, for titles and labels.
-std::string gnuplot_escaped(const std::string& text);
 
 /// Throws InputError naming png_path when gnuplot is not installed (checked before a long run).
 void require_gnuplot(const std::string& png_path);
@@ -87,7 +85,9 @@ void require_gnuplot(const std::string& png_path);
 std::string gnuplot_quoted(const std::string& text);
 
 /// Runs gnuplot on a script whose output is `png_path`, via a temporary PNG renamed on success.
-/// `script` must contain the token @OUT@ where the output file name goes.
+/// `script` must contain the token @OUT@ where the output file name goes. Enhanced text is on:
+/// a title, key or label that carries a file, problem or integrator name (torque_free) must say
+/// `noenhanced`, or its _ ^ { } would turn into markup.
 void run_gnuplot(const std::string& script, const std::string& png_path);
 
 }  // namespace marsatt::app

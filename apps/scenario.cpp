@@ -119,6 +119,7 @@ std::string toml_float(double v) {
 
 std::string where(const std::string& name, const toml::node& n, const std::string& key) {
   const auto line = n.source().begin.line;
+  if (name.empty()) return key;  // a value set from code (the Python module), not from a file
   return line > 0 ? fmt::format("{}:{}: {}", name, line, key) : fmt::format("{}: {}", name, key);
 }
 
@@ -358,6 +359,28 @@ void set_scenario_key(Scenario& s, const std::string& dotted, const toml::node& 
         return;
       }
   throw InputError(s.source + ": " + dotted + ": not a scenario key");
+}
+
+void unset_scenario_key(Scenario& s, const std::string& dotted) {
+  const auto dot = dotted.find('.');
+  for (const Section& sec : bind(s))
+    for (const Field& f : sec.fields)
+      if (dot != std::string::npos && dotted.compare(0, dot, sec.name) == 0 && dotted.substr(dot + 1) == f.key) {
+        const bool optional = std::visit(
+            [](auto* p) {
+              using T = std::remove_pointer_t<decltype(p)>;
+              if constexpr (std::is_same_v<T, std::optional<double>> || std::is_same_v<T, std::optional<std::string>>) {
+                p->reset();
+                return true;
+              }
+              return false;
+            },
+            f.target);
+        if (!optional) throw InputError(dotted + ": always has a value (only optional keys can be unset)");
+        s.key_lines.erase(dotted);
+        return;
+      }
+  throw InputError(dotted + ": not a scenario key");
 }
 
 Scenario load_scenario(const std::string& path) {

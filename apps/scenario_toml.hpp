@@ -19,6 +19,8 @@ Scenario scenario_from_table(const toml::table& root, const std::string& name, c
 /// remembered for messages. check_scenario() then checks the whole.
 void set_scenario_key(Scenario& s, const std::string& dotted, const toml::node& value);
 void check_scenario(const Scenario& s);
+/// Unsets an optional key (control.K, integrator.method, ...); InputError for any other.
+void unset_scenario_key(Scenario& s, const std::string& dotted);
 /// Every scenario key as "section.key", in the file's order.
 std::vector<std::string> scenario_keys();
 

@@ -126,7 +126,10 @@ json compute_tasks(const Scenario& scenario) {
 
 namespace {
 std::string fv(const json& v) {
-  if (v.is_number()) return fmt::format("{:.12g}", v.get<double>());
+  if (v.is_number()) {
+    const double x = v.get<double>();
+    return fmt::format("{:.12g}", x == 0.0 ? 0.0 : x);  // a zero prints without its sign (-0.0 is 0)
+  }
   std::string s = "(";
   for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + fv(v[i]);
   return s + ")";

@@ -18,8 +18,11 @@ add_library(marsatt
   src/integrators/arkode.cpp
   src/integrators/splitting.cpp
 )
-target_include_directories(marsatt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(marsatt PUBLIC Eigen3::Eigen PRIVATE Boost::headers fmt::fmt)
+target_include_directories(marsatt PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# Boost is header-only and used inside src/ only: it stays out of the installed package.
+target_link_libraries(marsatt PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:Boost::headers> fmt::fmt)
+set_target_properties(marsatt PROPERTIES EXPORT_NAME marsatt)
 # Only src/integrators sees SUNDIALS (the adapters and the Butcher tables); the rest of the
 # library is plain C++ and Eigen.
 target_link_libraries(marsatt PRIVATE SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial)

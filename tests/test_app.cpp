@@ -370,3 +370,19 @@ TEST_CASE("every scenario key changes exactly its own fields", "[app][scenario]"
     CHECK(keys_covered.count(section + "." + key) == 1);
   }
 }
+
+TEST_CASE("the tasks table prints zeros without a sign", "[app][tasks]") {
+  // Task 1's r_GMO_N z component is -0.0 (an equatorial orbit): the JSON keeps IEEE's -0.0, the
+  // table, for people, prints 0.
+  const auto j = compute_tasks(Scenario{});
+  REQUIRE(std::signbit(j["task1"]["r_GMO_N_1150"][2].get<double>()));
+  const std::string table = tasks_table(j);
+  CHECK(table.find("-19697.6427606, 0)") != std::string::npos);
+  std::size_t at = 0;
+  while ((at = table.find("-0", at)) != std::string::npos) {
+    const char next = at + 2 < table.size() ? table[at + 2] : '\n';
+    // -0.5 and 1e-05 are numbers; "-0" followed by , ) or a space is a signed zero
+    CHECK(std::string(",) \n").find(next) == std::string::npos);
+    ++at;
+  }
+}

@@ -1,0 +1,16 @@
+# The Python module `marsatt` (pybind11). Importable from the build tree with
+#   PYTHONPATH=build/python python3 -c "import marsatt"
+# and after `cmake --install` from <prefix>/${MARSATT_PYTHON_INSTALL_DIR}.
+pybind11_add_module(marsatt_python NO_EXTRAS marsatt_module.cpp)  # no LTO: a faster build, the same speed
+set_target_properties(marsatt_python PROPERTIES OUTPUT_NAME marsatt LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(marsatt_python PRIVATE marsatt_app)
+install(TARGETS marsatt_python LIBRARY DESTINATION ${MARSATT_PYTHON_INSTALL_DIR} COMPONENT python)
+
+if(MARSATT_BUILD_TESTS)
+  add_test(NAME python COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};MARSATT_CLI=$<TARGET_FILE:marsatt_cli>;MARSATT_DATA=${PROJECT_SOURCE_DIR}/tests/data")
+  add_test(NAME python_example COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/accuracy_study.py
+           ${CMAKE_CURRENT_BINARY_DIR}/accuracy_study.png)
+  set_tests_properties(python_example PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/mpl")
+endif()

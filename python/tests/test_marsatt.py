@@ -1,0 +1,181 @@
+"""The Python module against the command line: the same numbers, shapes, errors and round trips.
+
+Run by CTest (`python` test) with PYTHONPATH at the built module and MARSATT_CLI at the
+built `marsatt` executable; by hand: PYTHONPATH=build/python MARSATT_CLI=build/apps/marsatt
+python3 -m pytest python/tests
+"""
+import csv
+import io
+import json
+import os
+import subprocess
+import threading
+
+import numpy as np
+import pytest
+
+import marsatt
+
+CLI = os.environ.get("MARSATT_CLI", "build/apps/marsatt")
+DATA = os.environ.get("MARSATT_DATA", os.path.join(os.path.dirname(__file__), "..", "..", "tests", "data"))
+
+
+def cli(*args, check=True):
+    return subprocess.run([CLI, *args], capture_output=True, text=True, check=check)
+
+
+def cli_csv(tmp_path, *args):
+    out = tmp_path / "cli.csv"
+    cli(*args, "--out", str(out), "--quiet") if args[0] == "run" else cli(*args, "--out", str(out))
+    return out.read_text()
+
+
+def test_tasks_is_the_cli_document():
+    assert marsatt.tasks() == json.loads(cli("tasks", "--json").stdout)
+    assert marsatt.tasks(integrator="erk", method="fehlberg8") == json.loads(
+        cli("tasks", "--json", "--integrator", "erk", "--method", "fehlberg8").stdout)
+
+
+@pytest.mark.parametrize("options", [{}, {"integrator": "erk", "method": "verner6", "dt": 0.5},
+                                     {"integrator": "cvode", "rtol": 1e-11, "control": "continuous"}])
+def test_run_arrays_are_the_cli_history(tmp_path, options):
+    args = ["run"]
+    for k, v in options.items():
+        args += ["--" + k, str(v)]
+    rows = list(csv.DictReader(io.StringIO(cli_csv(tmp_path, *args))))
+    r = marsatt.run(**options)
+    n = len(rows)
+    assert n == 6501
+    assert r.t.shape == (n,) and r.T.shape == (n,) and r.pointing_error_deg.shape == (n,)
+    for name in ("sigma_BN", "omega_BN_B", "sigma_BR", "omega_BR_B", "u_B", "H_N"):
+        a = getattr(r, name)
+        assert a.shape == (n, 3) and a.dtype == np.float64
+        want = np.array([[float(row[f"{name}_{i}"]) for i in (1, 2, 3)] for row in rows])
+        assert np.array_equal(a, want), name  # the CSV prints shortest round-trip doubles: exact
+    assert np.array_equal(r.t, [float(row["t"]) for row in rows])
+    assert np.array_equal(r.T, [float(row["T"]) for row in rows])
+    assert np.array_equal(r.pointing_error_deg, [float(row["pointing_error_deg"]) for row in rows])
+    assert r.modes == [row["mode"] for row in rows]
+
+
+def test_timeline_statistics_and_gains_are_the_cli_summary():
+    text = cli("run").stdout
+    r = marsatt.run()
+    cli_timeline = [line.split() for line in text.splitlines() if line.strip().endswith(("sun", "nadir", "gmo"))
+                    and ".." in line]
+    assert [(float(a), float(b), m) for a, _, b, _, m in cli_timeline] == [
+        (round(t0, 1), round(t1, 1), m) for t0, t1, m in r.timeline]
+    assert r.timeline[0] == (0.0, 1918.0, "sun")
+    assert f"{r.statistics['steps']} steps, {r.statistics['rhs_evals']} RHS evaluations" in text
+    assert r.statistics["steps"] == 6500 and r.statistics["rhs_evals"] == 4 * 6500
+    assert f"K = {r.gains['K']:.6g} N m, P = {r.gains['P']:.6g} N m s" in text
+
+
+def test_scenario_keys_read_write_and_round_trip(tmp_path):
+    s = marsatt.default_scenario()
+    assert s["integrator.dt_s"] == 1.0 and s["integrator.kind"] == "rk4"
+    assert s["spacecraft.sigma_BN0"] == [0.3, -0.4, 0.5]
+    assert s["control.K"] is None  # unset: designed from the requirements
+    s["integrator.dt_s"] = 0.5
+    s["spacecraft.omega_BN_B0_deg_s"] = np.array([0.1, 0.2, 0.3])
+    s.update({"control.K": 0.01, "control.P": 0.2})  # checked together: one alone is refused
+    s["lmo.theta0_deg"] = 61.0000000000001  # a value whose shortest decimal is long
+    assert sorted(s.keys()) == sorted(marsatt.default_scenario().keys())
+    # to TOML and back, through the CLI's loader and through load_scenario: exact
+    path = tmp_path / "s.toml"
+    path.write_text(s.to_toml())
+    back = marsatt.load_scenario(str(path))
+    assert back == s
+    for k in s.keys():
+        assert back[k] == s[k], k
+    assert marsatt.parse_scenario(s.to_toml()) == s
+    # the CLI runs the written file to the same numbers as the module
+    out = tmp_path / "h.csv"
+    cli("run", str(path), "--out", str(out), "--quiet")
+    last = list(csv.DictReader(out.open()))[-1]
+    r = marsatt.run(s)
+    assert [float(last[f"sigma_BN_{i}"]) for i in (1, 2, 3)] == list(r.sigma_BN[-1])
+    s.update({"control.K": None, "control.P": None})
+    assert s["control.K"] is None and s == marsatt.parse_scenario(s.to_toml())
+
+
+def test_bad_values_raise_value_error_with_the_cli_message(tmp_path):
+    s = marsatt.default_scenario()
+    with pytest.raises(ValueError, match=r"^integrator\.dt_s: must be > 0, got -1$"):
+        s["integrator.dt_s"] = -1.0
+    assert s["integrator.dt_s"] == 1.0  # a refused value leaves the scenario as it was
+    with pytest.raises(ValueError, match="not a scenario key"):
+        s["integrator.step_s"] = 1.0
+    with pytest.raises(ValueError, match='"euler" is not one of'):
+        s["integrator.kind"] = "euler"
+    with pytest.raises(ValueError, match="give both explicit gains K and P"):
+        s["control.K"] = 0.01
+    # the options: the same message as the CLI's, word for word
+    err = cli("run", "--rtol", "1e-12", check=False)
+    assert err.returncode == 2
+    with pytest.raises(ValueError) as e:
+        marsatt.run(rtol=1e-12)
+    assert err.stderr.strip() == "marsatt: error: " + str(e.value)
+    bad = os.path.join(DATA, "bad", "unknown_key.toml")
+    err = cli("run", bad, check=False)
+    with pytest.raises(ValueError) as e:
+        marsatt.load_scenario(bad)
+    assert err.stderr.strip() == "marsatt: error: " + str(e.value)
+
+
+def test_a_solver_failure_raises_runtime_error():
+    s = marsatt.load_scenario(os.path.join(DATA, "too_much_work.toml"))
+    with pytest.raises(RuntimeError, match="CV_TOO_MUCH_WORK"):
+        marsatt.run(s)
+
+
+def test_compare_is_the_cli_comparison(tmp_path):
+    text = cli_csv(tmp_path, "compare", "--first", "rk4", "--second", "erk:fehlberg8")
+    c = marsatt.compare(first="rk4", second="erk:fehlberg8")
+    assert c["csv"] == text
+    printed = cli("compare", "--first", "rk4", "--second", "erk:fehlberg8").stdout
+    assert f"max {c['max_attitude_difference_rad']:.6g} rad" in printed
+    assert c["first"]["statistics"]["steps"] == 6500
+    with pytest.raises(ValueError, match='--first: "euler" is not an integrator'):
+        marsatt.compare(first="euler")
+
+
+def test_sweep_is_the_cli_file(tmp_path):
+    spec = tmp_path / "spec.toml"
+    spec.write_text('[simulation]\nfinal_time_s = 500.0\n[sweep]\ncases = 6\n[sweep.dispersion]\n'
+                    'sigma_BN0 = "uniform"\n[sweep.grid]\n"integrator.dt_s" = [0.5, 1.0]\n')
+    out = tmp_path / "cases.csv"
+    cli("sweep", str(spec), "--truth", "erk:fehlberg8", "--out", str(out), "--quiet")
+    s = marsatt.sweep(str(spec), truth="erk:fehlberg8", threads=2)
+    assert s["csv"] == out.read_text()
+    t = s["table"]
+    assert len(t) == 12 and list(t["integrator.dt_s"][:6]) == [0.5] * 6
+    assert np.all(t["max_attitude_error_rad"] > 0)
+    with pytest.raises(ValueError, match="sweep.cases"):
+        bad = tmp_path / "bad.toml"
+        bad.write_text("[sweep]\ncases = 0\n")
+        marsatt.sweep(str(bad))
+
+
+def test_attitude_difference_is_the_principal_angle():
+    a = np.array([[0.1, 0.2, 0.3], [0.0, 0.0, 0.0]])
+    b = np.array([[0.1, 0.2, 0.3], [np.tan(0.25 / 4), 0.0, 0.0]])  # a 0.25 rad turn about x
+    assert np.allclose(marsatt.attitude_difference(a, b), [0.0, 0.25], atol=1e-15)
+    with pytest.raises(ValueError, match="N x 3"):
+        marsatt.attitude_difference(a, b[:1])
+
+
+def test_the_gil_is_released_while_a_run_integrates():
+    # A 650 000 s run takes ~0.15 s; if it held the GIL, this thread could not count meanwhile.
+    s = marsatt.default_scenario()
+    s["simulation.final_time_s"] = 650000.0
+    s["simulation.output_interval_s"] = 1000.0
+    done = []
+    worker = threading.Thread(target=lambda: done.append(marsatt.run(s)))
+    worker.start()
+    count = 0
+    while worker.is_alive():
+        count += 1
+    worker.join()
+    assert done and done[0].t[-1] == 650000.0
+    assert count > 10000, count
