@@ -1,5 +1,6 @@
 # The command line. `marsatt_app` holds everything but main(), so tests can reach the loader.
-add_library(marsatt_app STATIC scenario.cpp overrides.cpp output.cpp tasks.cpp compare.cpp sweep.cpp cluster.cpp)
+add_library(marsatt_app STATIC scenario.cpp overrides.cpp output.cpp tasks.cpp compare.cpp sweep.cpp cluster.cpp
+            validate.cpp)
 target_include_directories(marsatt_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(marsatt_app PUBLIC marsatt nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus fmt::fmt
                       Threads::Threads)

@@ -14,6 +14,7 @@
 #include "scenario.hpp"
 #include "sweep.hpp"
 #include "tasks.hpp"
+#include "validate.hpp"
 
 using namespace marsatt;
 using namespace marsatt::app;
@@ -35,8 +36,10 @@ void add_overrides(CLI::App* cmd, Overrides& o) {
   cmd->add_option("--rtol", o.rtol, "cvode and arkode relative tolerance (default 1e-10)");
   cmd->add_option("--atol", o.atol, "cvode and arkode absolute tolerance of sigma and omega (default 1e-2 rtol, 1e-4 rtol)");
   cmd->add_option("--atol-omega", o.atol_omega, "cvode and arkode absolute tolerance of omega only [rad/s]");
-  cmd->add_option("--control", o.control, "sampled (zero-order hold, the course) | continuous (u in the RHS)")
-      ->check(CLI::IsMember({"sampled", "continuous"}));
+  cmd->add_option("--control", o.control,
+                  "sampled (zero-order hold, the course) | continuous (u in the RHS; cvode, arkode) | stagewise (u at "
+                  "every RK stage: a slip)")
+      ->check(CLI::IsMember({"sampled", "continuous", "stagewise"}));
 }
 
 std::string vec3(const Vec3& v) { return fmt::format("({:+.9f}, {:+.9f}, {:+.9f})", v[0], v[1], v[2]); }
@@ -103,6 +106,39 @@ int cmd_run(const Scenario& s, const std::string& label, const std::string& out_
   if (!out_csv.empty()) o += fmt::format("  wrote {} ({} samples)\n", out_csv, csv->rows());
   if (!out_png.empty()) o += fmt::format("  wrote {}\n", out_png);
   std::fputs(o.c_str(), stdout);
+  return 0;
+}
+
+struct ValidateOptions {
+  std::string theirs, scenario, columns, rate_unit = "rad/s", out, png;
+  double dt = 1.0;
+  bool json = false;
+};
+
+int cmd_validate(const ValidateOptions& o) {
+  const Scenario s = o.scenario.empty() ? Scenario{} : load_scenario(o.scenario);
+  if (s.timing != "sampled")
+    throw InputError("validate: the scenario's control.timing must be \"sampled\" (the course's problem; stagewise "
+                     "control is one of the variants it tries)");
+  ReadOptions ro;
+  if (!o.columns.empty()) ro.columns = parse_column_map(o.columns);
+  ro.rate_deg_s = o.rate_unit == "deg/s";
+  const Trajectory theirs = read_trajectory(o.theirs, ro, s);
+  if (!o.png.empty()) require_gnuplot(o.png);
+  std::optional<AtomicFile> csv;
+  if (!o.out.empty()) csv.emplace(o.out);  // a bad path fails now, and no file is left if the rest fails
+  const Validation v = validate(s, theirs, o.dt);
+  if (!o.png.empty()) plot_validation(v, theirs, o.png);
+  if (csv) {
+    try {
+      csv->write(validation_csv(v, theirs));
+      csv->commit();
+    } catch (...) {
+      if (!o.png.empty()) std::remove(o.png.c_str());
+      throw;
+    }
+  }
+  std::fputs((o.json ? validation_json(v) : validation_text(v, theirs)).c_str(), stdout);
   return 0;
 }
 
@@ -228,6 +264,9 @@ int main(int argc, char** argv) {
   Overrides tasks_o, run_o, cmp_o;
   bool json = false;
   auto* tasks = app.add_subcommand("tasks", "Print the capstone's Tasks 1-11 (table, or --json)");
+  std::string tasks_file;
+  tasks->add_option("scenario", tasks_file, "scenario TOML file (default: the capstone mission; e.g. one of the slips "
+                                            "marsatt validate diagnoses)");
   tasks->add_flag("--json", json, "one JSON object with task1 ... task11 and integrator");
   add_overrides(tasks, tasks_o);
 
@@ -254,6 +293,18 @@ int main(int argc, char** argv) {
   add_overrides(cmp, cmp_o);
 
   install_interrupt_cleanup();
+  ValidateOptions va_o;
+  auto* va = app.add_subcommand("validate", "Check someone else's RK4 trajectory: a verdict, and the likely slip");
+  va->add_option("theirs", va_o.theirs, "their CSV: a time column, sigma_BN (and omega_BN_B) per sample")->required();
+  va->add_option("scenario", va_o.scenario, "the scenario they solved (default: the capstone mission)");
+  va->add_option("--dt", va_o.dt, "the RK4 step they used [s] (default 1)")->check(CLI::PositiveNumber);
+  va->add_option("--columns", va_o.columns,
+                 "their column names: t=NAME,sigma_BN_1=NAME,... (default: marsatt's own names)");
+  va->add_option("--rate-unit", va_o.rate_unit, "rad/s (default) | deg/s")->check(CLI::IsMember({"rad/s", "deg/s"}));
+  va->add_flag("--json", va_o.json, "print the result as one JSON object");
+  va->add_option("--out", va_o.out, "write the per-sample comparison as CSV");
+  va->add_option("--plot", va_o.png, "draw the errors against time, log scale, modes shaded (PNG, gnuplot)");
+
   SweepOptions sw_o;
   auto* sw = app.add_subcommand("sweep", "Many runs from one spec: dispersed cases over a grid, on every core (and MPI ranks)");
   sw->add_option("spec", sw_o.spec, "sweep spec: a scenario plus [sweep] (see --example)");
@@ -278,7 +329,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*tasks) {
-      const auto j = compute_tasks(scenario_with("", tasks_o));
+      const auto j = compute_tasks(scenario_with(tasks_file, tasks_o));
       warn_if_unresolved(j["integrator"]["statistics"]["max_step_rotation_rad"].get<double>(),
                          j["integrator"]["name"].get<std::string>());
       std::cout << (json ? j.dump(2) + "\n" : tasks_table(j));
@@ -297,6 +348,8 @@ int main(int argc, char** argv) {
       return run_compare(s, first, second, cmp_file.empty() ? "built-in capstone Mars mission" : cmp_file, cmp_csv);
     } else if (*sw) {
       return cmd_sweep(cluster, sw_o);
+    } else if (*va) {
+      return cmd_validate(va_o);
     }
   } catch (const InputError& e) {
     if (cluster.rank() == 0) std::fprintf(stderr, "marsatt: error: %s\n", e.what());

@@ -42,7 +42,10 @@ std::vector<Section> bind(Scenario& s) {
   return {
       {"planet", "Mars. The orbits use their stated rates, not sqrt(mu / r^3).",
        {{"radius_km", &s.planet_radius_km, "planet radius [km]", {}, C::positive},
-        {"mu_km3_s2", &s.planet_mu_km3_s2, "gravitational parameter [km^3/s^2] (informational)", {}, C::positive}}},
+        {"mu_km3_s2", &s.planet_mu_km3_s2, "gravitational parameter [km^3/s^2] (used by orbit_rates = \"from_mu\")",
+         {}, C::positive},
+        {"orbit_rates", &s.orbit_rates,
+         "stated (the course's) | from_mu (each orbit's rate sqrt(mu / r^3): a known slip)", {"stated", "from_mu"}}}},
       {"lmo", "The science spacecraft's circular orbit: 3-1-3 angles (Omega, i, theta0 + rate t).",
        {{"radius_km", &s.lmo.radius_km, "orbit radius [km]", {}, C::positive},
         {"rate_rad_s", &s.lmo.rate_rad_s, "orbit rate theta_dot [rad/s]"},
@@ -61,8 +64,10 @@ std::vector<Section> bind(Scenario& s) {
         {"omega_BN_B0_deg_s", &s.omega_BN_B0_deg_s, "initial rate B_omega_B/N [deg/s]"}}},
       {"control", "PD pointing u = -K sigma_B/R - P B_omega_B/R and the mode rules.",
        {{"law", &s.law, "pd | none (torque-free) | constant (torque_Nm)", {"pd", "none", "constant"}},
-        {"timing", &s.timing, "sampled (zero-order hold) | continuous (u inside the RHS; cvode)",
-         {"sampled", "continuous"}},
+        {"timing", &s.timing,
+         "sampled (zero-order hold) | continuous (u inside the RHS, events located; cvode, arkode) | stagewise (u "
+         "recomputed at every stage of a fixed-step integrator: a known slip)",
+         {"sampled", "continuous", "stagewise"}},
         {"mode", &s.mode, "auto (the mode rules) | sun | nadir | gmo", {"auto", "sun", "nadir", "gmo"}},
         {"period_s", &s.control_period_s, "control period of the zero-order hold [s]", {}, C::positive},
         {"torque_Nm", &s.torque_Nm, "body torque for law = \"constant\" [N m]"},
@@ -73,9 +78,12 @@ std::vector<Section> bind(Scenario& s) {
         {"K", &s.K, "explicit attitude gain [N m] (with P: overrides the requirements)", {}, C::positive},
         {"P", &s.P, "explicit rate gain [N m s]", {}, C::positive},
         {"gmo_cone_deg", &s.gmo_cone_deg, "GMO pointing when angle(r_LMO, r_GMO) < this [deg], in (0, 180)"},
-        {"gmo_rate", &s.gmo_rate, "GMO-frame rate: closed_form | forward | central (finite differences)",
-         {"closed_form", "forward", "central"}},
-        {"gmo_rate_h_s", &s.gmo_rate_h_s, "finite-difference step h [s]", {}, C::positive}}},
+        {"gmo_rate", &s.gmo_rate, "GMO-frame rate: closed_form | forward | central | backward (finite differences)",
+         {"closed_form", "forward", "central", "backward"}},
+        {"gmo_rate_h_s", &s.gmo_rate_h_s, "finite-difference step h [s]", {}, C::positive},
+        {"gmo_dr", &s.gmo_dr,
+         "GMO-frame dr: gmo_minus_lmo (the course's) | lmo_minus_gmo (the report's Task 5 sign: a known slip)",
+         {"gmo_minus_lmo", "lmo_minus_gmo"}}}},
       {"simulation", "Time span and recording.",
        {{"final_time_s", &s.final_time_s, "final time [s]", {}, C::positive},
         {"output_interval_s", &s.output_interval_s, "recording cadence [s] (a multiple of period_s when sampled)",
@@ -412,6 +420,12 @@ SimulationConfig Scenario::simulation() const {
   c.geometry.gmo = to_orbit(gmo);
   c.geometry.gmo_rate = *rate_method_from_name(gmo_rate);  // one of the key's choices
   c.geometry.gmo_rate_h_s = gmo_rate_h_s;
+  c.geometry.gmo_dr_reversed = gmo_dr == "lmo_minus_gmo";
+  if (orbit_rates == "from_mu") {  // each orbit's Keplerian rate instead of the stated one
+    for (CircularOrbit* o : {&c.geometry.lmo, &c.geometry.gmo})
+      *o = CircularOrbit(o->radius_km(), std::sqrt(planet_mu_km3_s2 / std::pow(o->radius_km(), 3)), o->raan_rad(),
+                         o->inclination_rad(), o->theta0_rad());
+  }
   for (const auto& [key, o] : {std::pair{"lmo", &lmo}, std::pair{"gmo", &gmo}})
     if (!(o->radius_km > planet_radius_km))
       throw error(std::string(key) + ".radius_km", fmt::format("the orbit ({} km) must be above the planet's radius ({} km)",
@@ -425,7 +439,7 @@ SimulationConfig Scenario::simulation() const {
   c.inertia_B = inertia_kg_m2;
   c.x0 = make_state(sigma_BN0, omega_BN_B0_deg_s * (kPi / 180.0));
   c.law = law == "pd" ? ControlLaw::pd : law == "none" ? ControlLaw::none : ControlLaw::constant;
-  c.timing = timing == "sampled" ? ControlTiming::sampled : ControlTiming::continuous;
+  c.timing = timing == "sampled" ? ControlTiming::sampled : ControlTiming::continuous;  // stagewise: u in the RHS
   c.fixed_mode = mode == "auto" ? std::nullopt : mode_from_name(mode);
   c.control_period_s = control_period_s;
   c.constant_torque_B = torque_Nm;
@@ -487,8 +501,13 @@ IntegratorConfig Scenario::integrator_config() const {
   } catch (const std::invalid_argument& e) {  // a check that names no setting
     throw error("scenario", e.what());
   }
+  const bool fixed_rk = c.kind == IntegratorKind::rk4 || c.kind == IntegratorKind::erk;
   if (!takes_continuous_law(c.kind) && timing == "continuous")
-    throw error("control.timing", integrator + " takes sampled control only (a torque held over each step)");
+    throw error("control.timing", integrator + (fixed_rk ? " takes sampled or stagewise control (continuous control "
+                                                           "locates its events: cvode or arkode)"
+                                                         : " takes sampled control only"));
+  if (timing == "stagewise" && !fixed_rk)
+    throw error("control.timing", "stagewise control is for rk4 and erk (the torque recomputed at every stage)");
   if ((c.kind == IntegratorKind::erk || c.kind == IntegratorKind::splitting) && timing == "sampled") {
     const double n = std::round(control_period_s / dt_s);
     if (!(n >= 1.0 && std::abs(n * dt_s - control_period_s) <= 1e-9 * control_period_s))

@@ -29,6 +29,7 @@ struct OrbitSpec {
 struct Scenario {
   double planet_radius_km = 3396.19;
   double planet_mu_km3_s2 = 42828.3;
+  std::string orbit_rates = "stated";  // stated | from_mu (sqrt(mu / r^3): a slip to diagnose)
   OrbitSpec lmo{3796.19, 0.000884797, 20.0, 30.0, 60.0};
   OrbitSpec gmo{20424.2, 0.0000709003, 0.0, 0.0, 250.0};
 
@@ -37,7 +38,7 @@ struct Scenario {
   Vec3 omega_BN_B0_deg_s = Vec3(1.0, 1.75, -2.2);
 
   std::string law = "pd";         // pd | none | constant
-  std::string timing = "sampled"; // sampled | continuous
+  std::string timing = "sampled"; // sampled | continuous | stagewise
   std::string mode = "auto";      // auto | sun | nadir | gmo
   double control_period_s = 1.0;
   Vec3 torque_Nm = Vec3::Zero();
@@ -46,7 +47,8 @@ struct Scenario {
   std::optional<double> K;
   std::optional<double> P;
   double gmo_cone_deg = 35.0;
-  std::string gmo_rate = "closed_form";  // closed_form | forward | central
+  std::string gmo_rate = "closed_form";  // closed_form | forward | central | backward
+  std::string gmo_dr = "gmo_minus_lmo";  // gmo_minus_lmo | lmo_minus_gmo (the report's sign)
   double gmo_rate_h_s = 1e-3;
 
   double final_time_s = 6500.0;

@@ -169,7 +169,7 @@ Overrides overrides(const py::object& integrator, const py::object& method, cons
     throw InputError(std::string(opt) + ": \"" + v + "\" is not a choice");
   };
   if (!o.integrator.empty()) one_of(o.integrator, {"rk4", "erk", "cvode", "arkode", "splitting"}, "--integrator");
-  if (!o.control.empty()) one_of(o.control, {"sampled", "continuous"}, "--control");
+  if (!o.control.empty()) one_of(o.control, {"sampled", "continuous", "stagewise"}, "--control");
   return o;
 }
 

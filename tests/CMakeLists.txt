@@ -34,3 +34,9 @@ else()
 endif()
 add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:marsatt_cli>
          ${CMAKE_CURRENT_SOURCE_DIR}/data ${marsatt_sweep_mpi})
+
+# End-to-end tests of `marsatt validate` (verdicts, diagnoses, bad input).
+# The independent solution it feeds to validate is Python with NumPy (python3-numpy).
+find_package(Python3 COMPONENTS Interpreter)
+add_test(NAME cli_validate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_test.sh $<TARGET_FILE:marsatt_cli>)
+set_tests_properties(cli_validate PROPERTIES ENVIRONMENT "PYTHON=${Python3_EXECUTABLE}")

@@ -240,6 +240,7 @@ std::map<std::string, double> fields(const Scenario& s) {
   f["period"] = c.control_period_s;
   f["gmo_rate"] = static_cast<double>(c.geometry.gmo_rate);
   f["gmo_rate_h"] = c.geometry.gmo_rate_h_s;
+  f["gmo_dr_reversed"] = c.geometry.gmo_dr_reversed ? 1.0 : 0.0;
   f["final_time"] = c.final_time_s;
   f["output_interval"] = c.output_interval_s;
   f["kind"] = static_cast<double>(i.kind);
@@ -285,7 +286,9 @@ TEST_CASE("every scenario key changes exactly its own fields", "[app][scenario]"
   };
   const std::vector<Case> cases = {
       {"[planet]\nradius_km = 3000.0", {}},  // only checks the orbits against it
-      {"[planet]\nmu_km3_s2 = 40000.0", {}},  // informational: the stated rates are used
+      {"[planet]\nmu_km3_s2 = 40000.0", {}},  // used only with orbit_rates = "from_mu"
+      {"[planet]\norbit_rates = \"from_mu\"",
+       {{"lmo.rate", std::sqrt(42828.3 / std::pow(3796.19, 3))}, {"gmo.rate", std::sqrt(42828.3 / std::pow(20424.2, 3))}}},
       {"[lmo]\nradius_km = 3800.0", {{"lmo.radius", 3800.0}}},
       {"[lmo]\nrate_rad_s = 0.0009", {{"lmo.rate", 0.0009}}},
       {"[lmo]\nraan_deg = 21.0", {{"lmo.raan", 21.0 * d2r}}},
@@ -310,6 +313,9 @@ TEST_CASE("every scenario key changes exactly its own fields", "[app][scenario]"
       {"[control]\ngmo_cone_deg = 30.0", {{"cone", 30.0}}},
       {"[control]\ngmo_rate = \"central\"", {{"gmo_rate", static_cast<double>(RateMethod::central)}}},
       {"[control]\ngmo_rate_h_s = 0.01", {{"gmo_rate_h", 0.01}}},
+      {"[control]\ngmo_rate = \"backward\"", {{"gmo_rate", static_cast<double>(RateMethod::backward)}}},
+      {"[control]\ngmo_dr = \"lmo_minus_gmo\"", {{"gmo_dr_reversed", 1.0}}},
+      {"[control]\ntiming = \"stagewise\"", {{"timing", static_cast<double>(ControlTiming::continuous)}}},
       {"[simulation]\nfinal_time_s = 100.0", {{"final_time", 100.0}}},
       {"[simulation]\noutput_interval_s = 2.0", {{"output_interval", 2.0}}},
       {"[integrator]\nkind = \"cvode\"", {{"kind", static_cast<double>(IntegratorKind::cvode)}}},

@@ -33,8 +33,8 @@ Reference MissionGeometry::reference(Mode mode, const At& g) const {
     case Mode::sun: return sun_reference();
     case Mode::nadir: return nadir_reference(g.lmo, lmo.rate_rad_s());
     case Mode::gmo:
-      if (gmo_rate == RateMethod::closed_form) return gmo_reference(g.lmo, g.gmo);
-      return gmo_reference(lmo, gmo, g.t, gmo_rate, gmo_rate_h_s);
+      if (gmo_rate == RateMethod::closed_form) return gmo_reference(g.lmo, g.gmo, gmo_dr_reversed);
+      return gmo_reference(lmo, gmo, g.t, gmo_rate, gmo_rate_h_s, gmo_dr_reversed);
   }
   throw std::logic_error("unknown mode");
 }

@@ -12,12 +12,13 @@ std::string_view rate_method_name(RateMethod m) {
     case RateMethod::closed_form: return "closed_form";
     case RateMethod::forward: return "forward";
     case RateMethod::central: return "central";
+    case RateMethod::backward: return "backward";
   }
   return "?";
 }
 
 std::optional<RateMethod> rate_method_from_name(std::string_view name) {
-  for (RateMethod m : {RateMethod::closed_form, RateMethod::forward, RateMethod::central})
+  for (RateMethod m : {RateMethod::closed_form, RateMethod::forward, RateMethod::central, RateMethod::backward})
     if (name == rate_method_name(m)) return m;
   return std::nullopt;
 }
@@ -38,8 +39,8 @@ Reference nadir_reference(const OrbitState& lmo, double lmo_rate_rad_s) {
   return r;
 }
 
-Mat3 gmo_dcm_RN(const Vec3& r_LMO_N, const Vec3& r_GMO_N) {
-  const Vec3 dr = r_GMO_N - r_LMO_N;
+Mat3 gmo_dcm_RN(const Vec3& r_LMO_N, const Vec3& r_GMO_N, bool dr_reversed) {
+  const Vec3 dr = dr_reversed ? Vec3(r_LMO_N - r_GMO_N) : Vec3(r_GMO_N - r_LMO_N);
   const Vec3 n3 = Vec3::UnitZ();
   // Undefined when the spacecraft coincide or dr is along n3: NaN, which the driver reports
   // (Eigen's normalized() would silently return a zero vector).
@@ -54,12 +55,13 @@ Mat3 gmo_dcm_RN(const Vec3& r_LMO_N, const Vec3& r_GMO_N) {
   return c;
 }
 
-Reference gmo_reference(const OrbitState& lmo, const OrbitState& gmo) {
-  const Vec3 dr = gmo.r_N - lmo.r_N;
-  const Vec3 dv = gmo.v_N - lmo.v_N;
+Reference gmo_reference(const OrbitState& lmo, const OrbitState& gmo, bool dr_reversed) {
+  const double s = dr_reversed ? -1.0 : 1.0;
+  const Vec3 dr = s * (gmo.r_N - lmo.r_N);
+  const Vec3 dv = s * (gmo.v_N - lmo.v_N);
   const Vec3 n3 = Vec3::UnitZ();
   Reference r;
-  r.dcm_RN = gmo_dcm_RN(lmo.r_N, gmo.r_N);
+  r.dcm_RN = gmo_dcm_RN(lmo.r_N, gmo.r_N, dr_reversed);
   const Vec3 r1 = r.dcm_RN.row(0).transpose();
   const Vec3 r3 = r.dcm_RN.row(2).transpose();
   // r1 turns with dr (the first term); r2, r3 also roll about r1 as dr x n3 turns (the second).
@@ -68,14 +70,15 @@ Reference gmo_reference(const OrbitState& lmo, const OrbitState& gmo) {
 }
 
 Reference gmo_reference(const CircularOrbit& lmo, const CircularOrbit& gmo, double t,
-                        RateMethod method, double h) {
-  if (method == RateMethod::closed_form) return gmo_reference(orbit_state(lmo, t), orbit_state(gmo, t));
+                        RateMethod method, double h, bool dr_reversed) {
+  if (method == RateMethod::closed_form) return gmo_reference(orbit_state(lmo, t), orbit_state(gmo, t), dr_reversed);
   if (!(h > 0.0)) throw std::invalid_argument("finite-difference step h must be > 0");
-  auto dcm = [&](double tt) { return gmo_dcm_RN(lmo.position_N(tt), gmo.position_N(tt)); };
+  auto dcm = [&](double tt) { return gmo_dcm_RN(lmo.position_N(tt), gmo.position_N(tt), dr_reversed); };
   Reference r;
   r.dcm_RN = dcm(t);
-  const Mat3 dcm_dot = method == RateMethod::forward ? Mat3((dcm(t + h) - r.dcm_RN) / h)
-                                                     : Mat3((dcm(t + h) - dcm(t - h)) / (2.0 * h));
+  const Mat3 dcm_dot = method == RateMethod::forward    ? Mat3((dcm(t + h) - r.dcm_RN) / h)
+                       : method == RateMethod::backward ? Mat3((r.dcm_RN - dcm(t - h)) / h)
+                                                        : Mat3((dcm(t + h) - dcm(t - h)) / (2.0 * h));
   // Eq. 18: d[RN]/dt = -[omega~][RN], omega in R components; eq. 19 solves for it. The
   // antisymmetric part is taken, which removes the symmetric part of the truncation error.
   const Vec3 omega_RN_R = untilde(-dcm_dot * r.dcm_RN.transpose());

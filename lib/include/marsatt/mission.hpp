@@ -22,6 +22,7 @@ struct MissionGeometry {
   CircularOrbit gmo;
   RateMethod gmo_rate = RateMethod::closed_form;
   double gmo_rate_h_s = 1e-3;  ///< finite-difference step when gmo_rate is not closed_form
+  bool gmo_dr_reversed = false;  ///< the report's dr = r_LMO - r_GMO (a slip; see gmo_dcm_RN)
 
   /// Both orbits at one instant.
   struct At {

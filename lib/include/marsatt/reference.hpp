@@ -17,8 +17,9 @@ enum class RateMethod {
   closed_form,  ///< the analytic expression (default)
   forward,      ///< forward difference of [RcN] (the report's eqs. 18-19)
   central,      ///< central difference of [RcN]
+  backward,     ///< backward difference of [RcN] (a slip seen in course solutions)
 };
-std::string_view rate_method_name(RateMethod m);  ///< "closed_form", "forward" or "central"
+std::string_view rate_method_name(RateMethod m);  ///< "closed_form", "forward", "central", "backward"
 std::optional<RateMethod> rate_method_from_name(std::string_view name);
 
 /// Sun pointing: b3 (solar panels) to +n2; a constant frame, a 180-degree rotation from N.
@@ -26,11 +27,14 @@ Reference sun_reference();
 /// Nadir pointing: r1 = -i_r (sensor b1 to Mars), r2 = i_theta.
 Reference nadir_reference(const OrbitState& lmo, double lmo_rate_rad_s);
 /// [RcN] of GMO pointing from the two positions (r1 = -dr/|dr|, dr = r_GMO - r_LMO).
-Mat3 gmo_dcm_RN(const Vec3& r_LMO_N, const Vec3& r_GMO_N);
-/// GMO pointing with the closed-form rate, from both orbit states.
-Reference gmo_reference(const OrbitState& lmo, const OrbitState& gmo);
+/// dr_reversed: the report's Task 5 sign, dr = r_LMO - r_GMO (erratum 1): r1 and r2 flip, the
+/// frame turns 180 degrees about r3, and the antenna points away from the GMO. A slip to diagnose.
+Mat3 gmo_dcm_RN(const Vec3& r_LMO_N, const Vec3& r_GMO_N, bool dr_reversed = false);
+/// GMO pointing with the closed-form rate, from both orbit states (the rate is the same for
+/// either sign of dr).
+Reference gmo_reference(const OrbitState& lmo, const OrbitState& gmo, bool dr_reversed = false);
 /// GMO pointing at time t with the chosen rate method (h: the finite-difference step, s).
 Reference gmo_reference(const CircularOrbit& lmo, const CircularOrbit& gmo, double t_s,
-                        RateMethod method = RateMethod::closed_form, double h_s = 1e-3);
+                        RateMethod method = RateMethod::closed_form, double h_s = 1e-3, bool dr_reversed = false);
 
 }  // namespace marsatt

@@ -1,0 +1,178 @@
+#!/usr/bin/env python3
+"""An independent RK4 solution of the capstone mission, written from ../shared/spec/capstone.md
+(not from marsatt's code), with the usual slips as options. It writes what a course solution
+writes: t, sigma_BN_1..3, omega_BN_B_1..3 every second. tests/validate_test.sh feeds its output
+to `marsatt validate` and checks the verdict and the diagnosis against what produced it.
+
+    capstone_rk4.py OUT.csv [--mu-rates] [--stagewise] [--gmo-fd backward|forward|central --h H]
+                    [--dr-reversed] [--no-switch] [--dt DT] [--final T]
+"""
+import argparse
+import math
+
+import numpy as np
+
+MU, R_MARS = 42828.3, 3396.19
+LMO = dict(r=3796.19, rate=0.000884797, raan=20.0, inc=30.0, th0=60.0)
+GMO = dict(r=20424.2, rate=0.0000709003, raan=0.0, inc=0.0, th0=250.0)
+INERTIA = np.diag([10.0, 5.0, 7.5])
+INV_INERTIA = np.linalg.inv(INERTIA)
+N3 = np.array([0.0, 0.0, 1.0])
+RS_N = np.array([[-1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0]])
+
+
+def m1(a):
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[1, 0, 0], [0, c, s], [0, -s, c]])
+
+
+def m3(a):
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, s, 0], [-s, c, 0], [0, 0, 1]])
+
+
+class Orbit:
+    def __init__(self, o, mu_rates):
+        self.r = o["r"]
+        self.rate = math.sqrt(MU / o["r"] ** 3) if mu_rates else o["rate"]
+        self.raan, self.inc, self.th0 = (math.radians(o[k]) for k in ("raan", "inc", "th0"))
+
+    def hn(self, t):
+        return m3(self.th0 + self.rate * t) @ m1(self.inc) @ m3(self.raan)
+
+    def rv(self, t):
+        hn = self.hn(t)
+        return self.r * hn[0], self.r * self.rate * hn[1]
+
+
+def tilde(v):
+    return np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+
+
+def mrp_to_dcm(s):
+    s2 = s @ s
+    st = tilde(s)
+    return np.eye(3) + (8 * st @ st - 4 * (1 - s2) * st) / (1 + s2) ** 2
+
+
+def dcm_to_mrp(c):  # Shepperd's method, then the short set
+    tr = np.trace(c)
+    b2 = np.array([1 + tr, 1 + 2 * c[0, 0] - tr, 1 + 2 * c[1, 1] - tr, 1 + 2 * c[2, 2] - tr]) / 4
+    i = int(np.argmax(b2))
+    b = np.zeros(4)
+    b[i] = math.sqrt(b2[i])
+    if i == 0:
+        b[1], b[2], b[3] = (c[1, 2] - c[2, 1]) / (4 * b[0]), (c[2, 0] - c[0, 2]) / (4 * b[0]), (c[0, 1] - c[1, 0]) / (4 * b[0])
+    elif i == 1:
+        b[0], b[2], b[3] = (c[1, 2] - c[2, 1]) / (4 * b[1]), (c[0, 1] + c[1, 0]) / (4 * b[1]), (c[2, 0] + c[0, 2]) / (4 * b[1])
+    elif i == 2:
+        b[0], b[1], b[3] = (c[2, 0] - c[0, 2]) / (4 * b[2]), (c[0, 1] + c[1, 0]) / (4 * b[2]), (c[1, 2] + c[2, 1]) / (4 * b[2])
+    else:
+        b[0], b[1], b[2] = (c[0, 1] - c[1, 0]) / (4 * b[3]), (c[2, 0] + c[0, 2]) / (4 * b[3]), (c[1, 2] + c[2, 1]) / (4 * b[3])
+    if b[0] < 0:
+        b = -b
+    return b[1:] / (1 + b[0])
+
+
+class Mission:
+    def __init__(self, a):
+        self.a = a
+        self.lmo, self.gmo = Orbit(LMO, a.mu_rates), Orbit(GMO, a.mu_rates)
+        self.P = 2 * 10.0 / 120.0            # the slowest axis decays in 120 s
+        self.K = self.P ** 2 / 5.0            # critical damping on the smallest moment
+
+    def rcn(self, t):
+        r_l, _ = self.lmo.rv(t)
+        r_g, _ = self.gmo.rv(t)
+        dr = (r_l - r_g) if self.a.dr_reversed else (r_g - r_l)
+        r1 = -dr / np.linalg.norm(dr)
+        r2 = np.cross(dr, N3) / np.linalg.norm(np.cross(dr, N3))
+        return np.array([r1, r2, np.cross(r1, r2)])
+
+    def reference(self, mode, t):
+        if mode == "sun":
+            return RS_N, np.zeros(3)
+        if mode == "nadir":
+            hn = self.lmo.hn(t)
+            return np.diag([-1.0, 1.0, -1.0]) @ hn, self.lmo.rate * hn[2]
+        c = self.rcn(t)
+        if self.a.gmo_fd is None:
+            r_l, v_l = self.lmo.rv(t)
+            r_g, v_g = self.gmo.rv(t)
+            dr, dv = r_g - r_l, v_g - v_l
+            if self.a.dr_reversed:
+                dr, dv = -dr, -dv
+            w = np.cross(dr, dv) / (dr @ dr) + (np.cross(dv, N3) @ c[2]) / np.linalg.norm(np.cross(dr, N3)) * c[0]
+            return c, w
+        h = self.a.h
+        if self.a.gmo_fd == "forward":
+            cdot = (self.rcn(t + h) - c) / h
+        elif self.a.gmo_fd == "backward":
+            cdot = (c - self.rcn(t - h)) / h
+        else:
+            cdot = (self.rcn(t + h) - self.rcn(t - h)) / (2 * h)
+        w_tilde = -cdot @ c.T                 # eq. 19: [w~] in R components
+        w_r = np.array([w_tilde[2, 1], w_tilde[0, 2], w_tilde[1, 0]])
+        return c, c.T @ w_r
+
+    def mode(self, t):
+        r_l, _ = self.lmo.rv(t)
+        r_g, _ = self.gmo.rv(t)
+        if r_l[1] > 0:
+            return "sun"
+        cos_angle = r_l @ r_g / (np.linalg.norm(r_l) * np.linalg.norm(r_g))
+        return "gmo" if cos_angle > math.cos(math.radians(35.0)) else "nadir"
+
+    def torque(self, mode, t, x):
+        rn, w_rn = self.reference(mode, t)
+        bn = mrp_to_dcm(x[:3])
+        s_br = dcm_to_mrp(bn @ rn.T)
+        w_br = x[3:] - bn @ w_rn
+        return -self.K * s_br - self.P * w_br
+
+    @staticmethod
+    def f(x, u):
+        s, w = x[:3], x[3:]
+        b = (1 - s @ s) * np.eye(3) + 2 * tilde(s) + 2 * np.outer(s, s)
+        return np.concatenate([0.25 * b @ w, INV_INERTIA @ (-np.cross(w, INERTIA @ w) + u)])
+
+    def run(self, out):
+        a = self.a
+        x = np.concatenate([[0.3, -0.4, 0.5], np.radians([1.0, 1.75, -2.2])])
+        steps = round(1.0 / a.dt)
+        with open(out, "w") as f:
+            f.write("t,sigma_BN_1,sigma_BN_2,sigma_BN_3,omega_BN_B_1,omega_BN_B_2,omega_BN_B_3\n")
+            for k in range(int(a.final) + 1):
+                t = float(k)
+                f.write(",".join(repr(float(v)) for v in [t, *x]) + "\n")
+                if k == int(a.final):
+                    break
+                mode = self.mode(t)
+                u = self.torque(mode, t, x)       # held over the control period
+                for j in range(steps):
+                    t0 = t + j * a.dt
+                    if a.stagewise:
+                        g = lambda tt, xx: self.f(xx, self.torque(mode, tt, xx))
+                    else:
+                        g = lambda tt, xx: self.f(xx, u)
+                    k1 = g(t0, x)
+                    k2 = g(t0 + a.dt / 2, x + a.dt / 2 * k1)
+                    k3 = g(t0 + a.dt / 2, x + a.dt / 2 * k2)
+                    k4 = g(t0 + a.dt, x + a.dt * k3)
+                    x = x + a.dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+                    if not a.no_switch and x[:3] @ x[:3] > 1:
+                        x[:3] = -x[:3] / (x[:3] @ x[:3])
+
+
+if __name__ == "__main__":
+    p = argparse.ArgumentParser()
+    p.add_argument("out")
+    p.add_argument("--mu-rates", action="store_true")
+    p.add_argument("--stagewise", action="store_true")
+    p.add_argument("--gmo-fd", choices=["backward", "forward", "central"])
+    p.add_argument("--h", type=float, default=0.1)
+    p.add_argument("--dr-reversed", action="store_true")
+    p.add_argument("--no-switch", action="store_true")
+    p.add_argument("--dt", type=float, default=1.0)
+    p.add_argument("--final", type=float, default=6500.0)
+    Mission(p.parse_args()).run(p.parse_args().out)

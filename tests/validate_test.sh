@@ -1,0 +1,147 @@
+#!/usr/bin/env bash
+# End-to-end tests of `marsatt validate`: marsatt's own RK4 is consistent, each known slip's own
+# output is diagnosed as that slip, a sign flipped in one mode is a modelling difference in that
+# mode's interval, and every bad input gets one line and no output file.
+#   validate_test.sh MARSATT
+set -uo pipefail
+bin=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fails=0
+fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+json() {  # json FILE EXPR: prints the Python expression over the parsed object j
+  python3 -c "import json, sys; j = json.load(open(sys.argv[1])); print($2)" "$1"
+}
+
+# 1. marsatt's own RK4, written at full precision and at 12 decimals (as course code prints)
+"$bin" run --out "$tmp/mine.csv" --quiet || fail "run"
+"$bin" validate "$tmp/mine.csv" --json > "$tmp/mine.json" || fail "validate mine"
+[ "$(json "$tmp/mine.json" 'j["verdict"], j["best_variant"]')" = "consistent None" ] || fail "own RK4 not consistent: $(cat "$tmp/mine.json")"
+# the error is RK4's own truncation: 5.9e-9 rad against the converged solution (README)
+json "$tmp/mine.json" 'j["max_attitude_error_rad"] == j["truncation_error_rad"] and 5e-9 < j["truncation_error_rad"] < 7e-9' |
+  grep -q True || fail "own RK4: error is not the truncation error"
+python3 - "$tmp/mine.csv" "$tmp/mine12.csv" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+with open(sys.argv[2], "w") as f:
+    f.write("time,s1,s2,s3,w1,w2,w3\n")
+    for r in rows[::10]:   # every 10 s, other names, deg/s, 12 decimals
+        w = [float(r[f"omega_BN_B_{i}"]) * 57.29577951308232 for i in (1, 2, 3)]
+        f.write("%.1f,%.12f,%.12f,%.12f,%.12f,%.12f,%.12f\n" % (float(r["t"]), *[float(r[f"sigma_BN_{i}"]) for i in (1, 2, 3)], *w))
+PY
+"$bin" validate "$tmp/mine12.csv" --columns t=time,sigma_BN_1=s1,sigma_BN_2=s2,sigma_BN_3=s3,omega_BN_B_1=w1,omega_BN_B_2=w2,omega_BN_B_3=w3 \
+  --rate-unit deg/s --json > "$tmp/mine12.json" || fail "validate with --columns"
+[ "$(json "$tmp/mine12.json" 'j["verdict"]')" = consistent ] || fail "12-decimal own RK4 not consistent"
+json "$tmp/mine12.json" 'j["max_rate_error_rad_s"] < 1e-9' | grep -q True || fail "deg/s rates not converted"
+
+# 2. each variant's own output is diagnosed as that variant
+while read -r name toml; do
+  printf '%b\n' "$toml" > "$tmp/$name.toml"
+  "$bin" run "$tmp/$name.toml" --out "$tmp/$name.csv" --quiet || { fail "run $name"; continue; }
+  "$bin" validate "$tmp/$name.csv" --json > "$tmp/$name.json" || { fail "validate $name"; continue; }
+  got=$(json "$tmp/$name.json" 'j["verdict"], j["best_variant"]')
+  [ "$got" = "modelling $name" ] || fail "$name diagnosed as '$got'"
+done <<'LIST'
+mu-rates [planet]\norbit_rates = "from_mu"
+stagewise-control [control]\ntiming = "stagewise"
+gmo-backward-fd [control]\ngmo_rate = "backward"\ngmo_rate_h_s = 0.01
+gmo-forward-fd [control]\ngmo_rate = "forward"\ngmo_rate_h_s = 0.1
+gmo-central-fd [control]\ngmo_rate = "central"\ngmo_rate_h_s = 1.0
+gmo-dr-reversed [control]\ngmo_dr = "lmo_minus_gmo"
+no-mrp-switch [integrator]\nswitch_mrp = false
+rk4-step [integrator]\ndt_s = 0.25
+LIST
+# the variants are scenario options that tasks takes too: from_mu moves Task 1's r_LMO by about
+# 5e-4 km (the spec's figure for the stated rates against sqrt(mu / r^3))
+"$bin" tasks "$tmp/mu-rates.toml" --json > "$tmp/tasks_mu.json" || fail "tasks with a variant scenario"
+"$bin" tasks --json > "$tmp/tasks.json"
+python3 - "$tmp/tasks_mu.json" "$tmp/tasks.json" <<'PY' || fail "tasks: from_mu does not move Task 1 by ~5e-4 km"
+import json, math, sys
+a, b = (json.load(open(p))["task1"]["r_LMO_N_450"] for p in sys.argv[1:])
+d = math.dist(a, b)
+assert 3e-4 < d < 7e-4, d
+PY
+grep -q '"gmo-backward-fd": "h = 0.01 s"' "$tmp/gmo-backward-fd.json" || fail "backward-fd: fitted h is not 0.01 s"
+grep -q '"rk4-step": "dt = 0.25 s"' "$tmp/rk4-step.json" || fail "rk4-step: fitted dt is not 0.25 s"
+# the text report names the slip, and the plot and the per-sample CSV are written
+"$bin" validate "$tmp/mu-rates.csv" --out "$tmp/cmp.csv" --plot "$tmp/cmp.png" > "$tmp/text" || fail "validate --out --plot"
+grep -q "likely slip: mu-rates" "$tmp/text" || fail "text report: no slip named"
+grep -q "beyond truncation error by a factor" "$tmp/text" || fail "text report: no verdict"
+[ -s "$tmp/cmp.png" ] || fail "no plot"
+[ "$(head -1 "$tmp/cmp.csv")" = "t,mode,attitude_error_rad,rate_error_rad_s,rk4_difference_rad,rk4_truncation_rad,best_variant_residual_rad" ] ||
+  fail "per-sample CSV header"
+[ "$(($(wc -l < "$tmp/cmp.csv") - 1))" -eq 6501 ] || fail "per-sample CSV rows"
+
+# 3. an independent RK4 solution of the course's problem (tests/independent/capstone_rk4.py,
+# written from the spec, not from marsatt), correct and with each slip: verdict and diagnosis
+indep=$(dirname "$0")/independent/capstone_rk4.py
+python=${PYTHON:-python3}
+while read -r name args; do
+  # shellcheck disable=SC2086
+  "$python" "$indep" "$tmp/i-$name.csv" --final 4100 $args &  # through the GMO interval
+done <<'LIST'
+correct
+mu-rates --mu-rates
+stagewise-control --stagewise
+gmo-backward-fd --gmo-fd backward --h 0.1
+gmo-forward-fd --gmo-fd forward --h 0.01
+gmo-central-fd --gmo-fd central --h 1.0
+gmo-dr-reversed --dr-reversed
+no-mrp-switch --no-switch
+rk4-step --dt 0.5
+LIST
+wait
+for name in correct mu-rates stagewise-control gmo-backward-fd gmo-forward-fd gmo-central-fd gmo-dr-reversed no-mrp-switch rk4-step; do
+  [ -s "$tmp/i-$name.csv" ] || { fail "independent $name: no output"; continue; }
+  "$bin" validate "$tmp/i-$name.csv" --json > "$tmp/i-$name.json" || { fail "validate independent $name"; continue; }
+  want="modelling $name"
+  [ "$name" = correct ] && want="consistent None"
+  got=$(json "$tmp/i-$name.json" 'j["verdict"], j["best_variant"]')
+  [ "$got" = "$want" ] || fail "independent $name diagnosed as '$got'"
+done
+
+# 4. a sign flipped in one mode (sigma_BN_3 in the GMO interval): a modelling difference there
+awk -F, 'BEGIN { OFS = "," } NR > 1 && $2 == "gmo" { $5 = -$5 } { print }' "$tmp/mine.csv" > "$tmp/flipped.csv"
+"$bin" validate "$tmp/flipped.csv" --json > "$tmp/flipped.json" || fail "validate flipped"
+[ "$(json "$tmp/flipped.json" 'j["verdict"], j["first_interval"], j["intervals"][2]["mode"], j["best_variant"]')" = \
+  "modelling 3 gmo None" ] || fail "flipped: $(json "$tmp/flipped.json" 'j["verdict"], j["first_interval"]')"
+json "$tmp/flipped.json" 'j["intervals"][1]["max_rk4_difference_rad"] == 0 and j["intervals"][2]["max_rk4_difference_rad"] > 0.1' |
+  grep -q True || fail "flipped: the difference is not confined to the GMO interval"
+
+# 5. bad input: one line, exit 2, no output file
+expect_error() {  # expect_error "what" "stderr pattern" args...
+  local what=$1 pattern=$2
+  shift 2
+  rm -f "$tmp"/out.csv*
+  "$bin" "$@" > /dev/null 2> "$tmp/err"
+  local rc=$?
+  [ "$rc" -eq 2 ] || fail "$what: exit code $rc"
+  grep -q -- "$pattern" "$tmp/err" || fail "$what: stderr '$(cat "$tmp/err")' lacks '$pattern'"
+  [ "$(wc -l < "$tmp/err")" -eq 1 ] || fail "$what: not one line on stderr"
+  ls "$tmp"/out.csv* > /dev/null 2>&1 && fail "$what: left an output file behind"
+}
+head -3 "$tmp/mine.csv" > "$tmp/ok_head.csv"
+printf '' > "$tmp/empty.csv"
+cut -d, -f1,2,3,5 "$tmp/mine.csv" > "$tmp/no_sigma3.csv"
+{ head -1 "$tmp/mine.csv"; sed -n 2,3p "$tmp/mine.csv"; sed -n 7000p "$tmp/mine.csv"; } > "$tmp/outside.csv"
+printf 't,sigma_BN_1,sigma_BN_2,sigma_BN_3\n0,0.3,-0.4,0.5\n2,0.3,-0.4,0.5\n1,0.3,-0.4,0.5\n' > "$tmp/backwards.csv"
+printf 't,sigma_BN_1,sigma_BN_2,sigma_BN_3\n0,0.3,-0.4,0.5\n1,nan,-0.4,0.5\n' > "$tmp/nan.csv"
+printf 't,sigma_BN_1,sigma_BN_2,sigma_BN_3\n0,0.3,-0.4,0.5\n7000,0.3,-0.4,0.5\n' > "$tmp/late.csv"
+printf 't,sigma_BN_1,sigma_BN_2,sigma_BN_3\n0,0.3,-0.4,0.5\n1,0.3,-0.4,0.5\n2,1.2,0.4,-0.5\n' > "$tmp/long.csv"
+printf 't,sigma_BN_1,sigma_BN_2,sigma_BN_3\n' > "$tmp/header_only.csv"
+printf 't,sigma_BN_1,sigma_BN_2,sigma_BN_3\n0,0.3,x,0.5\n' > "$tmp/text.csv"
+expect_error "empty file" "empty file" validate "$tmp/empty.csv" --out "$tmp/out.csv"
+expect_error "header only" "no samples after the header" validate "$tmp/header_only.csv" --out "$tmp/out.csv"
+expect_error "missing column" 'no column "sigma_BN_2" (the header has: t, mode, sigma_BN_1, sigma_BN_3' validate "$tmp/no_sigma3.csv" --out "$tmp/out.csv"
+expect_error "time outside the run" ":3: t = 7000 s is outside the run (0 to 6500 s)" validate "$tmp/late.csv" --out "$tmp/out.csv"
+expect_error "time backwards" ":4: t = 1 s does not come after the previous sample's 2 s" validate "$tmp/backwards.csv" --out "$tmp/out.csv"
+expect_error "non-finite" ":3: sigma_BN_1 = nan is not finite" validate "$tmp/nan.csv" --out "$tmp/out.csv"
+expect_error "not a number" ':2: sigma_BN_2 = "x" is not a number' validate "$tmp/text.csv" --out "$tmp/out.csv"
+expect_error "long set" ":4: |sigma_BN| = 1.36015 > 1 where the short set is expected" validate "$tmp/long.csv" --out "$tmp/out.csv"
+expect_error "missing file" "cannot read the trajectory file" validate "$tmp/nope.csv" --out "$tmp/out.csv"
+expect_error "bad --columns" '--columns: "s1" is not NAME=THEIRS' validate "$tmp/mine.csv" --columns s1 --out "$tmp/out.csv"
+expect_error "unknown --columns name" '--columns: "sigma" is not one of' validate "$tmp/mine.csv" --columns sigma=s --out "$tmp/out.csv"
+expect_error "bad rate unit" "rate-unit" validate "$tmp/mine.csv" --rate-unit rpm --out "$tmp/out.csv"
+
+if [ "$fails" -ne 0 ]; then echo "$fails validate check(s) failed"; exit 1; fi
+echo "all validate checks passed"
