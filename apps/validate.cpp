@@ -458,14 +458,24 @@ void plot_validation(const Validation& v, const Trajectory& theirs, const std::s
     shading += fmt::format("set object {} rect from {},graph 0 to {},graph 1 behind fc rgb '{}' fs transparent solid 0.15 noborder\n",
                            k + 1, in.t0, in.t1, color);
   }
+  std::string title = theirs.source + ": ";
+  if (v.consistent) {
+    title += fmt::format("consistent with RK4 at dt = {} s", v.dt_s);
+  } else {
+    title += fmt::format("a modelling difference, {}x RK4's truncation error", g(v.rk4_difference_rad / v.truncation_error_rad));
+    const auto it = std::find_if(v.variants.begin(), v.variants.end(), [&](const Variant& x) { return v.best_variant && x.name == *v.best_variant; });
+    title += it == v.variants.end() ? "; no known slip explains it"
+                                    : "; likely slip " + it->name + (it->parameter.empty() ? "" : " (" + it->parameter + ")");
+  }
   std::string plots = "$V u 1:2 w l lw 2 lc rgb 'black' t 'theirs - truth', '' u 1:3 w l lc rgb '#808080' t 'RK4 truncation (marsatt RK4 - truth)', "
                       "'' u 1:4 w l lc rgb '#d03030' t 'theirs - marsatt RK4'";
   if (v.best_variant) plots += ", '' u 1:5 w l lc rgb '#3060d0' t " + gnuplot_quoted("theirs - " + *v.best_variant);
   const std::string script = data + fmt::format(R"(set terminal pngcairo size 1100,600 font ',10'
 set output @OUT@
 set title {} noenhanced
-set key bottom right noenhanced
+set key outside bottom center horizontal noenhanced
 set grid
+set xrange [0:{}]
 set logscale y
 set format y '10^{{%L}}'
 set xlabel 't [s]'
@@ -473,8 +483,7 @@ set ylabel 'attitude difference (principal angle) [rad]'
 {}
 plot {}
 )",
-                                                gnuplot_quoted(theirs.source + ": " + v.verdict_text() +
-                                                               "  (shading: sun yellow, nadir green, gmo blue)"),
+                                                gnuplot_quoted(title + "  (shading: sun, nadir, gmo)"), v.intervals.back().t1,
                                                 shading, plots);
   run_gnuplot(script, png_path);
 }
