@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <future>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -52,6 +53,13 @@ struct GridSink final : SampleSink {
   std::vector<State> x;
   std::vector<Vec3> u;
   std::vector<Mode> mode;
+  void begin(long long n) override {
+    const auto m = static_cast<std::size_t>(n);
+    t.reserve(m);
+    x.reserve(m);
+    u.reserve(m);
+    mode.reserve(m);
+  }
   void record(const Sample& s) override {
     t.push_back(s.t);
     x.push_back(s.x);
@@ -76,6 +84,8 @@ Run run_at(const Scenario& s, const std::vector<double>& times) {
   const SimulationResult r = simulate(cfg, *integ, &grid);
   Run out;
   out.switches = r.mode_switches;
+  out.x.reserve(times.size());
+  out.mode.reserve(times.size());
   const double tc = cfg.control_period_s;
   std::unique_ptr<Integrator> side;
   for (double t : times) {
@@ -246,8 +256,9 @@ Validation validate(const Scenario& scenario, const Trajectory& theirs, double d
   truth_s.integrator = "erk";
   truth_s.method = "fehlberg8";
   truth_s.dt_s = scenario.control_period_s / 8.0;
-  const Run truth = run_at(truth_s, theirs.t);
+  auto truth_job = std::async(std::launch::async, [&] { return run_at(truth_s, theirs.t); });
   const Run rk4 = run_at(base, theirs.t);
+  const Run truth = truth_job.get();
   v.attitude_error = attitude_errors(theirs.sigma_BN, truth.x);
   v.rk4_difference = differences(theirs.sigma_BN, rk4.x);
   v.truncation.resize(theirs.t.size());
@@ -297,21 +308,21 @@ Validation validate(const Scenario& scenario, const Trajectory& theirs, double d
       return std::numeric_limits<double>::infinity();
     }
   };
-  std::vector<double> best_residual_curve;
-  for (const std::string& name : variant_names()) {
+  // Each variant on its own thread (pure runs, each with its own integrator).
+  auto score = [&](const std::string& name) {
     Variant var{name, 0.0, ""};
     if (name.rfind("gmo-", 0) == 0 && name.size() > 3 && name.substr(name.size() - 3) == "-fd") {
-      // h from 1e-6 to 100 s, half-decade steps, then golden-section on log10 h around the best
+      // h from 1e-6 to 100 s by decades, then golden-section on log10 h within a decade of the best
       double best_x = -6.0, best_r = residual(name, 1e-6);
-      for (double x = -5.5; x <= 2.0 + 1e-9; x += 0.5) {
+      for (double x = -5.0; x <= 2.0 + 1e-9; x += 1.0) {
         const double r = residual(name, std::pow(10.0, x));
         if (r < best_r) best_r = r, best_x = x;
       }
-      double a = best_x - 0.5, b = best_x + 0.5;
+      double a = best_x - 1.0, b = best_x + 1.0;
       const double phi = (std::sqrt(5.0) - 1.0) / 2.0;
       double c = b - phi * (b - a), d = a + phi * (b - a);
       double rc = residual(name, std::pow(10.0, c)), rd = residual(name, std::pow(10.0, d));
-      for (int it = 0; it < 14; ++it) {
+      for (int it = 0; it < 16; ++it) {
         if (rc < rd) b = d, d = c, rd = rc, c = b - phi * (b - a), rc = residual(name, std::pow(10.0, c));
         else a = c, c = d, rc = rd, d = a + phi * (b - a), rd = residual(name, std::pow(10.0, d));
       }
@@ -338,8 +349,11 @@ Validation validate(const Scenario& scenario, const Trajectory& theirs, double d
     } else {
       var.max_error_rad = residual(name, 0.0);
     }
-    v.variants.push_back(var);
-  }
+    return var;
+  };
+  std::vector<std::future<Variant>> jobs;
+  for (const std::string& name : variant_names()) jobs.push_back(std::async(std::launch::async, score, name));
+  for (auto& j : jobs) v.variants.push_back(j.get());
   std::vector<const Variant*> ranked;
   for (const Variant& x : v.variants) ranked.push_back(&x);
   std::stable_sort(ranked.begin(), ranked.end(), [](const Variant* a, const Variant* b) { return a->max_error_rad < b->max_error_rad; });

@@ -135,6 +135,9 @@ TEST_CASE("a normal rotation about the attitude and an axis misalignment have th
     CHECK(eig.eigenvalues()[0] == Approx(5.0).epsilon(1e-12));
     CHECK(eig.eigenvalues()[2] == Approx(10.0).epsilon(1e-12));
     CHECK(s.inertia_kg_m2(0, 1) != 0.0);
+    // the gains stay those designed for the nominal inertia: the flight software's
+    CHECK(*s.K == nominal.simulation().resolved_gains().K);
+    CHECK(*s.P == nominal.simulation().resolved_gains().P);
   }
   for (const auto& v : theta) check_law(v, 0.0, 2.0);
 }

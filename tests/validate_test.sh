@@ -100,6 +100,12 @@ for name in correct mu-rates stagewise-control gmo-backward-fd gmo-forward-fd gm
   [ "$got" = "$want" ] || fail "independent $name diagnosed as '$got'"
 done
 
+# samples between the control updates: their RK4 at dt = 0.25 s, written after every step
+"$python" "$indep" "$tmp/i-quarter.csv" --final 1000 --dt 0.25 --every-step
+"$bin" validate "$tmp/i-quarter.csv" --dt 0.25 --json > "$tmp/i-quarter.json" || fail "validate off-grid samples"
+[ "$(json "$tmp/i-quarter.json" 'j["verdict"], len(open(sys.argv[1].replace(".json", ".csv")).readlines()) - 1')" = "consistent 4001" ] ||
+  fail "samples every 0.25 s: $(json "$tmp/i-quarter.json" 'j["verdict"], j["rk4_difference_rad"]')"
+
 # 4. a sign flipped in one mode (sigma_BN_3 in the GMO interval): a modelling difference there
 awk -F, 'BEGIN { OFS = "," } NR > 1 && $2 == "gmo" { $5 = -$5 } { print }' "$tmp/mine.csv" > "$tmp/flipped.csv"
 "$bin" validate "$tmp/flipped.csv" --json > "$tmp/flipped.json" || fail "validate flipped"

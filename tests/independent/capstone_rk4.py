@@ -5,7 +5,7 @@ writes: t, sigma_BN_1..3, omega_BN_B_1..3 every second. tests/validate_test.sh f
 to `marsatt validate` and checks the verdict and the diagnosis against what produced it.
 
     capstone_rk4.py OUT.csv [--mu-rates] [--stagewise] [--gmo-fd backward|forward|central --h H]
-                    [--dr-reversed] [--no-switch] [--dt DT] [--final T]
+                    [--dr-reversed] [--no-switch] [--dt DT] [--final T] [--every-step]
 """
 import argparse
 import math
@@ -162,6 +162,8 @@ class Mission:
                     x = x + a.dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
                     if not a.no_switch and x[:3] @ x[:3] > 1:
                         x[:3] = -x[:3] / (x[:3] @ x[:3])
+                    if a.every_step and j + 1 < steps:  # the samples between control updates
+                        f.write(",".join(repr(float(v)) for v in [t0 + a.dt, *x]) + "\n")
 
 
 if __name__ == "__main__":
@@ -175,4 +177,5 @@ if __name__ == "__main__":
     p.add_argument("--no-switch", action="store_true")
     p.add_argument("--dt", type=float, default=1.0)
     p.add_argument("--final", type=float, default=6500.0)
+    p.add_argument("--every-step", action="store_true", help="write a sample after every RK4 step")
     Mission(p.parse_args()).run(p.parse_args().out)
