@@ -170,9 +170,15 @@ def test_the_gil_is_released_while_a_run_integrates():
     s = marsatt.default_scenario()
     s["simulation.final_time_s"] = 650000.0
     s["simulation.output_interval_s"] = 1000.0
-    done = []
-    worker = threading.Thread(target=lambda: done.append(marsatt.run(s)))
+    done, inside = [], threading.Event()
+
+    def work():
+        inside.set()              # from here to the call into C++ takes microseconds
+        done.append(marsatt.run(s))
+
+    worker = threading.Thread(target=work)
     worker.start()
+    inside.wait()                 # this thread needs the GIL back to go on: only a released one
     count = 0
     while worker.is_alive():
         count += 1
