@@ -166,9 +166,10 @@ def test_attitude_difference_is_the_principal_angle():
 
 
 def test_the_gil_is_released_while_a_run_integrates():
-    # A 650 000 s run takes ~0.15 s; if it held the GIL, this thread could not count meanwhile.
+    # A 2.6e6 s run takes ~0.5 s. With the GIL released this thread counts ~2.5e6 meanwhile; with
+    # it held, only in the moments before and after the call into C++ (2e4 to 8e4, measured).
     s = marsatt.default_scenario()
-    s["simulation.final_time_s"] = 650000.0
+    s["simulation.final_time_s"] = 2600000.0
     s["simulation.output_interval_s"] = 1000.0
     done, inside = [], threading.Event()
 
@@ -184,4 +185,4 @@ def test_the_gil_is_released_while_a_run_integrates():
         count += 1
     worker.join()
     assert done and done[0].t[-1] == 650000.0
-    assert count > 10000, count
+    assert count > 500000, count
