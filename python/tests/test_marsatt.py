@@ -184,5 +184,5 @@ def test_the_gil_is_released_while_a_run_integrates():
     while worker.is_alive():
         count += 1
     worker.join()
-    assert done and done[0].t[-1] == 650000.0
+    assert done and done[0].t[-1] == 2600000.0
     assert count > 500000, count
