@@ -274,10 +274,11 @@ Validation validate(const Scenario& scenario, const Trajectory& theirs, double d
   }
   v.truncation_error_rad = max_of(v.truncation);
   v.rk4_difference_rad = max_of(v.rk4_difference);
-  // RK4 at dt, written by other code: roundoff (~1e-13 over the mission), the printed digits
-  // (an MRP off by q in each component is ~4 sqrt(3) q in angle), and a hundredth of RK4's own
-  // truncation error, the most that a reordering of the same arithmetic moves it.
-  v.tolerance_rad = std::max({1e-11, 3.0 * 4.0 * std::sqrt(3.0) * theirs.quantum, 0.01 * v.truncation_error_rad});
+  // RK4 at dt, written by other code: roundoff (the independent solution in tests/independent
+  // differs by 1.3e-15 over the mission; the floor is a thousand times that), the printed digits
+  // (an MRP off by q in each component is ~4 sqrt(3) q in angle, three times that), and a
+  // thousandth of RK4's own truncation error.
+  v.tolerance_rad = std::max({2e-12, 3.0 * 4.0 * std::sqrt(3.0) * theirs.quantum, 1e-3 * v.truncation_error_rad});
   v.consistent = v.rk4_difference_rad <= v.tolerance_rad;
 
   // The mode intervals, from the truth's timeline.

@@ -85,7 +85,7 @@ mu-rates --mu-rates
 stagewise-control --stagewise
 gmo-backward-fd --gmo-fd backward --h 0.1
 gmo-forward-fd --gmo-fd forward --h 0.01
-gmo-central-fd --gmo-fd central --h 1.0
+gmo-central-fd --gmo-fd central --h 0.1
 gmo-dr-reversed --dr-reversed
 no-mrp-switch --no-switch
 rk4-step --dt 0.5
