@@ -125,11 +125,6 @@ std::string toml_float(double v) {
   return s;
 }
 
-std::string where(const std::string& name, const toml::node& n, const std::string& key) {
-  const auto line = n.source().begin.line;
-  if (name.empty()) return key;  // a value set from code (the Python module), not from a file
-  return line > 0 ? fmt::format("{}:{}: {}", name, line, key) : fmt::format("{}: {}", name, key);
-}
 
 double read_number(const toml::node& n, const std::string& at) {
   std::optional<double> v;
@@ -209,20 +204,6 @@ std::string format_value(const Target& t) {
       t);
 }
 
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
 
 // " (did you mean X?)": the same name in another section first, else the closest spelling among
 // the candidates within two edits; empty when nothing is close.
@@ -282,6 +263,27 @@ CircularOrbit to_orbit(const OrbitSpec& o) {
 }
 
 }  // namespace
+
+std::string where(const std::string& name, const toml::node& n, const std::string& key) {
+  const auto line = n.source().begin.line;
+  if (name.empty()) return key;  // a value set from code (the Python module), not from a file
+  return line > 0 ? fmt::format("{}:{}: {}", name, line, key) : fmt::format("{}: {}", name, key);
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
 
 toml::table parse_toml(const std::string& text, const std::string& name) {
   try {

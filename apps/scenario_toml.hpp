@@ -21,6 +21,10 @@ void set_scenario_key(Scenario& s, const std::string& dotted, const toml::node& 
 void check_scenario(const Scenario& s);
 /// Unsets an optional key (control.K, integrator.method, ...); InputError for any other.
 void unset_scenario_key(Scenario& s, const std::string& dotted);
+/// "name:line: key" for a value read from a file (no line: "name: key"; no name: "key").
+std::string where(const std::string& name, const toml::node& n, const std::string& key);
+/// Levenshtein distance, for "did you mean" suggestions.
+std::size_t edit_distance(const std::string& a, const std::string& b);
 /// Every scenario key as "section.key", in the file's order.
 std::vector<std::string> scenario_keys();
 

@@ -28,11 +28,6 @@ enum Input : std::uint64_t { kSigma = 0, kOmega = 1, kInertia = 2, kMisalignment
 
 constexpr long long kMaxCases = 100'000'000;
 
-std::string at(const std::string& file, const toml::node& n, const std::string& key) {
-  const auto line = n.source().begin.line;
-  return line > 0 ? fmt::format("{}:{}: {}", file, line, key) : fmt::format("{}: {}", file, key);
-}
-
 double number(const toml::node& n, const std::string& where) {
   if (n.is_integer()) return static_cast<double>(n.as_integer()->get());
   if (n.is_floating_point() && std::isfinite(n.as_floating_point()->get())) return n.as_floating_point()->get();
@@ -75,18 +70,8 @@ std::string nearest(const std::string& given, const std::vector<std::string>& na
   std::string best;
   std::size_t best_d = std::max<std::size_t>(3, given.size() / 3 + 1);  // a third of the name may be wrong
   for (const auto& c : names) {
-    std::vector<std::size_t> row(c.size() + 1);
-    for (std::size_t j = 0; j <= c.size(); ++j) row[j] = j;
-    for (std::size_t i = 1; i <= given.size(); ++i) {
-      std::size_t diag = row[0];
-      row[0] = i;
-      for (std::size_t j = 1; j <= c.size(); ++j) {
-        const std::size_t up = row[j];
-        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (given[i - 1] == c[j - 1] ? 0 : 1)});
-        diag = up;
-      }
-    }
-    if (row[c.size()] < best_d) best_d = row[c.size()], best = c;
+    const std::size_t d = edit_distance(given, c);
+    if (d < best_d) best_d = d, best = c;
   }
   return best.empty() ? "" : " (did you mean " + best + "?)";
 }
@@ -109,7 +94,7 @@ Dispersion parse_dispersion(const toml::table& t, const std::string& file) {
   });
   for (const auto& [k, vp] : entries) {
     const toml::node& v = *vp;
-    const std::string w = at(file, v, "sweep.dispersion." + k);
+    const std::string w = where(file, v, "sweep.dispersion." + k);
     if (k == "sigma_BN0") {
       if (!v.is_string() || v.as_string()->get() != "uniform")
         throw InputError(w + ": the law must be \"uniform\" (a uniformly random attitude; for a normal rotation "
@@ -222,7 +207,7 @@ SweepSpec parse_sweep(const std::string& text, const std::string& name) {
   const toml::table file = parse_toml(text, name);
   const toml::node* sw = file.get("sweep");
   if (sw == nullptr) throw InputError(name + ": no [sweep] section (see marsatt sweep --example)");
-  if (!sw->is_table()) throw InputError(at(name, *sw, "sweep") + ": expected a table [sweep]");
+  if (!sw->is_table()) throw InputError(where(name, *sw, "sweep") + ": expected a table [sweep]");
   const toml::table& sweep = *sw->as_table();  // read in place: copies of nodes lose their lines
 
   SweepSpec spec;
@@ -230,7 +215,7 @@ SweepSpec parse_sweep(const std::string& text, const std::string& name) {
   const toml::table* grid = nullptr;
   for (const auto& [k, v] : sweep) {
     const std::string key(k.str());
-    const std::string w = at(name, v, "sweep." + key);
+    const std::string w = where(name, v, "sweep." + key);
     if (key == "cases") {
       if (!v.is_integer() || v.as_integer()->get() < 1 || v.as_integer()->get() > kMaxCases)
         throw InputError(w + ": expected an integer from 1 to 1e8");
@@ -260,7 +245,7 @@ SweepSpec parse_sweep(const std::string& text, const std::string& name) {
     for (const auto& [k, v] : *grid) entries.emplace_back(static_cast<long>(v.source().begin.line), std::string(k.str()), &v);
     std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return std::get<0>(a) < std::get<0>(b); });
     for (const auto& [line, key, v] : entries) {
-      const std::string w = at(name, *v, "sweep.grid.\"" + key + "\"");
+      const std::string w = where(name, *v, "sweep.grid.\"" + key + "\"");
       if (std::find(known.begin(), known.end(), key) == known.end())
         throw InputError(w + ": not a scenario key" + nearest(key, known) + "; keys are \"section.key\", as `marsatt scenario` prints them");
       if (key == "control.period_s" && !spec.dispersion.control_periods_s.empty())

@@ -311,7 +311,7 @@ Validation validate(const Scenario& scenario, const Trajectory& theirs, double d
   };
   // Each variant on its own thread (pure runs, each with its own integrator).
   auto score = [&](const std::string& name) {
-    Variant var{name, 0.0, ""};
+    Variant var{name, 0.0, "", 0.0};
     if (name.rfind("gmo-", 0) == 0 && name.size() > 3 && name.substr(name.size() - 3) == "-fd") {
       // h from 1e-6 to 100 s by decades, then golden-section on log10 h within a decade of the best
       double best_x = -6.0, best_r = residual(name, 1e-6);
@@ -331,7 +331,8 @@ Validation validate(const Scenario& scenario, const Trajectory& theirs, double d
       const double r = std::min(rc, rd);
       if (r < best_r) best_r = r, best_x = x;
       var.max_error_rad = best_r;
-      var.parameter = fmt::format("h = {:.3g} s", std::pow(10.0, best_x));
+      var.value = std::pow(10.0, best_x);
+      var.parameter = fmt::format("h = {:.3g} s", var.value);
     } else if (name == "rk4-step") {
       // RK4's error goes as dt^4: their error against the truth points at the step; try the
       // divisors of the control period around it.
@@ -346,6 +347,7 @@ Validation validate(const Scenario& scenario, const Trajectory& theirs, double d
         if (r < best_r) best_r = r, best_dt = dt;
       }
       var.max_error_rad = best_r;
+      var.value = best_dt;
       var.parameter = fmt::format("dt = {:.6g} s", best_dt);
     } else {
       var.max_error_rad = residual(name, 0.0);
@@ -368,9 +370,8 @@ Validation validate(const Scenario& scenario, const Trajectory& theirs, double d
                         (best->max_error_rad <= 0.25 * v.rk4_difference_rad && runner_up >= 2.0 * best->max_error_rad);
   if (!v.consistent && explains) {
     v.best_variant = best->name;
-    double p = 0.0;
-    if (!best->parameter.empty()) p = std::stod(best->parameter.substr(best->parameter.find('=') + 1));
-    const Run r = run_at(with_variant(base, best->name, p), theirs.t);
+    // the per-sample residual of the fit the score came from (the unrounded h or dt)
+    const Run r = run_at(with_variant(base, best->name, best->value), theirs.t);
     v.best_residual = differences(theirs.sigma_BN, r.x);
   }
   return v;

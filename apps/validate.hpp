@@ -38,6 +38,7 @@ struct Variant {
   std::string name;          ///< mu-rates, stagewise-control, gmo-backward-fd, ...
   double max_error_rad = 0;  ///< its largest attitude difference from their data
   std::string parameter;     ///< the fitted h or dt, when it has one ("h = 0.01 s")
+  double value = 0.0;        ///< that h or dt [s], unrounded (0: none)
 };
 
 struct Interval {
