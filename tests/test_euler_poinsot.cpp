@@ -7,6 +7,8 @@
 #include "marsatt/euler_poinsot.hpp"
 #include "marsatt/kinematics.hpp"
 
+#include <boost/math/special_functions/jacobi_elliptic.hpp>
+
 using namespace marsatt;
 using marsatt::test::max_abs_diff;
 
@@ -99,12 +101,117 @@ TEST_CASE("exact solution: a non-diagonal inertia", "[exact]") {
   check_residuals(I, capstone_initial_state());
 }
 
-TEST_CASE("exact solution: clear errors where it does not apply", "[exact][errors]") {
-  // on the separatrix: H^2 / 2T equal to the middle moment (rotation about the middle axis)
-  CHECK_THROWS_WITH(EulerPoinsot(capstone_inertia(), make_state(Vec3::Zero(), Vec3(0.0, 0.0, 0.1))),
-                    Catch::Contains("separatrix"));
-  CHECK_THROWS_WITH(EulerPoinsot(Vec3(5.0, 5.0, 7.5).asDiagonal(), capstone_initial_state()),
-                    Catch::Contains("distinct"));
-  CHECK_THROWS_WITH(EulerPoinsot(capstone_inertia(), make_state(Vec3::Zero(), Vec3(0.1, 0.0, 0.0))),
-                    Catch::Contains("pure spin"));
+TEST_CASE("exact solution: refuses only what is not a rigid body", "[exact][errors]") {
+  CHECK_THROWS_WITH(EulerPoinsot(Vec3(-1.0, 5.0, 7.5).asDiagonal(), capstone_initial_state()), Catch::Contains("positive definite"));
+  State x = capstone_initial_state();
+  x[4] = std::nan("");
+  CHECK_THROWS_WITH(EulerPoinsot(capstone_inertia(), x), Catch::Contains("non-finite"));
+}
+
+TEST_CASE("jacobi sn cn dn: against Boost, the identities and both limits", "[exact]") {
+  // Boost's Landen-based jacobi_elliptic (a different algorithm) for moderate k, at |u| up to
+  // about 2K (the class reduces its arguments to K/2 of a quarter period): 4e-15 is a few
+  // rounding steps of either.
+  for (double m : {1e-12, 0.01, 0.3, 0.7, 0.95}) {
+    for (double u : {-4.1, -3.1, -0.4, 0.0, 0.2, 1.7, 3.5, 4.3}) {
+      double sn, cn, dn, bcn, bdn;
+      jacobi_sn_cn_dn(u, m, 1.0 - m, sn, cn, dn);
+      const double bsn = boost::math::jacobi_elliptic(std::sqrt(m), u, &bcn, &bdn);
+      INFO("m " << m << " u " << u);
+      CHECK(std::abs(sn - bsn) < 4e-15);
+      CHECK(std::abs(cn - bcn) < 4e-15);
+      CHECK(std::abs(dn - bdn) < 4e-15);
+      CHECK(sn * sn + cn * cn == Approx(1.0).margin(4e-16));
+      CHECK(dn * dn + m * sn * sn == Approx(1.0).margin(4e-16));
+    }
+  }
+  // k' = 1e-12 and 1e-9: sn, cn, dn within m1 e^{2u} / 4 (relative) of tanh, sech, sech,
+  // and relatively accurate where cn is small (u up to K/2): the identities to 1e-15 relative.
+  for (double m1 : {1e-24, 1e-18}) {
+    for (double u : {-3.0, 0.5, 2.0, 7.0, 0.25 * std::log(16.0 / m1)}) {  // the last: K / 2
+      double sn, cn, dn;
+      jacobi_sn_cn_dn(u, 1.0 - m1, m1, sn, cn, dn);
+      INFO("m1 " << m1 << " u " << u);
+      const double bound = 0.25 * m1 * std::exp(2.0 * std::abs(u)) + 1e-15;
+      CHECK(std::abs(sn / std::tanh(u) - 1.0) < bound);
+      CHECK(std::abs(cn * std::cosh(u) - 1.0) < bound);
+      CHECK(std::abs(dn * std::cosh(u) - 1.0) < bound);
+    }
+  }
+}
+
+namespace {
+// The exact solution and the splitting method exact (its torque-free steps) against the
+// long-double truth. The tolerance 1e-13 rad: the exact solution is evaluated to about 2e-14
+// (the precession angle, 230 rad at 6500 s, carries 1e-16 relative); the truth is good to 2e-15.
+void check_against_truth(const Vec3& moments, const State& x0, double t_end, double tol_rad) {
+  const auto truth = test::torque_free_truth(moments, x0, t_end);
+  const EulerPoinsot ep(moments.asDiagonal(), x0);
+  const State x = ep.state(t_end);
+  CHECK(test::angle_to(x.head<3>(), truth) < tol_rad);
+  CHECK(test::omega_error(x.tail<3>(), truth) < 1e-16 + 1e-3 * tol_rad);  // omega to a few ulps
+}
+}  // namespace
+
+TEST_CASE("exact solution: near a pure spin, within 1e-13 rad of an independent truth over 6500 s", "[exact]") {
+  // omega0 = (2, eps, eps) deg/s about the maximum axis: k^2 down to 1e-25, where the old
+  // invariants (H^2 - 2T I_k by subtraction) lost every digit and threw "pure spin".
+  for (double eps_deg : {1e-3, 1e-5, 1e-7, 1e-9, 1e-12}) {
+    INFO("eps " << eps_deg << " deg/s");
+    const State x0 = make_state(capstone_initial_state().head<3>(), Vec3(deg_to_rad(2.0), deg_to_rad(eps_deg), deg_to_rad(eps_deg)));
+    const EulerPoinsot ep(capstone_inertia(), x0);
+    CHECK(ep.kind() == EulerPoinsot::Kind::elliptic);
+    CHECK(ep.modulus_squared() < 1e-6);
+    check_against_truth(Vec3(10, 5, 7.5), x0, 6500.0, 1e-13);
+  }
+}
+
+TEST_CASE("exact solution: at rest and pure spins are constant rotations", "[exact]") {
+  const Vec3 sigma0 = capstone_initial_state().head<3>();
+  const EulerPoinsot rest(capstone_inertia(), make_state(sigma0, Vec3::Zero()));
+  CHECK(rest.kind() == EulerPoinsot::Kind::constant_rotation);
+  CHECK(max_abs_diff(rest.state(1234.5), make_state(sigma0, Vec3::Zero())) < 1e-15);  // the DCM round trip
+  // a spin about each body axis, the middle (unstable) one included: [BN](t) = M_i(w t) [BN](0)
+  for (int axis = 0; axis < 3; ++axis) {
+    Vec3 w = Vec3::Zero();
+    w[axis] = 0.03;
+    const EulerPoinsot ep(capstone_inertia(), make_state(sigma0, w));
+    CHECK(ep.kind() == EulerPoinsot::Kind::constant_rotation);
+    const double t = 777.0, a = 0.03 * t;
+    const Mat3 M = axis == 0 ? rot1(a) : (axis == 1 ? Mat3(Eigen::AngleAxisd(-a, Vec3::UnitY()).toRotationMatrix()) : rot3(a));
+    CHECK(max_abs_diff(ep.dcm_BN(t), M * mrp_to_dcm(sigma0)) < 1e-14);
+    CHECK(max_abs_diff(ep.omega_B(t), w) == 0.0);
+  }
+}
+
+TEST_CASE("exact solution: the symmetric top and the sphere", "[exact]") {
+  const State x0 = capstone_initial_state();
+  for (const Vec3 moments : {Vec3(10, 10, 5), Vec3(5, 7.5, 7.5), Vec3(6, 3, 6), Vec3(4, 4, 4)}) {
+    INFO("moments " << moments.transpose());
+    const EulerPoinsot ep(moments.asDiagonal(), x0);
+    CHECK(ep.kind() == EulerPoinsot::Kind::symmetric_top);
+    check_against_truth(moments, x0, 6500.0, 1e-13);
+    check_residuals(moments.asDiagonal(), x0);
+  }
+}
+
+TEST_CASE("exact solution: on the separatrix and on either side of it", "[exact]") {
+  // I = (4, 5, 9) and omega = (3, w2, 1) 2^-7: Delta_mid = 4 (4 - 5) 9 2^-14 + 9 (9 - 5) 2^-14 = 0
+  // exactly in floating point, k = 1 (the old code threw "on the separatrix").
+  const Vec3 moments(4, 5, 9);
+  const State on = make_state(Vec3(0.1, 0.2, -0.3), Vec3(3.0 / 128, 0.01, 1.0 / 128));
+  const EulerPoinsot ep(moments.asDiagonal(), on);
+  CHECK(ep.kind() == EulerPoinsot::Kind::separatrix);
+  CHECK(ep.modulus_squared() == 1.0);
+  // 300 s: the motion leaves the unstable axis and returns; the truth's error stays ~1e-15, and
+  // the separatrix amplifies rounding by its exponent (about e^3 here), hence 1e-12.
+  check_against_truth(moments, on, 300.0, 1e-12);
+  for (double d : {-1e-9, -1e-13, 1e-13, 1e-9}) {  // k' ~ 1e-5 to 1e-7, both polhode families
+    INFO("omega_3 relative change " << d);
+    const State near = make_state(on.head<3>(), Vec3(3.0 / 128, 0.01, (1.0 + d) / 128));
+    const EulerPoinsot e(moments.asDiagonal(), near);
+    CHECK(e.kind() == EulerPoinsot::Kind::elliptic);
+    CHECK(e.circles_max_axis() == (d > 0.0));
+    check_against_truth(moments, near, 300.0, 1e-12);
+  }
 }

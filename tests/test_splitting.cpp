@@ -106,6 +106,52 @@ TEST_CASE("splitting exact: the exact solution to roundoff over 6500 s", "[split
   CHECK(worst < 2e-12);
 }
 
+TEST_CASE("splitting exact: near a pure spin, advanced a second at a time, within 1e-13 rad of the truth", "[splitting][exact]") {
+  // omega0 = (2, eps, eps) deg/s, 6500 one-second advances as the driver makes them, against the
+  // independent long-double truth (helpers.hpp, good to 2e-15). The old method lost 5.5e-9 at
+  // eps = 1e-3 deg/s, 7.8e-3 rad at 1e-6 and threw "pure spin" at 1e-7; erk fehlberg8 at
+  // h = 1/8 s is itself off by up to 2e-12 here (its rounding), so it cannot judge 1e-13.
+  for (double eps_deg : {1e-3, 1e-6, 1e-7, 1e-12, 0.0}) {
+    INFO("eps " << eps_deg << " deg/s");
+    const State x0 = make_state(capstone_initial_state().head<3>(), Vec3(deg_to_rad(2.0), deg_to_rad(eps_deg), deg_to_rad(eps_deg)));
+    SplittingIntegrator s(body, settings(SplittingMethod::exact, 1.0));
+    s.reset(0.0, x0);
+    s.hold_input(Vec3::Zero());
+    for (int k = 1; k <= 6500; ++k) s.advance(k);
+    const auto truth = test::torque_free_truth(Vec3(10, 5, 7.5), x0, 6500.0);
+    CHECK(test::angle_to(s.state().head<3>(), truth) < 1e-13);
+    CHECK(test::omega_error(s.state().tail<3>(), truth) < 1e-16);
+  }
+}
+
+TEST_CASE("splitting exact: nadir pointing, a spin about the middle axis with kicks, completes at order 2", "[splitting][exact]") {
+  // Task 9's nadir pointing over 6500 s: the body settles into a spin about its middle axis at
+  // the orbit rate, next to the separatrix (k' ~ 1e-6), where the old method threw "on the
+  // separatrix" at t = 1516 s. The truth: erk fehlberg8 at h = 1/8 s with the same 1 s hold.
+  SimulationConfig cfg;
+  cfg.fixed_mode = Mode::nadir;
+  cfg.final_time_s = 6500.0;
+  ErkSettings es;
+  es.method = ErkMethod::fehlberg8;
+  es.dt_s = 0.125;
+  ErkIntegrator truth_integ(body, es);
+  const Recording truth = simulate_recorded(cfg, truth_integ);
+  std::vector<double> errs;
+  for (double h : {1.0, 0.5, 0.25}) {
+    SplittingIntegrator s(body, settings(SplittingMethod::exact, h));
+    Recording r;
+    REQUIRE_NOTHROW(r = simulate_recorded(cfg, s));
+    double e = 0;
+    for (std::size_t i = 0; i < r.samples.size(); i += 10) e = std::max(e, attitude_diff(truth.samples[i].x.head<3>(), r.samples[i].x.head<3>()));
+    errs.push_back(e);
+  }
+  INFO("errors " << errs[0] << ", " << errs[1] << ", " << errs[2]);
+  // kick-drift-kick: the error falls 4x per halving (within 30 %); 1e-4 rad at h = 1 s (measured 5.1e-5)
+  CHECK(errs[0] < 1e-4);
+  CHECK(errs[0] / errs[1] == Approx(4.0).epsilon(0.3));
+  CHECK(errs[1] / errs[2] == Approx(4.0).epsilon(0.3));
+}
+
 TEST_CASE("splitting: Tasks 7-11 converge to the sampled-control solution as h falls", "[splitting][mission]") {
   // Truth: erk fehlberg8 at h = 1/8 s with the same 1 s hold (~1e-14 from RK4 at 1/64 s).
   ErkSettings es;

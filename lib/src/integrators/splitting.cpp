@@ -127,7 +127,7 @@ SplittingIntegrator::SplittingIntegrator(const RigidBody& body, const SplittingS
   for (int n = 0; n < 3; ++n) axes_[n] = by_size[ranks[n]];
 }
 
-SplittingIntegrator::~SplittingIntegrator() = default;
+SplittingIntegrator::~SplittingIntegrator() = default;  // EulerPoinsot complete here
 
 std::vector<std::pair<std::string, std::string>> SplittingIntegrator::settings() const {
   char buf[32];
@@ -142,6 +142,8 @@ void SplittingIntegrator::reset(double t0, const State& x0) {
   x_ = x0;
   stats_ = {};
   max_rate_squared_ = 0.0;
+  carried_ = false;
+  free_.reset();
 }
 
 void SplittingIntegrator::set_law(ContinuousLaw* law) {
@@ -150,18 +152,29 @@ void SplittingIntegrator::set_law(ContinuousLaw* law) {
   law_ = nullptr;
 }
 
-void SplittingIntegrator::step_exact(double h) {
-  // kick h/2, the exact free flow for h, kick h/2, all in the body frame
-  const Vec3 dw = body_.inertia().ldlt().solve(0.5 * h * u_held_);
-  State x = x_;
-  x.tail<3>() += dw;
-  try {
-    x = EulerPoinsot(body_.inertia(), x).state(h);
-  } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(std::string("splitting exact: ") + e.what() + " at t = " + std::to_string(t_) + " s");
+// The exact free flow for h from beta(BN) and omega_BN_B. The solution is started at the
+// identity attitude, so it gives the body's turn [B(t) B(0)] and the step's rounding is that of
+// a turn, not of the whole attitude's round trip through a DCM. While no torque acts, the
+// steps continue one solution from the start of that torque-free stretch (the exact flow
+// composes: Phi_h o Phi_h = Phi_2h), so a torque-free run is the closed form evaluated at each
+// step's time and no rounding accumulates from step to step.
+void SplittingIntegrator::free_flow(double h, bool torque_free, Vec4& q_BN, Vec3& omega_BN_B) {
+  if (!(torque_free && free_ && h == free_h_)) {
+    free_ = std::make_unique<EulerPoinsot>(body_.inertia(), make_state(Vec3::Zero(), omega_BN_B));
+    free_h_ = h;
+    free_steps_ = 0;
+    free_q0_ = q_BN;
+    free_turn_ = Vec4(1.0, 0.0, 0.0, 0.0);
   }
-  x.tail<3>() += dw;
-  x_ = x;  // EulerPoinsot hands back the short set
+  ++free_steps_;
+  const State x = free_->state(static_cast<double>(free_steps_) * h);
+  // beta(B(t) B(0)), followed continuously (the short set's quaternion flips at a half turn)
+  Vec4 turn = quat_of_mrp(x.head<3>());
+  if (turn.dot(free_turn_) < 0.0) turn = -turn;
+  free_turn_ = turn;
+  q_BN = compose(turn, free_q0_);  // beta(B(t) B(0)) beta(B(0) N)
+  omega_BN_B = x.tail<3>();
+  if (!torque_free) free_.reset();
 }
 
 void SplittingIntegrator::advance(double t_end) {
@@ -171,12 +184,27 @@ void SplittingIntegrator::advance(double t_end) {
   // lp2, lp4: the steps run on the principal-frame momentum Pi_P and the attitude quaternion
   // beta(PN), followed continuously; sigma_BN (short set) and omega_BN_B are made from them at
   // the end. A short-set switch is a sign change of beta(BN)'s scalar part.
+  // The quaternion and the rate are carried over from the last advance when the state is still
+  // the one it handed back, so that a run advanced one control period at a time does not round
+  // the attitude through sigma_BN at every period.
+  const bool carry = carried_ && x_ == x_out_;
   Vec4 q = quat_of_mrp(x_.head<3>());  // beta(BN), beta0 >= 0
   if (!principal_is_body_) q = compose(Vec4(q_BP_[0], -q_BP_[1], -q_BP_[2], -q_BP_[3]), q);
   Vec3 Pi = moments_.cwiseProduct(dcm_BP_.transpose() * x_.tail<3>());
+  if (carry && !exact) {
+    q = q_carry_;
+    Pi = v_carry_;
+  }
   const Vec3 u_P = dcm_BP_.transpose() * u_held_;
   auto scalar_BN = [&](const Vec4& q_PN) { return principal_is_body_ ? q_PN[0] : compose(q_BP_, q_PN)[0]; };
   double beta0 = scalar_BN(q);
+  // exact: beta(BN) and omega_BN_B, the torque's rate change per second I^-1 u / 2
+  Vec4 q_BN = carry && exact ? q_carry_ : quat_of_mrp(x_.head<3>());
+  Vec3 omega_B = carry && exact ? v_carry_ : Vec3(x_.tail<3>());
+  const Vec3 dw_half = exact ? Vec3(body_.inertia().ldlt().solve(0.5 * u_held_)) : Vec3::Zero();
+  const bool torque_free = u_held_.isZero(0.0);
+  if (exact) beta0 = q_BN[0];
+  if (exact && !carry) free_.reset();
   auto kick_drift_kick = [&](double hh) {
     Pi += 0.5 * hh * u_P;
     strang(axes_, hh, moments_, Pi, q);
@@ -188,12 +216,16 @@ void SplittingIntegrator::advance(double t_end) {
     const bool last = remaining <= dt * (1.0 + 1e-12);
     const double h = last ? remaining : dt;
     if (exact) {
-      max_rate_squared_ = std::max(max_rate_squared_, x_.tail<3>().squaredNorm());
-      const Vec4 q_before = quat_of_mrp(x_.head<3>());
-      step_exact(h);
-      // the short set switched when the quaternion, followed through the step (a turn of less
-      // than pi), changed sign: then the two short sets' quaternions have a negative dot
-      if (quat_of_mrp(x_.head<3>()).dot(q_before) < 0.0) ++stats_.mrp_switches;
+      // kick h/2, the exact free flow for h, kick h/2, all in the body frame; beta(BN) followed
+      // continuously, as for lp2 and lp4
+      max_rate_squared_ = std::max(max_rate_squared_, omega_B.squaredNorm());
+      omega_B += dw_half * h;
+      if (!omega_B.allFinite())
+        throw std::runtime_error("splitting exact: non-finite rate at t = " + std::to_string(t_) + " s");
+      free_flow(h, torque_free, q_BN, omega_B);
+      omega_B += dw_half * h;
+      if ((q_BN[0] < 0.0) != (beta0 < 0.0)) ++stats_.mrp_switches;
+      beta0 = q_BN[0];
     } else {
       max_rate_squared_ = std::max(max_rate_squared_, Pi.cwiseQuotient(moments_).squaredNorm());
       if (settings_.method == SplittingMethod::lp2) {
@@ -210,11 +242,20 @@ void SplittingIntegrator::advance(double t_end) {
     t_ = last ? t_end : t_ + h;
     ++stats_.steps;
   }
-  if (!exact) {
-    const Vec4 q_BN = principal_is_body_ ? q : compose(q_BP_, q);
-    x_.head<3>() = short_mrp_of_quat(q_BN / q_BN.norm());  // one normalisation per advance
+  if (exact) {
+    x_.head<3>() = short_mrp_of_quat(q_BN / q_BN.norm());
+    x_.tail<3>() = omega_B;
+    q_carry_ = q_BN;
+    v_carry_ = omega_B;
+  } else {
+    const Vec4 q_out = principal_is_body_ ? q : compose(q_BP_, q);
+    x_.head<3>() = short_mrp_of_quat(q_out / q_out.norm());
     x_.tail<3>() = dcm_BP_ * Pi.cwiseQuotient(moments_);
+    q_carry_ = q;
+    v_carry_ = Pi;
   }
+  x_out_ = x_;
+  carried_ = true;
   stats_.max_step_rotation_rad = std::sqrt(max_rate_squared_) * dt;
 }
 

@@ -5,6 +5,7 @@
 // flow: the body momentum Pi and the attitude turn about axis i by h Pi_i / I_i. |H| and the
 // inertial momentum N_H are kept to roundoff, the energy error stays bounded.
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -55,7 +56,7 @@ class SplittingIntegrator final : public Integrator {
   const std::array<int, 3>& axes() const { return axes_; }
 
  private:
-  void step_exact(double h);
+  void free_flow(double h, bool torque_free, Vec4& q_BN, Vec3& omega_BN_B);  // exact: the free flow for h
   SplittingSettings settings_;
   Mat3 dcm_BP_;              // principal axes as columns (det +1); identity for a diagonal [I]
   Vec4 q_BP_;                // the same as a quaternion
@@ -63,6 +64,17 @@ class SplittingIntegrator final : public Integrator {
   Vec3 moments_;             // principal moments I_P
   std::array<int, 3> axes_;  // axis order of the Strang composition, outermost first
   double max_rate_squared_ = 0.0;
+  // carried between advances while the state is the one handed back (x_out_)
+  bool carried_ = false;
+  State x_out_;
+  Vec4 q_carry_;  // beta(PN) for lp2 and lp4, beta(BN) for exact
+  Vec3 v_carry_;  // Pi_P for lp2 and lp4, omega_BN_B for exact
+  // exact: the torque-free stretch's solution, its step, the steps taken and its start beta(BN)
+  std::unique_ptr<EulerPoinsot> free_;
+  double free_h_ = 0.0;
+  long long free_steps_ = 0;
+  Vec4 free_q0_;
+  Vec4 free_turn_;  // the last beta(B(t) B(0)), to follow its sign
 };
 
 }  // namespace marsatt
