@@ -87,6 +87,9 @@ int cmd_run(const Scenario& s, const std::string& label, const std::string& out_
     o += fmt::format("  gains K = {:.6g} N m, P = {:.6g} N m s; decay times {:.4g}/{:.4g}/{:.4g} s; damping {:.4g}/{:.4g}/{:.4g}\n",
                      r.gains.gains.K, r.gains.gains.P, r.gains.decay_time_s[0], r.gains.decay_time_s[1],
                      r.gains.decay_time_s[2], r.gains.damping[0], r.gains.damping[1], r.gains.damping[2]);
+  if (r.sigma_BN0 != cfg.x0.head<3>())
+    o += fmt::format("  started from the short set sigma_BN0 = {} (the given {} is its shadow)\n", vec3(r.sigma_BN0),
+                     vec3(cfg.x0.head<3>()));
   o += "  mode timeline:\n";
   for (std::size_t i = 0; i < r.mode_switches.size(); ++i) {
     const double t1 = i + 1 < r.mode_switches.size() ? r.mode_switches[i + 1].t : cfg.final_time_s;

@@ -257,6 +257,42 @@ TEST_CASE("|sigma_BN| <= 1 at every sample of every integrator", "[events]") {
   }
 }
 
+TEST_CASE("a run given the shadow set, or |sigma| = 1, starts from the short set in every integrator", "[events]") {
+  // A spin about b3 at 2 deg/s from a turn theta0 about b3: sigma(t) is the short set of
+  // (0, 0, tan(theta(t) / 4)), theta(t) = theta0 + w t, written out here. sigma0 = (0, 0, 1.5)
+  // (the shadow of the short set) and (0, 0, 1) (theta0 = 180 deg, growing) both made CVODE
+  // miss the switch (its root fires only as |sigma| grows through 1) and fail at 67 s and 90 s.
+  const double w = deg_to_rad(2.0);
+  for (const double s3 : {1.5, 1.0, -1.0, 0.999}) {
+    SimulationConfig cfg;
+    cfg.law = ControlLaw::none;
+    cfg.final_time_s = 200.0;
+    cfg.x0 = make_state(Vec3(0.0, 0.0, s3), Vec3(0.0, 0.0, w));
+    const double theta0 = 4.0 * std::atan(s3);
+    for (IntegratorKind kind : kAllIntegrators) {
+      IntegratorConfig ic;
+      ic.kind = kind;
+      ic.cvode.rtol = ic.arkode.rtol = 1e-12;
+      auto integ = make_integrator(ic, body);
+      INFO("sigma0_3 " << s3 << ", " << integ->name());
+      Recording r;
+      REQUIRE_NOTHROW(r = simulate_recorded(cfg, *integ));
+      // the start set: |sigma0| > 1 -> its shadow; |sigma0| = 1 -> the set whose |sigma| falls
+      const Vec3 start = std::abs(s3) > 1.0 ? Vec3(0.0, 0.0, -1.0 / s3) : (s3 == 1.0 ? Vec3(0.0, 0.0, -1.0) : Vec3(0.0, 0.0, s3));
+      CHECK(max_abs_diff(r.sigma_BN0, start) == 0.0);
+      CHECK(max_abs_diff(r.samples.front().x.head<3>(), start) == 0.0);
+      for (const Sample& smp : r.samples) {
+        CHECK(smp.x.head<3>().norm() <= 1.0 + 1e-12);
+        const double q = std::tan((theta0 + w * smp.t) / 4.0);
+        const Vec3 truth = mrp_short(Vec3(0.0, 0.0, q));
+        // RK4 at 1 s on a constant spin: its only error is the MRP kinematics' truncation,
+        // ~1e-9 over 200 s; a missed switch is O(1)
+        if (std::abs(std::abs(truth[2]) - 1.0) > 1e-6) CHECK(max_abs_diff(mrp_short(smp.x.head<3>()), truth) < 1e-8);
+      }
+    }
+  }
+}
+
 TEST_CASE("MRP switch times against the exact solution's crossings of |sigma| = 1", "[cvode][events]") {
   // The exact attitude's quaternion, followed continuously, changes the sign of beta0 where
   // the short MRP set flips (|sigma| = 1). Bracket each crossing to 1e-9 s by bisection, then

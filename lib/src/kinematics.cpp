@@ -102,6 +102,14 @@ Vec3 mrp_shadow(const Vec3& s) { return -s / s.squaredNorm(); }
 
 Vec3 mrp_short(const Vec3& s) { return s.squaredNorm() > 1.0 ? mrp_shadow(s) : s; }
 
+Vec3 mrp_start_set(const Vec3& s, const Vec3& omega) {
+  const double q = s.squaredNorm();
+  // + 0.0: no negative zeros from the sign change (they would print as -0)
+  if (q > 1.0) return mrp_shadow(s) + Vec3::Zero();
+  if (q == 1.0 && s.dot(omega) > 0.0) return -s + Vec3::Zero();  // the shadow of a unit sigma is -sigma
+  return s;
+}
+
 double mrp_principal_angle(const Vec3& s) { return 4.0 * std::atan(mrp_short(s).norm()); }
 
 Mat3 mrp_B(const Vec3& s) {

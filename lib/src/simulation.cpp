@@ -238,7 +238,11 @@ SimulationResult simulate(const SimulationConfig& cfg, Integrator& integ, Sample
   const Controller ctl{cfg, res.gains.gains};
   const RigidBody& body = integ.body();
   const double tf = cfg.final_time_s;
-  integ.reset(0.0, cfg.x0);
+  // Every integrator starts from the short set (CVODE's switch is a root as |sigma| grows
+  // through 1, which a start beyond 1 would never see).
+  const State x0 = make_state(mrp_start_set(cfg.x0.head<3>(), cfg.x0.tail<3>()), cfg.x0.tail<3>());
+  res.sigma_BN0 = x0.head<3>();
+  integ.reset(0.0, x0);
   // The result keeps the first and last samples; everything else goes to the sink.
   auto emit = [&res, sink](const Sample& s) {
     if (res.samples_recorded++ == 0) res.first = s;
@@ -279,7 +283,7 @@ SimulationResult simulate(const SimulationConfig& cfg, Integrator& integ, Sample
     }
   } else {
     ContinuousPd law(ctl, res.mode_switches);
-    law.update(0.0, cfg.x0);
+    law.update(0.0, x0);
     integ.set_law(&law);
     const double dt_out = cfg.output_interval_s;
     const auto n_out = static_cast<long long>(std::ceil(tf / dt_out - 1e-9));

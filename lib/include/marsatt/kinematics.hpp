@@ -31,6 +31,11 @@ Vec3 dcm_to_mrp(const Mat3& dcm);
 Vec3 mrp_shadow(const Vec3& sigma);
 /// The short set: sigma if |sigma| <= 1, else its shadow.
 Vec3 mrp_short(const Vec3& sigma);
+/// The set a run starts from: the short set, and on |sigma| = 1 (both sets there) the one whose
+/// |sigma| does not grow at the start (sigma . omega <= 0, as d|sigma|^2/dt = sigma . omega / 2
+/// there), so that every integrator's switch (after a step, or CVODE's root as |sigma| grows
+/// through 1) sees the first crossing.
+Vec3 mrp_start_set(const Vec3& sigma, const Vec3& omega_BN_B);
 /// Principal rotation angle of the attitude sigma, in [0, pi] (rad).
 double mrp_principal_angle(const Vec3& sigma);
 

@@ -50,6 +50,9 @@ struct ModeSwitch {
 
 struct SimulationResult {
   Sample first;                           ///< the sample at t = 0
+  /// The initial attitude the run started from: sigma_BN0 in its start set (mrp_start_set),
+  /// which differs from the configured one when that was the shadow set.
+  Vec3 sigma_BN0 = Vec3::Zero();
   Sample last;                            ///< the sample at the final time
   long long samples_recorded = 0;         ///< how many the sink was handed
   std::vector<ModeSwitch> mode_switches;  ///< starts with t = 0
