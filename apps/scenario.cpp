@@ -510,7 +510,7 @@ IntegratorConfig Scenario::integrator_config() const {
                                                          : " takes sampled control only"));
   if (timing == "stagewise" && !fixed_rk)
     throw error("control.timing", "stagewise control is for rk4 and erk (the torque recomputed at every stage)");
-  if ((c.kind == IntegratorKind::erk || c.kind == IntegratorKind::splitting) && timing == "sampled") {
+  if (is_fixed_step(c.kind) && timing == "sampled") {  // rk4 too: a longer step would be clipped at each control instant
     const double n = std::round(control_period_s / dt_s);
     if (!(n >= 1.0 && std::abs(n * dt_s - control_period_s) <= 1e-9 * control_period_s))
       throw error("integrator.dt_s", fmt::format("{} step h ({} s) must divide the control period ({} s)", integrator,

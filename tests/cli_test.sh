@@ -98,6 +98,10 @@ expect_error "too much work" "CV_TOO_MUCH_WORK" run "$data/too_much_work.toml" -
 expect_error "method with rk4" "--method: applies to --integrator erk, cvode, arkode or splitting only" run --method verner6 --out "$tmp/out.csv"
 expect_error "cvode method for erk" 'integrator.method: "bdf" is not a method of erk' run --integrator erk --method bdf --out "$tmp/out.csv"
 expect_error "erk step not dividing the period" "erk step h (0.3 s) must divide the control period (1 s)" run --integrator erk --dt 0.3 --out "$tmp/out.csv"
+# RK4 too (it used to run dt = 5 as dt = 1, labelled "dt=5s", and 0.7 as 0.7 + 0.3 steps)
+expect_error "rk4 step longer than the period" "integrator.dt_s: rk4 step h (5 s) must divide the control period (1 s)" run --dt 5 --out "$tmp/out.csv"
+expect_error "rk4 step not dividing the period" "integrator.dt_s: rk4 step h (0.7 s) must divide the control period (1 s)" run --dt 0.7 --out "$tmp/out.csv"
+expect_error "tasks: rk4 step not dividing the period" "integrator.dt_s: rk4 step h (3 s) must divide the control period (1 s)" tasks --dt 3
 expect_error "splitting with continuous control" "control.timing: splitting takes sampled control only" run --integrator splitting --control continuous --out "$tmp/out.csv"
 expect_error "rtol with erk" "--rtol: applies to --integrator cvode or arkode only (this run uses erk)" run --integrator erk --rtol 1e-9 --out "$tmp/out.csv"
 expect_error "compare: unknown integrator" '--first: "euler" is not an integrator' compare --first euler --out "$tmp/out.csv"

@@ -305,7 +305,9 @@ TEST_CASE("every scenario key changes exactly its own fields", "[app][scenario]"
       {"[control]\nlaw = \"none\"", {{"law", static_cast<double>(ControlLaw::none)}}},
       {"[control]\ntiming = \"continuous\"", {{"timing", static_cast<double>(ControlTiming::continuous)}}},
       {"[control]\nmode = \"nadir\"", {{"mode", static_cast<double>(Mode::nadir)}}},
-      {"[control]\nperiod_s = 0.5", {{"period", 0.5}}},
+      // with dt_s = 0.5 (its own case below), which a 0.5 s period needs: a step must divide it
+      {"[control]\nperiod_s = 0.5\n[integrator]\ndt_s = 0.5",
+       {{"period", 0.5}, {"rk4.dt", 0.5}, {"erk.dt", 0.5}, {"splitting.dt", 0.5}}},
       {"[control]\ntorque_Nm = [0.0, 0.5, 0.0]", {{"torque.1", 0.5}}},
       {"[control]\nmax_decay_time_s = 100.0", {{"max_decay_time", 100.0}}},
       {"[control]\nmax_damping = 0.9", {{"max_damping", 0.9}}},

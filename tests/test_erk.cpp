@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "helpers.hpp"
+#include "marsatt/errors.hpp"
 #include "marsatt/euler_poinsot.hpp"
 #include "marsatt/integrators.hpp"
 #include "marsatt/kinematics.hpp"
@@ -208,6 +209,20 @@ TEST_CASE("erk and arkode failure paths give clear errors", "[erk][arkode][error
   SimulationConfig cfg;
   cfg.final_time_s = 10;
   CHECK_THROWS_WITH(simulate_recorded(cfg, erk), Catch::Contains("erk step h (0.3 s) must divide the control period (1 s)"));
+  // RK4 the same: dt = 5 used to run as dt = 1 (every step clipped at the control instant), and
+  // 0.7 as 0.7 + 0.3; a divisor runs with exactly span / dt steps
+  for (const double dt : {5.0, 3.0, 0.7}) {
+    Rk4Settings r;
+    r.dt_s = dt;
+    Rk4Integrator rk(body, r);
+    try {
+      simulate_recorded(cfg, rk);
+      FAIL("rk4 dt " << dt << " accepted");
+    } catch (const InvalidSetting& e) {
+      CHECK(e.setting() == "rk4.dt_s");
+      CHECK_THAT(e.what(), Catch::Contains("must divide the control period (1 s)"));
+    }
+  }
 
   ArkodeSettings bad;
   bad.rtol = 1e-16;

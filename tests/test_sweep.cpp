@@ -143,8 +143,9 @@ TEST_CASE("a normal rotation about the attitude and an axis misalignment have th
 }
 
 TEST_CASE("control periods are chosen uniformly from the list", "[sweep][random]") {
+  // dt = 0.5 s divides every period of the list (RK4 refuses a step that does not)
   const SweepSpec spec = spec_of("cases = 3000\n[sweep.dispersion]\ncontrol_period_s = [0.5, 1.0, 2.0]\n",
-                                 "[simulation]\noutput_interval_s = 2.0\n");
+                                 "[simulation]\noutput_interval_s = 2.0\n[integrator]\ndt_s = 0.5\n");
   std::map<double, int> n;
   for (long long i = 0; i < spec.cases; ++i) ++n[dispersed_scenario(spec, i).control_period_s];
   REQUIRE(n.size() == 3);

@@ -15,7 +15,7 @@ State rk4_step(const F& f, double t, const State& x, double h) {
 }
 
 struct Rk4Settings {
-  double dt_s = 1.0;       ///< step [s], > 0
+  double dt_s = 1.0;       ///< step [s], > 0; must divide the control period
   bool switch_mrp = true;  ///< switch sigma to its shadow set after a full step when |sigma| > 1
   void validate() const;   ///< throws std::invalid_argument naming the bad setting
 };
@@ -29,6 +29,9 @@ class Rk4Integrator final : public FixedStepIntegrator {
 
   std::string name() const override { return "rk4"; }
   std::vector<std::pair<std::string, std::string>> settings() const override;
+  /// dt must divide the control period of sampled control: a step across a control instant
+  /// would be clipped there, and the run would silently be RK4 at another step.
+  double required_step_s() const override { return settings_.dt_s; }
   void advance(double t_end) override;
 
  private:
