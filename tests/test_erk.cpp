@@ -312,3 +312,32 @@ TEST_CASE("erk evaluates each stage at its own time: a time-dependent torque", "
     CHECK(attitude_diff(erk->state().head<3>(), cv.state().head<3>()) < 1e-10);
   }
 }
+
+TEST_CASE("fixed steps are taken by index: exactly span / dt steps, no slivers", "[erk][rk4][splitting]") {
+  // The mission at dt = 0.1 took 68 072 steps instead of 65 000 (an accumulated time and a
+  // last-step test relative to dt added ~9e-13 s slivers); 0.2: +13.7 %.
+  SimulationConfig cfg;  // the 6500 s mission, 1 s control period
+  for (const double dt : {0.1, 0.2, 0.25, 0.05, 1.0 / 3.0, 1.0}) {
+    const long long steps = std::llround(6500.0 / dt);
+    IntegratorConfig ic;
+    ic.rk4.dt_s = ic.erk.dt_s = ic.splitting.dt_s = dt;
+    for (IntegratorKind kind : {IntegratorKind::rk4, IntegratorKind::erk, IntegratorKind::splitting}) {
+      ic.kind = kind;
+      auto integ = make_integrator(ic, body);
+      INFO(integ->name() << " dt " << dt);
+      const SimulationResult r = simulate(cfg, *integ);
+      CHECK(r.stats.steps == steps);
+      // RHS evaluations per step: RK4 4; erk verner6 7 (Verner 8-5-6 has 8 stages, the 8th only
+      // for the embedded 5th-order estimate: its weight b_8 is 0); splitting none
+      const long long per_step = kind == IntegratorKind::rk4 ? 4 : (kind == IntegratorKind::erk ? 7 : 0);
+      CHECK(r.stats.rhs_evals == per_step * steps);
+      CHECK(r.last.t == 6500.0);
+    }
+  }
+  // a span that is not a whole number of steps: the full steps, then one clipped to the end
+  Rk4Integrator rk(body, Rk4Settings{});
+  rk.reset(0.0, capstone_initial_state());
+  rk.advance(2.5);
+  CHECK(rk.stats().steps == 3);
+  CHECK(rk.time() == 2.5);
+}

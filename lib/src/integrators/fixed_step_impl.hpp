@@ -22,14 +22,15 @@ void FixedStepIntegrator::steps_to(double t_end, long long evals_per_step, const
 template <class F, class Step>
 void FixedStepIntegrator::loop(double t_end, long long evals_per_step, const F& f, const Step& step) {
   const double dt = dt_;
-  while (t_ < t_end) {
-    // Clip the last step to the final time; a remainder within rounding of dt is a full step.
-    const double remaining = t_end - t_;
-    const bool last = remaining <= dt * (1.0 + 1e-12);
-    const double h = last ? remaining : dt;
+  const double t0 = t_;
+  const StepPlan plan = StepPlan::of(t_end - t0, dt);
+  const long long n = plan.full + (plan.last_h > 0.0 ? 1 : 0);
+  for (long long k = 0; k < n; ++k) {
+    const bool clipped = k == plan.full;
+    const double h = clipped ? plan.last_h : dt;
     max_rate_squared_ = std::max(max_rate_squared_, x_.tail<3>().squaredNorm());
     x_ = step(f, t_, x_, h);
-    t_ = last ? t_end : t_ + h;
+    t_ = k + 1 == n ? t_end : t0 + static_cast<double>(k + 1) * dt;
     ++stats_.steps;
     stats_.rhs_evals += evals_per_step;
     if (switch_mrp_ && x_.head<3>().squaredNorm() > 1.0) {
@@ -38,6 +39,7 @@ void FixedStepIntegrator::loop(double t_end, long long evals_per_step, const F& 
     }
     if (law_ != nullptr) law_->update(t_, x_);
   }
+  t_ = std::max(t_, t_end);
   stats_.max_step_rotation_rad = std::sqrt(max_rate_squared_) * dt;
 }
 

@@ -14,6 +14,20 @@ void Rk4Settings::validate() const {
     throw InvalidSetting("rk4.dt_s", "rk4 step dt must be a finite number > 0, got " + std::to_string(dt_s));
 }
 
+StepPlan StepPlan::of(double span, double dt) {
+  StepPlan p;
+  if (!(span > 0.0)) return p;
+  const double n = std::round(span / dt);
+  if (n >= 1.0 && std::abs(n * dt - span) <= 1e-9 * dt) {  // a whole number of steps, to rounding
+    p.full = static_cast<long long>(n);
+    return p;
+  }
+  p.full = static_cast<long long>(std::floor(span / dt));
+  while (p.full > 0 && static_cast<double>(p.full) * dt > span) --p.full;
+  p.last_h = span - static_cast<double>(p.full) * dt;
+  return p;
+}
+
 void FixedStepIntegrator::reset(double t0, const State& x0) {
   t_ = t0;
   x_ = x0;

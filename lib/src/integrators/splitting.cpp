@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "marsatt/errors.hpp"
+#include "marsatt/integrators/fixed_step.hpp"
 #include "marsatt/euler_poinsot.hpp"
 #include "marsatt/kinematics.hpp"
 
@@ -211,10 +212,12 @@ void SplittingIntegrator::advance(double t_end) {
     Pi += 0.5 * hh * u_P;
   };
   const double cbrt2 = std::cbrt(2.0), g1 = 1.0 / (2.0 - cbrt2), g2 = -cbrt2 / (2.0 - cbrt2);  // Yoshida
-  while (t_ < t_end) {
-    const double remaining = t_end - t_;
-    const bool last = remaining <= dt * (1.0 + 1e-12);
-    const double h = last ? remaining : dt;
+  const double t0 = t_;
+  const StepPlan plan = StepPlan::of(t_end - t0, dt);  // by index: no sliver steps
+  const long long n_steps = plan.full + (plan.last_h > 0.0 ? 1 : 0);
+  for (long long k = 0; k < n_steps; ++k) {
+    const bool last = k + 1 == n_steps;
+    const double h = k == plan.full ? plan.last_h : dt;
     if (exact) {
       // kick h/2, the exact free flow for h, kick h/2, all in the body frame; beta(BN) followed
       // continuously, as for lp2 and lp4
@@ -239,9 +242,10 @@ void SplittingIntegrator::advance(double t_end) {
       if ((b0 < 0.0) != (beta0 < 0.0)) ++stats_.mrp_switches;
       beta0 = b0;
     }
-    t_ = last ? t_end : t_ + h;
+    t_ = last ? t_end : t0 + static_cast<double>(k + 1) * dt;
     ++stats_.steps;
   }
+  t_ = std::max(t_, t_end);
   if (exact) {
     x_.head<3>() = short_mrp_of_quat(q_BN / q_BN.norm());
     x_.tail<3>() = omega_B;

@@ -7,6 +7,15 @@ namespace marsatt {
 /// A fixed step dt with the input held over each step, the MRP switch after each full step
 /// (never inside the stages), the law updated after each step, the last step clipped to the
 /// final time, and the largest rotation per step recorded.
+/// How a span is cut into fixed steps: `full` steps of dt, then one clipped step of `last_h`
+/// when the span is not a whole number of steps (within 1e-9 dt). Stepping by index, t0 + k dt,
+/// adds no sliver steps from an accumulated time. Shared with the splitting integrator.
+struct StepPlan {
+  long long full = 0;
+  double last_h = 0.0;  ///< 0: no clipped step
+  static StepPlan of(double span, double dt);
+};
+
 class FixedStepIntegrator : public Integrator {
  public:
   FixedStepIntegrator(const RigidBody& body, double dt_s, bool switch_mrp)
