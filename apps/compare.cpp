@@ -104,7 +104,7 @@ int run_compare(const Scenario& scenario, const IntegratorConfig& first, const I
   o += fmt::format("    omega_BN_B:                 max {:.6g} rad/s, final {:.6g} rad/s\n", c.max_omega_rad_s,
                    c.final_omega_rad_s);
   if (!csv_path.empty()) o += fmt::format("  wrote {}\n", csv_path);
-  std::fputs(o.c_str(), stdout);
+  std::fputs(o.c_str(), summary_stream());  // stderr when the CSV went to stdout
   return 0;
 }
 

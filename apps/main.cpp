@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <thread>
@@ -74,7 +75,7 @@ int cmd_run(const Scenario& s, const std::string& label, const std::string& out_
     try {
       csv->commit();
     } catch (...) {
-      if (!out_png.empty()) std::remove(out_png.c_str());
+      if (!out_png.empty()) remove_output(out_png);
       throw;
     }
   }
@@ -108,7 +109,7 @@ int cmd_run(const Scenario& s, const std::string& label, const std::string& out_
   o += fmt::format("  wall time: {:.3f} ms\n", wall * 1e3);
   if (!out_csv.empty()) o += fmt::format("  wrote {} ({} samples)\n", out_csv, csv->rows());
   if (!out_png.empty()) o += fmt::format("  wrote {}\n", out_png);
-  std::fputs(o.c_str(), stdout);
+  std::fputs(o.c_str(), summary_stream());  // stderr when the CSV went to stdout
   return 0;
 }
 
@@ -137,11 +138,11 @@ int cmd_validate(const ValidateOptions& o) {
       csv->write(validation_csv(v, theirs));
       csv->commit();
     } catch (...) {
-      if (!o.png.empty()) std::remove(o.png.c_str());
+      if (!o.png.empty()) remove_output(o.png);
       throw;
     }
   }
-  std::fputs((o.json ? validation_json(v) : validation_text(v, theirs)).c_str(), stdout);
+  std::fputs((o.json ? validation_json(v) : validation_text(v, theirs)).c_str(), summary_stream());
   return 0;
 }
 
@@ -232,7 +233,7 @@ int cmd_sweep(const Cluster& cluster, const SweepOptions& o) {
       csv->write(sweep_csv(spec, results, with_truth));
       csv->commit();
     } catch (...) {
-      if (!o.png.empty()) std::remove(o.png.c_str());
+      if (!o.png.empty()) remove_output(o.png);
       throw;
     }
   }
@@ -247,7 +248,7 @@ int cmd_sweep(const Cluster& cluster, const SweepOptions& o) {
                       cluster.size() == 1 ? "" : "s");
   if (csv) text += fmt::format("wrote {} ({} rows)\n", o.out, results.size());
   if (!o.png.empty()) text += fmt::format("wrote {}\n", o.png);
-  std::fputs(text.c_str(), stdout);
+  std::fputs(text.c_str(), summary_stream());
   return 0;
 }
 
@@ -296,6 +297,9 @@ int main(int argc, char** argv) {
   add_overrides(cmp, cmp_o);
 
   install_interrupt_cleanup();
+  // A closed pipe (marsatt run --out - | head) is a write error reported as one line, not a
+  // silent death by SIGPIPE.
+  std::signal(SIGPIPE, SIG_IGN);
   ValidateOptions va_o;
   auto* va = app.add_subcommand("validate", "Check someone else's RK4 trajectory: a verdict, and the likely slip");
   va->add_option("theirs", va_o.theirs, "their CSV: a time column, sigma_BN (and omega_BN_B) per sample")->required();

@@ -1,6 +1,7 @@
 #include "output.hpp"
 
 #include <fmt/format.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -11,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
 
 #include "marsatt/kinematics.hpp"
 #include "scenario.hpp"
@@ -100,43 +102,98 @@ void install_interrupt_cleanup() {
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, remove_temps_and_reraise);
 }
 
-AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), tmp_(temp_beside(path_)) {
-  slot_ = register_temp(tmp_);
-  file_ = std::fopen(tmp_.c_str(), "wb");
+namespace {
+
+bool g_stdout_taken = false;
+
+std::string shown(const std::string& path) { return path == "-" ? "standard output" : path; }
+
+// The file a path names once its symbolic links are followed (a chain, relative links taken
+// from their own folder); a dangling link names the file it would create.
+std::string follow_links(const std::string& path) {
+  fs::path p = path;
+  for (int hops = 0; hops < 40; ++hops) {
+    std::error_code ec;
+    if (!fs::is_symlink(fs::symlink_status(p, ec))) return p.string();
+    const fs::path target = fs::read_symlink(p, ec);
+    if (ec) return p.string();
+    p = target.is_absolute() ? target : p.parent_path() / target;
+  }
+  throw InputError(path + ": cannot write the output file (too many levels of symbolic links)");
+}
+
+}  // namespace
+
+OutputTarget resolve_output(const std::string& path) {
+  if (path == "-") return {OutputTarget::Kind::standard_output, "-"};
+  const std::string target = follow_links(path);
+  struct stat st {};
+  if (::stat(target.c_str(), &st) != 0) return {OutputTarget::Kind::replace, target};  // a new file
+  if (S_ISDIR(st.st_mode)) throw InputError(path + ": cannot write the output file (it is a directory)");
+  if (S_ISREG(st.st_mode)) return {OutputTarget::Kind::replace, target};
+  return {OutputTarget::Kind::stream, target};  // a FIFO, a character device, a socket: written as it is
+}
+
+bool standard_output_taken() { return g_stdout_taken; }
+
+void remove_output(const std::string& path) {
+  if (path == "-") return;
+  const OutputTarget t = resolve_output(path);
+  if (t.kind == OutputTarget::Kind::replace) std::remove(t.path.c_str());  // never a link, a FIFO or a device
+}
+std::FILE* summary_stream() { return g_stdout_taken ? stderr : stdout; }
+
+AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
+  const OutputTarget t = resolve_output(path_);
+  kind_ = t.kind;
+  if (kind_ == OutputTarget::Kind::standard_output) {
+    file_ = stdout;
+    g_stdout_taken = true;
+    return;
+  }
+  if (kind_ == OutputTarget::Kind::stream) {
+    file_ = std::fopen(t.path.c_str(), "wb");
+  } else {
+    tmp_ = temp_beside(t.path);  // beside the file a link points to: the rename stays in its folder
+    target_ = t.path;
+    slot_ = register_temp(tmp_);
+    file_ = std::fopen(tmp_.c_str(), "wb");
+  }
   if (file_ == nullptr) {
     const int err = errno;
     unregister_temp(slot_);
+    slot_ = -1;
     throw InputError(path_ + ": cannot write the output file (" + std::strerror(err) + ")");
   }
 }
 
 AtomicFile::~AtomicFile() {
-  if (file_ != nullptr) {
-    std::fclose(file_);
-    std::remove(tmp_.c_str());
-  }
+  if (file_ != nullptr && kind_ != OutputTarget::Kind::standard_output) std::fclose(file_);
+  if (file_ != nullptr && kind_ == OutputTarget::Kind::replace) std::remove(tmp_.c_str());
   unregister_temp(slot_);
 }
 
 void AtomicFile::write(const std::string& text) {
   if (file_ == nullptr) throw std::logic_error("AtomicFile::write after commit");
   if (std::fwrite(text.data(), 1, text.size(), file_) != text.size())
-    throw InputError(path_ + ": writing the output file failed (" + std::strerror(errno) + ")");
+    throw InputError(shown(path_) + ": writing the output file failed (" + std::strerror(errno) + ")");
 }
 
 void AtomicFile::commit() {
   if (file_ == nullptr) throw std::logic_error("AtomicFile::commit twice");
   const bool ok = std::fflush(file_) == 0;
   const int err = errno;
-  const bool closed = std::fclose(file_) == 0;
+  const bool closed = kind_ == OutputTarget::Kind::standard_output || std::fclose(file_) == 0;
+  const int close_err = errno;
   file_ = nullptr;
   std::error_code ec;
-  if (ok && closed) fs::rename(tmp_, path_, ec);
+  if (kind_ == OutputTarget::Kind::replace && ok && closed) fs::rename(tmp_, target_, ec);
   if (!ok || !closed || ec) {
-    std::remove(tmp_.c_str());
+    if (kind_ == OutputTarget::Kind::replace) std::remove(tmp_.c_str());
     unregister_temp(slot_);
     slot_ = -1;
-    throw InputError(path_ + ": writing the output file failed (" + (ec ? ec.message() : std::strerror(err)) + ")");
+    throw InputError(shown(path_) + ": writing the output file failed (" +
+                     (ec ? ec.message() : std::strerror(ok ? close_err : err)) + ")");
   }
   unregister_temp(slot_);
   slot_ = -1;
@@ -166,17 +223,24 @@ void CsvHistoryWriter::commit() {
   file_.commit();
 }
 
-namespace {
-
-// A file in the temporary directory with a name of our own (no user text reaches the shell).
-std::string private_temp(const char* suffix) {
+// A file in the temporary directory with a name of our own (no user text reaches the shell),
+// registered with the interrupt cleanup for as long as it lives.
+PrivateTemp::PrivateTemp(const char* suffix) {
   const char* dir = std::getenv("TMPDIR");
   std::string name = std::string(dir && *dir ? dir : "/tmp") + "/marsatt-XXXXXX" + suffix;
   const int fd = ::mkstemps(name.data(), static_cast<int>(std::strlen(suffix)));
   if (fd < 0) throw InputError(name + ": cannot create a temporary file (" + std::strerror(errno) + ")");
   ::close(fd);
-  return name;
+  path_ = name;
+  slot_ = register_temp(path_);
 }
+
+PrivateTemp::~PrivateTemp() {
+  std::remove(path_.c_str());
+  unregister_temp(slot_);
+}
+
+namespace {
 
 std::string last_line_of(const std::string& path) {
   std::ifstream in(path);
@@ -201,41 +265,56 @@ void require_gnuplot(const std::string& png_path) {
 
 void run_gnuplot(const std::string& script, const std::string& png_path) {
   require_gnuplot(png_path);
-  const std::string tmp_png = temp_beside(png_path);  // beside the target, so the rename is atomic
-  const std::string tmp_script = private_temp(".gp");
-  const std::string tmp_log = private_temp(".log");
+  // The PNG goes to a temporary beside the file the path names (links followed), so that the
+  // rename is atomic; a FIFO, a device or "-" gets the drawn bytes copied in.
+  const OutputTarget target = resolve_output(png_path);
+  const bool replace = target.kind == OutputTarget::Kind::replace;
+  std::optional<PrivateTemp> drawn;
+  if (!replace) drawn.emplace(".png");
+  const std::string tmp_png = replace ? temp_beside(target.path) : drawn->path();
+  const int png_slot = replace ? register_temp(tmp_png) : -1;
+  struct Unregister {
+    int slot;
+    ~Unregister() { unregister_temp(slot); }
+  } unregister{png_slot};
+  const PrivateTemp tmp_script(".gp"), tmp_log(".log");
   std::string s = script;
   const std::string out_name = gnuplot_quoted(tmp_png);
   for (std::size_t p; (p = s.find("@OUT@")) != std::string::npos;) s.replace(p, 5, out_name);
   {
-    std::ofstream out(tmp_script);
+    std::ofstream out(tmp_script.path());
     out << s;
     if (!out) throw InputError(png_path + ": cannot write a temporary gnuplot script");
   }
-  const int rc = std::system(fmt::format("gnuplot {} > {} 2>&1", tmp_script, tmp_log).c_str());
-  const std::string why = last_line_of(tmp_log);
-  std::remove(tmp_script.c_str());
-  std::remove(tmp_log.c_str());
+  const int rc = std::system(fmt::format("gnuplot {} > {} 2>&1", tmp_script.path(), tmp_log.path()).c_str());
+  const std::string why = last_line_of(tmp_log.path());
   std::error_code ec;
   if (rc != 0 || !fs::exists(tmp_png) || fs::file_size(tmp_png, ec) == 0) {
     std::remove(tmp_png.c_str());
     throw InputError(png_path + ": gnuplot failed to draw the plot" + (why.empty() ? "" : " (" + why + ")"));
   }
-  fs::rename(tmp_png, png_path, ec);
+  if (!replace) {
+    std::ifstream in(tmp_png, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    AtomicFile out(png_path);  // streams to the FIFO, the device or stdout
+    out.write(bytes);
+    out.commit();
+    return;
+  }
+  fs::rename(tmp_png, target.path, ec);
   if (ec) {
     std::remove(tmp_png.c_str());
     throw InputError(png_path + ": cannot write the plot (" + ec.message() + ")");
   }
 }
 
-HistoryPlotData::HistoryPlotData() : path_(private_temp(".dat")) {
-  file_ = std::fopen(path_.c_str(), "wb");
-  if (file_ == nullptr) throw InputError(path_ + ": cannot write a temporary plot data file");
+HistoryPlotData::HistoryPlotData() : temp_(".dat") {
+  file_ = std::fopen(temp_.path().c_str(), "wb");
+  if (file_ == nullptr) throw InputError(temp_.path() + ": cannot write a temporary plot data file");
 }
 
 HistoryPlotData::~HistoryPlotData() {
-  if (file_ != nullptr) std::fclose(file_);
-  std::remove(path_.c_str());
+  if (file_ != nullptr) std::fclose(file_);  // the PrivateTemp removes the file
 }
 
 void HistoryPlotData::record(const Sample& s) {
@@ -246,7 +325,7 @@ void HistoryPlotData::record(const Sample& s) {
 
 void HistoryPlotData::finish() {
   if (std::fwrite(buf_.data(), 1, buf_.size(), file_) != buf_.size() || std::fflush(file_) != 0)
-    throw InputError(path_ + ": writing the temporary plot data failed");
+    throw InputError(temp_.path() + ": writing the temporary plot data failed");
   buf_.clear();
 }
 

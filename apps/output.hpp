@@ -20,7 +20,24 @@ void warn_if_unresolved(double max_step_rotation_rad, const std::string& integra
 std::string history_csv_header();
 void append_history_row(std::string& out, const Sample& s);
 
-/// A file written through a temporary beside it: commit() renames it into place. Destroyed
+/// Where an output path writes: "-" is standard output; a symbolic link is followed to the
+/// file it names; a regular file (or a new one) is replaced atomically through a temporary
+/// beside it; a FIFO, a character device or a socket is written directly, as a stream.
+struct OutputTarget {
+  enum class Kind { replace, stream, standard_output } kind;
+  std::string path;  ///< the file written: the path with its links followed
+};
+/// Throws InputError naming the path for a directory or a loop of links.
+OutputTarget resolve_output(const std::string& path);
+/// Whether an output went to standard output ("-"): the summary then goes to stderr.
+bool standard_output_taken();
+std::FILE* summary_stream();
+/// Removes a finished output that a later failure invalidates: the regular file a path names
+/// (links followed), never the link itself, a FIFO or a device.
+void remove_output(const std::string& path);
+
+/// An output file (see OutputTarget). A regular file is written through a temporary beside it:
+/// commit() renames it into place. Destroyed
 /// uncommitted (a failed run) it removes the temporary; an interrupt (SIGINT, SIGTERM, SIGHUP)
 /// removes it too, so no finished-looking file is ever left half-written.
 class AtomicFile {
@@ -34,9 +51,24 @@ class AtomicFile {
   const std::string& path() const { return path_; }
 
  private:
-  std::string path_, tmp_;
+  std::string path_, tmp_, target_;  // as given; the temporary; the file it replaces
+  OutputTarget::Kind kind_ = OutputTarget::Kind::replace;
   std::FILE* file_ = nullptr;
   int slot_ = -1;  // in the interrupt handler's list
+};
+
+/// A file of our own in $TMPDIR (or /tmp), removed when destroyed and by an interrupt.
+class PrivateTemp {
+ public:
+  explicit PrivateTemp(const char* suffix);  ///< throws InputError when it cannot be made
+  ~PrivateTemp();
+  PrivateTemp(const PrivateTemp&) = delete;
+  PrivateTemp& operator=(const PrivateTemp&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  int slot_ = -1;
 };
 
 /// Streams the time history as CSV as the run makes it: memory stays flat, the disk is the limit.
@@ -61,10 +93,10 @@ class HistoryPlotData final : public SampleSink {
   ~HistoryPlotData() override;
   void record(const Sample& s) override;
   void finish() override;
-  const std::string& data_path() const { return path_; }
+  const std::string& data_path() const { return temp_.path(); }
 
  private:
-  std::string path_;
+  PrivateTemp temp_;  // registered with the interrupt cleanup: a Ctrl-C leaves nothing in $TMPDIR
   std::FILE* file_ = nullptr;
   std::string buf_;
 };

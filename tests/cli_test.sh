@@ -109,6 +109,53 @@ expect_error "compare: bad method" '--second arkode:adams: integrator.method: "a
 expect_error "compare: dt for two adaptive" "--dt: applies to --integrator rk4, erk or splitting only (this run uses cvode and arkode)" compare --first cvode --second arkode --dt 1 --out "$tmp/out.csv"
 "$bin" --help | grep -q "tasks" || fail "--help lists no subcommands"
 
+# 4a. outputs that are not regular files, made in a scratch folder (never the system's /dev):
+# a link is followed and its target replaced, a FIFO or a device is written as a stream, "-" is
+# stdout, a write error is one line and a non-zero exit, and an interrupt leaves no temporary.
+sc="$tmp/scratch"
+mkdir -p "$sc/a" "$sc/b"
+"$bin" run --quiet --out "$sc/plain.csv" || fail "run to a plain file"
+: > "$sc/b/target.csv"
+ln -s ../b/target.csv "$sc/a/link.csv"
+"$bin" run --quiet --out "$sc/a/link.csv" || fail "run --out to a symlink"
+[ -L "$sc/a/link.csv" ] || fail "symlink: the link was replaced"
+cmp -s "$sc/b/target.csv" "$sc/plain.csv" || fail "symlink: the target does not hold the CSV"
+ls "$sc/a" "$sc/b" | grep -q '\.tmp\.' && fail "symlink: a temporary was left"
+ln -s new.csv "$sc/b/dangling.csv"
+"$bin" run --quiet --out "$sc/b/dangling.csv" && cmp -s "$sc/b/new.csv" "$sc/plain.csv" || fail "dangling symlink: the file it names was not written"
+mkfifo "$sc/fifo.csv"
+cat "$sc/fifo.csv" > "$sc/from_fifo.csv" &
+reader=$!
+"$bin" run --quiet --out "$sc/fifo.csv" || fail "run --out to a FIFO"
+wait "$reader"
+[ -p "$sc/fifo.csv" ] || fail "FIFO: replaced by a regular file"
+cmp -s "$sc/from_fifo.csv" "$sc/plain.csv" || fail "FIFO: the reader did not get the CSV"
+"$bin" run --out - > "$sc/stdout.csv" 2> "$sc/summary.txt" || fail "run --out -"
+cmp -s "$sc/stdout.csv" "$sc/plain.csv" || fail "--out -: stdout is not the CSV"
+grep -q "mode timeline" "$sc/summary.txt" || fail "--out -: the summary did not go to stderr"
+"$bin" run --out - 2> "$sc/err" | head -c 10 > /dev/null
+rc=${PIPESTATUS[0]}
+[ "$rc" -ne 0 ] && grep -q "standard output: writing the output file failed (Broken pipe)" "$sc/err" \
+  || fail "closed pipe: exit $rc, stderr '$(cat "$sc/err")'"
+if mknod "$sc/full" c 1 7 2> /dev/null; then  # a device like /dev/full, in the scratch folder
+  "$bin" run --quiet --out "$sc/full" 2> "$sc/err" && fail "a full device: exit code 0"
+  grep -q "full: writing the output file failed (No space left on device)" "$sc/err" || fail "full device: '$(cat "$sc/err")'"
+  [ -c "$sc/full" ] || fail "full device: the device node was replaced"
+else
+  echo "note: mknod not permitted, the full-device check is skipped"
+fi
+if command -v gnuplot > /dev/null; then
+  : > "$sc/b/plot.png"
+  ln -s ../b/plot.png "$sc/a/plot.png"
+  "$bin" run --quiet --plot "$sc/a/plot.png" || fail "run --plot to a symlink"
+  [ -L "$sc/a/plot.png" ] && [ "$(head -c 4 "$sc/b/plot.png" | tail -c 3)" = "PNG" ] || fail "--plot symlink: target not drawn"
+  mkdir "$sc/tmpdir"
+  printf '[simulation]\nfinal_time_s = 2000000.0\n' > "$sc/long.toml"
+  TMPDIR="$sc/tmpdir" timeout -s INT 2 "$bin" run "$sc/long.toml" --quiet --plot "$sc/long.png" --out "$sc/long.csv"
+  [ -z "$(ls -A "$sc/tmpdir")" ] || fail "Ctrl-C during --plot left $(ls "$sc/tmpdir") in TMPDIR"
+  ls "$sc"/long.png* "$sc"/long.csv* > /dev/null 2>&1 && fail "Ctrl-C left an output or its temporary"
+fi
+
 # 4b. an RK4 step that does not resolve the motion is reported, a normal run is not
 "$bin" run "$data/fast_spin.toml" --quiet 2> "$tmp/err" || fail "fast spin run failed"
 grep -q "warning: RK4 turned the body by up to 1.75 rad" "$tmp/err" || fail "fast spin: no warning ($(cat "$tmp/err"))"
