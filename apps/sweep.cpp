@@ -11,6 +11,7 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <system_error>
 #include <thread>
 
 #include "compare.hpp"
@@ -486,9 +487,27 @@ std::vector<CaseResult> run_cases(const SweepSpec& spec, const std::optional<Tru
     }
   };
   const int n = std::max(1, std::min<int>(threads, static_cast<int>(std::max<std::size_t>(indices.size(), 1))));
-  running = n;
+  // A thread that cannot start (a memory or process limit) stops the sweep: the ones that
+  // started finish their case and are joined, and the error says so (a std::thread left
+  // joinable by the exception would abort the process, and a Python interpreter with it).
   std::vector<std::thread> pool;
-  for (int i = 0; i < n; ++i) pool.emplace_back(work);
+  pool.reserve(static_cast<std::size_t>(n));
+  std::string start_error;
+  for (int i = 0; i < n; ++i) {
+    {
+      const std::lock_guard<std::mutex> lock(m);
+      ++running;
+    }
+    try {
+      pool.emplace_back(work);
+    } catch (const std::system_error& e) {
+      const std::lock_guard<std::mutex> lock(m);
+      if (--running == 0) finished.notify_all();
+      start_error = fmt::format("sweep: thread {} of {} could not start ({}): use fewer threads", i + 1, n, e.what());
+      failed = true;
+      break;
+    }
+  }
   {  // progress every 100 ms, and no waiting past the last case
     std::unique_lock<std::mutex> lock(m);
     while (!finished.wait_for(lock, std::chrono::milliseconds(100), [&] { return running == 0; }))
@@ -499,6 +518,7 @@ std::vector<CaseResult> run_cases(const SweepSpec& spec, const std::optional<Tru
       }
   }
   for (auto& t : pool) t.join();
+  if (!start_error.empty()) throw CaseError(start_error, 0, true);
   if (failed) {
     throw CaseError(fmt::format("case {} (grid point {}, case {}): {}", fail_index, fail_index / spec.cases + 1,
                                 fail_index % spec.cases, fail_what),

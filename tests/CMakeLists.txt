@@ -34,6 +34,10 @@ else()
 endif()
 add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:marsatt_cli>
          ${CMAKE_CURRENT_SOURCE_DIR}/data ${marsatt_sweep_mpi})
+# AddressSanitizer reserves terabytes of address space: the test's ulimit -v check skips there.
+if(MARSATT_SANITIZE)
+  set_tests_properties(cli_sweep PROPERTIES ENVIRONMENT "MARSATT_SANITIZED=1")
+endif()
 
 # End-to-end tests of `marsatt validate` (verdicts, diagnoses, bad input).
 # The independent solution it feeds to validate is Python with NumPy (python3-numpy).

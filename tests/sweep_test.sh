@@ -111,6 +111,21 @@ expect_error "no spec" "give a spec file" sweep --out "$tmp/out.csv"
 expect_error "truth-dt without truth" "--truth-dt: applies with --truth only" sweep "$tmp/spec.toml" --truth-dt 0.1 --out "$tmp/out.csv"
 expect_error "bad truth" "--truth" sweep "$tmp/spec.toml" --truth euler --out "$tmp/out.csv"
 expect_error "unwritable output" "cannot write" sweep "$tmp/spec.toml" --out /nonexistent/dir/out.csv
+# a thread that cannot start (here: 600 MB of address space for 500 threads' 8 MB stacks) is a
+# clear error after the started ones are joined, not "terminate called", exit 134
+cat > "$tmp/many.toml" <<'TOML'
+[simulation]
+final_time_s = 50.0
+[sweep]
+cases = 500
+TOML
+if [ -z "${MARSATT_SANITIZED:-}" ]; then
+  (ulimit -v 600000 && "$bin" sweep "$tmp/many.toml" --threads 500 --quiet --out "$tmp/out.csv") 2> "$tmp/err"
+  rc=$?
+  [ "$rc" -eq 2 ] || fail "threads past the memory limit: exit $rc, stderr '$(cat "$tmp/err")'"
+  grep -q "sweep: thread [0-9]* of 500 could not start (.*): use fewer threads" "$tmp/err" || fail "threads: '$(cat "$tmp/err")'"
+  ls "$tmp"/out.csv* > /dev/null 2>&1 && fail "threads: left an output file"
+fi
 "$bin" sweep --example > "$tmp/example.toml" || fail "sweep --example"
 sed -i 's/cases = 1000/cases = 2/' "$tmp/example.toml"
 "$bin" sweep "$tmp/example.toml" --quiet || fail "the example spec does not run"

@@ -186,3 +186,27 @@ def test_the_gil_is_released_while_a_run_integrates():
     worker.join()
     assert done and done[0].t[-1] == 2600000.0
     assert count > 500000, count
+
+
+def test_sweep_threads_that_cannot_start_raise(tmp_path):
+    # A thread that cannot start (the address space limited to leave room for a few 8 MB
+    # stacks) raises ValueError (the thread count, like the CLI's exit 2) after the started ones
+    # are joined; it used to abort the
+    # interpreter ("terminate called without an active exception", exit 134).
+    import subprocess
+    import sys
+    spec = tmp_path / "spec.toml"
+    spec.write_text("[simulation]\nfinal_time_s = 50.0\n[sweep]\ncases = 500\n")
+    code = f"""
+import resource, marsatt
+size_kb = int([l for l in open('/proc/self/status') if l.startswith('VmSize')][0].split()[1])
+resource.setrlimit(resource.RLIMIT_AS, ((size_kb + 200000) * 1024, resource.RLIM_INFINITY))
+try:
+    marsatt.sweep({str(spec)!r}, threads=500)
+except ValueError as e:
+    print("raised:", e)
+"""
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=dict(os.environ))
+    assert r.returncode == 0, r.stderr
+    assert "raised: sweep: thread" in r.stdout and "could not start" in r.stdout and "use fewer threads" in r.stdout, \
+        r.stdout + r.stderr
