@@ -82,8 +82,11 @@ std::unique_ptr<toml::node> to_toml(const py::handle& v, const std::string& key)
   if (py::isinstance<py::int_>(v)) return std::make_unique<toml::value<int64_t>>(v.cast<int64_t>());
   if (py::isinstance<py::float_>(v)) return std::make_unique<toml::value<double>>(v.cast<double>());
   if (py::isinstance<py::str>(v)) return std::make_unique<toml::value<std::string>>(v.cast<std::string>());
-  if (py::isinstance<py::sequence>(v) || py::hasattr(v, "tolist")) {
-    const py::object list = py::hasattr(v, "tolist") ? v.attr("tolist")() : py::reinterpret_borrow<py::object>(v);
+  // NumPy: a scalar (np.int64, np.float32, np.bool_) or a 0-d array becomes its Python
+  // value, an array its list, through tolist(); then as any Python value.
+  if (py::hasattr(v, "tolist")) return to_toml(v.attr("tolist")(), key);
+  if (py::isinstance<py::sequence>(v)) {
+    const py::object list = py::reinterpret_borrow<py::object>(v);
     auto a = std::make_unique<toml::array>();
     for (const py::handle e : list) {
       std::unique_ptr<toml::node> n = to_toml(e, key);
@@ -258,7 +261,12 @@ PYBIND11_MODULE(marsatt, m) {
       .def("update", &update, py::arg("values"), "set several keys at once, checked together ({\"control.K\": .., \"control.P\": ..})")
       .def("keys", [](const Scenario&) { return scenario_keys(); })
       .def("to_toml", [](const Scenario& s) { return dump_scenario(s); }, "the scenario as `marsatt scenario` prints it")
-      .def("__eq__", [](const Scenario& a, const Scenario& b) { return dump_scenario(a) == dump_scenario(b); })
+      // with anything but a Scenario: NotImplemented, so that s == None is False, not a TypeError
+      .def("__eq__",
+           [](const Scenario& a, const py::object& b) -> py::object {
+             if (!py::isinstance<Scenario>(b)) return py::reinterpret_borrow<py::object>(Py_NotImplemented);
+             return py::bool_(dump_scenario(a) == dump_scenario(b.cast<const Scenario&>()));
+           })
       .def("__repr__", [](const Scenario& s) { return "<marsatt.Scenario" + (s.source.empty() ? "" : " from " + s.source) + ">"; })
       .def(py::pickle([](const Scenario& s) { return dump_scenario(s); },
                       [](const std::string& text) { return parse_scenario(text, "pickle"); }));

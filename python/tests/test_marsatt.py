@@ -210,3 +210,38 @@ except ValueError as e:
     assert r.returncode == 0, r.stderr
     assert "raised: sweep: thread" in r.stdout and "could not start" in r.stdout and "use fewer threads" in r.stdout, \
         r.stdout + r.stderr
+
+
+def test_numpy_values_set_scenario_keys():
+    # np.int64, np.float32, np.bool_, 0-d arrays and arrays of NumPy scalars, as a Python sweep
+    # over np.arange passes them; each reads back as the plain Python value it holds (float32
+    # 0.5 is exact) and the run is the one with that plain value.
+    s = marsatt.default_scenario()
+    for key, value, plain in [("integrator.dt_s", np.arange(0.25, 1.01, 0.25)[1], 0.5),
+                              ("integrator.dt_s", np.float32(0.25), 0.25),
+                              ("integrator.max_steps", np.int64(5000), 5000),
+                              ("integrator.switch_mrp", np.bool_(False), False),
+                              ("simulation.final_time_s", np.array(300.0), 300.0),
+                              ("spacecraft.omega_BN_B0_deg_s", [np.float32(1.0), np.int64(2), 3.0], [1.0, 2.0, 3.0]),
+                              ("spacecraft.sigma_BN0", np.array([0.1, 0.2, 0.3]), [0.1, 0.2, 0.3])]:
+        s[key] = value
+        assert s[key] == plain and type(s[key]) is type(plain), (key, s[key])
+    t = marsatt.default_scenario()
+    t["integrator.dt_s"] = 0.5
+    t["simulation.final_time_s"] = 300.0
+    u = marsatt.default_scenario()
+    u["integrator.dt_s"] = np.float64(0.5)
+    u["simulation.final_time_s"] = np.int64(300)
+    assert np.array_equal(marsatt.run(t).sigma_BN, marsatt.run(u).sigma_BN)
+    with pytest.raises(ValueError, match="integrator.dt_s"):
+        s["integrator.dt_s"] = np.array([1.0, 2.0])
+
+
+def test_scenario_equality_with_other_types():
+    s = marsatt.default_scenario()
+    assert (s == None) is False and (s != None) is True  # noqa: E711 (the operator under test)
+    assert (s == 3) is False and (s == "scenario") is False
+    assert s == marsatt.default_scenario()
+    t = marsatt.default_scenario()
+    t["integrator.dt_s"] = 0.5
+    assert s != t and not (s == t)
