@@ -1,5 +1,6 @@
 #include "cluster.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <stdexcept>
 
@@ -54,24 +55,36 @@ Cluster::~Cluster() {
 #endif
 }
 
+// Rank 0 receives every rank's numbers point to point, in messages of at most `chunk` doubles
+// (MPI counts are int): no limit from 2^31 - 1 on a rank's share or on the total, which a
+// single MPI_Gatherv had (about 6.9e7 mission cases, refused only after all had run).
+// MARSATT_MPI_GATHER_CHUNK sets a smaller chunk, for the tests of the splitting.
 std::vector<double> Cluster::gather(const std::vector<double>& mine) const {
   if (!active_) return mine;
 #ifdef MARSATT_HAVE_MPI
-  const int n = static_cast<int>(mine.size());
-  if (mine.size() > static_cast<std::size_t>(1) << 30) throw std::runtime_error("a rank's results exceed 2^30 numbers");
-  std::vector<int> counts(static_cast<std::size_t>(size_)), offsets(static_cast<std::size_t>(size_));
-  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-  std::vector<double> all;
-  if (rank_ == 0) {
-    long long total = 0;
-    for (int r = 0; r < size_; ++r) {
-      offsets[static_cast<std::size_t>(r)] = static_cast<int>(total);
-      total += counts[static_cast<std::size_t>(r)];
-    }
-    if (total > (1LL << 31) - 1) throw std::runtime_error("the gathered results exceed 2^31 numbers");
-    all.resize(static_cast<std::size_t>(total));
+  long long chunk = 1LL << 27;  // 1 GiB of doubles a message
+  if (const char* c = std::getenv("MARSATT_MPI_GATHER_CHUNK")) chunk = std::max(1LL, std::atoll(c));
+  const auto n = static_cast<long long>(mine.size());
+  std::vector<long long> counts(static_cast<std::size_t>(size_));
+  MPI_Gather(&n, 1, MPI_LONG_LONG, counts.data(), 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+  constexpr int kTag = 17;
+  if (rank_ != 0) {
+    for (long long at = 0; at < n; at += chunk)
+      MPI_Send(mine.data() + at, static_cast<int>(std::min(chunk, n - at)), MPI_DOUBLE, 0, kTag, MPI_COMM_WORLD);
+    return {};
   }
-  MPI_Gatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  long long total = 0;
+  for (long long c : counts) total += c;
+  std::vector<double> all(static_cast<std::size_t>(total));
+  std::copy(mine.begin(), mine.end(), all.begin());
+  long long offset = n;
+  for (int r = 1; r < size_; ++r) {
+    const long long count = counts[static_cast<std::size_t>(r)];
+    for (long long at = 0; at < count; at += chunk)
+      MPI_Recv(all.data() + offset + at, static_cast<int>(std::min(chunk, count - at)), MPI_DOUBLE, r, kTag,
+               MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    offset += count;
+  }
   return all;
 #else
   return mine;

@@ -164,6 +164,7 @@ int cmd_sweep(const Cluster& cluster, const SweepOptions& o) {
   const bool root = cluster.rank() == 0;
   const auto start = std::chrono::steady_clock::now();
   const SweepSpec spec = load_sweep(o.spec);
+  check_sweep_fits(spec);  // before any case runs, not after all have
   std::optional<TruthSpec> truth;
   if (!o.truth.empty()) {
     truth = TruthSpec{o.truth, o.truth_dt, o.truth_rtol};

@@ -14,6 +14,8 @@
 #include <system_error>
 #include <thread>
 
+#include <unistd.h>
+
 #include "compare.hpp"
 #include "marsatt/kinematics.hpp"
 #include "marsatt/random.hpp"
@@ -439,6 +441,24 @@ CaseResult run_case(const SweepSpec& spec, const std::optional<TruthSpec>& truth
   r.rhs_evals = res.stats.rhs_evals;
   r.steps = res.stats.steps;
   return r;
+}
+
+double sweep_memory_bytes(const SweepSpec& spec) {
+  // a row: the grid keys, 21 inputs and outputs, up to 8 interval ends (a mission has 5)
+  const double numbers = static_cast<double>(spec.grid.size()) + 21.0 + 8.0;
+  const double per_case = static_cast<double>(sizeof(CaseResult)) + 8.0 * (26.0 + 8.0) + 24.0 * numbers;
+  return per_case * static_cast<double>(spec.total_cases());
+}
+
+void check_sweep_fits(const SweepSpec& spec, double memory_bytes) {
+  if (memory_bytes <= 0.0)
+    memory_bytes = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+  const double need = sweep_memory_bytes(spec);
+  if (need > memory_bytes)
+    throw InputError(fmt::format("{}: {} cases need about {:.3g} GB to hold and write their results, more than the "
+                                 "{:.3g} GB of this machine: split the sweep (sweep.cases, sweep.seed, the grid) into "
+                                 "several runs",
+                                 spec.source, spec.total_cases(), need / 1e9, memory_bytes / 1e9));
 }
 
 void check_truth(const SweepSpec& spec, const TruthSpec& truth) {

@@ -98,6 +98,14 @@ std::vector<CaseResult> run_cases(const SweepSpec& spec, const std::optional<Tru
                                   const std::vector<long long>& indices, int threads,
                                   const std::function<void(long long done)>& progress = {});
 
+/// What holding every case's result and its CSV takes on the process that writes them: each
+/// case's CaseResult, its packed numbers (gathered under MPI) and its CSV row at 24 bytes a
+/// number (shortest round-trip doubles run to 17 digits and a sign, exponent and comma).
+double sweep_memory_bytes(const SweepSpec& spec);
+/// Refuses, before anything runs, a sweep whose results would not fit in `memory_bytes`
+/// (default: this machine's physical memory), naming both and what to do.
+void check_sweep_fits(const SweepSpec& spec, double memory_bytes = 0.0);
+
 /// Checks the truth settings against every grid point before anything runs.
 void check_truth(const SweepSpec& spec, const TruthSpec& truth);
 

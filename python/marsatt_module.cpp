@@ -352,6 +352,7 @@ PYBIND11_MODULE(marsatt, m) {
       [](const std::string& spec_path, const py::object& truth, const py::object& truth_dt,
          const py::object& truth_rtol, int threads) {
         const SweepSpec spec = load_sweep(spec_path);
+        check_sweep_fits(spec);
         std::optional<TruthSpec> t;
         if (!truth.is_none()) {
           t = TruthSpec{truth.cast<std::string>(), std::nullopt, std::nullopt};

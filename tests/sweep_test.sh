@@ -47,6 +47,11 @@ if [ "$mpi" = ON ]; then
     fail "mpirun -np 2: $(tail -3 "$tmp/merr")"
   cmp -s "$tmp/t1.csv" "$tmp/m2.csv" || fail "2 MPI ranks wrote a different file from 1 thread"
   grep -q "x 2 ranks" "$tmp/msummary" || fail "the MPI run did not say it used 2 ranks"
+  # 3 ranks (uneven shares) gathering in messages of 7 numbers: the same bytes (the gather used
+  # to be one MPI_Gatherv with int counts, refused past 2^31 - 1 numbers after every case ran)
+  MARSATT_MPI_GATHER_CHUNK=7 mpirun -np 3 "$bin" sweep "$tmp/spec.toml" --out "$tmp/m3.csv" > /dev/null 2> "$tmp/merr" ||
+    fail "mpirun -np 3 in chunks: $(tail -3 "$tmp/merr")"
+  cmp -s "$tmp/t1.csv" "$tmp/m3.csv" || fail "3 MPI ranks gathering in chunks wrote a different file"
   mpirun -np 2 "$bin" sweep "$data/bad_sweep/zero_cases.toml" > /dev/null 2> "$tmp/merr" && fail "mpirun: bad spec exit 0"
   [ "$(grep -c "marsatt: error" "$tmp/merr")" -eq 1 ] || fail "mpirun: the error was not printed once"
 else
@@ -126,6 +131,10 @@ if [ -z "${MARSATT_SANITIZED:-}" ]; then
   grep -q "sweep: thread [0-9]* of 500 could not start (.*): use fewer threads" "$tmp/err" || fail "threads: '$(cat "$tmp/err")'"
   ls "$tmp"/out.csv* > /dev/null 2>&1 && fail "threads: left an output file"
 fi
+# a sweep too big to hold and write is refused before any case runs (at once, not in hours)
+printf '[sweep]\ncases = 100000000\n' > "$tmp/huge.toml"
+expect_error "a sweep larger than memory" "100000000 cases need about .* GB to hold and write their results, more than the .* GB of this machine" \
+  sweep "$tmp/huge.toml" --out "$tmp/out.csv" --quiet
 "$bin" sweep --example > "$tmp/example.toml" || fail "sweep --example"
 sed -i 's/cases = 1000/cases = 2/' "$tmp/example.toml"
 "$bin" sweep "$tmp/example.toml" --quiet || fail "the example spec does not run"

@@ -233,3 +233,16 @@ TEST_CASE("a case's truth error is its largest attitude difference from the refe
   CHECK(r.final_pointing_error_deg == a.samples.back().pointing_error_deg);
   CHECK(r.steps == 800);
 }
+
+TEST_CASE("a sweep that cannot hold its results is refused before it runs", "[sweep]") {
+  // The estimate is linear in the cases: per case a CaseResult, its 26 + 8 packed numbers and a
+  // CSV row of 24 bytes a number (measured: 200 000 short cases peak at 235 MB, estimate 238).
+  const SweepSpec small = spec_of("cases = 1000\n");
+  const SweepSpec large = spec_of("cases = 4000\n");
+  const double per_case = static_cast<double>(sizeof(CaseResult)) + 8.0 * 34.0 + 24.0 * 29.0;
+  CHECK(sweep_memory_bytes(small) == Approx(1000 * per_case).epsilon(1e-12));
+  CHECK(sweep_memory_bytes(large) == Approx(4 * sweep_memory_bytes(small)).epsilon(1e-12));
+  CHECK_NOTHROW(check_sweep_fits(small, 1.01 * sweep_memory_bytes(small)));
+  CHECK_THROWS_WITH(check_sweep_fits(small, 0.99 * sweep_memory_bytes(small)),
+                    Catch::Contains("1000 cases need about") && Catch::Contains("split the sweep"));
+}
