@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include "cluster.hpp"
 #include "compare.hpp"
 #include "output.hpp"
+#include "scenario_toml.hpp"
 #include "overrides.hpp"
 #include "scenario.hpp"
 #include "sweep.hpp"
@@ -327,6 +329,30 @@ int main(int argc, char** argv) {
   sw->add_option("--plot", sw_o.png, "draw the error distribution per grid point (PNG, gnuplot)");
   sw->add_flag("--quiet", sw_o.quiet, "print no summary or progress");
 
+  // A first word that is no command: name it and the closest command (CLI11 would only say
+  // "A subcommand is required").
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) names.push_back(sub->get_name());
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  if (argc == 1) {
+    std::fprintf(stderr, "marsatt: error: give a command: %s (see marsatt --help)\n", list.c_str());
+    return 2;
+  }
+  if (argv[1][0] != '-') {
+    const std::string given = argv[1];
+    if (std::find(names.begin(), names.end(), given) == names.end()) {
+      std::string best;
+      std::size_t best_d = 3;  // within two edits
+      for (const std::string& n : names) {
+        const std::size_t d = edit_distance(given, n);
+        if (d < best_d || (d == best_d && !best.empty() && n < best)) best_d = d, best = n;
+      }
+      std::fprintf(stderr, "marsatt: error: unknown command '%s'%s; the commands are %s (see marsatt --help)\n",
+                   given.c_str(), best.empty() ? "" : (" (did you mean " + best + "?)").c_str(), list.c_str());
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -93,7 +93,14 @@ expect_error "unknown integrator" "marsatt: error: --integrator" run --integrato
 expect_error "unknown option" "marsatt: error: .*--frobnicate" run --frobnicate --out "$tmp/out.csv"
 expect_error "rtol with rk4" "--rtol: applies to --integrator cvode or arkode only" run --rtol 1e-12 --out "$tmp/out.csv"
 expect_error "dt with cvode" "--dt: applies to --integrator rk4, erk or splitting only" run --integrator cvode --dt 0.5 --out "$tmp/out.csv"
-expect_error "no subcommand" "marsatt: error: A subcommand is required"
+expect_error "no subcommand" "marsatt: error: give a command: tasks, run, scenario, compare, validate, sweep"
+# a mistyped command names the closest one (it used to say only "A subcommand is required")
+expect_error "mistyped command" "marsatt: error: unknown command 'swep' (did you mean sweep?); the commands are tasks, run," swep spec.toml
+expect_error "mistyped command" "unknown command 'valdate' (did you mean validate?)" valdate theirs.csv
+expect_error "mistyped command" "unknown command 'rn' (did you mean run?)" rn
+"$bin" frobnicate 2> "$tmp/err" && fail "an unknown command: exit 0"
+grep -q "unknown command 'frobnicate'; the commands are" "$tmp/err" && ! grep -q "did you mean" "$tmp/err" \
+  || fail "a command far from any: '$(cat "$tmp/err")'"
 expect_error "too much work" "CV_TOO_MUCH_WORK" run "$data/too_much_work.toml" --out "$tmp/out.csv"
 expect_error "method with rk4" "--method: applies to --integrator erk, cvode, arkode or splitting only" run --method verner6 --out "$tmp/out.csv"
 expect_error "cvode method for erk" 'integrator.method: "bdf" is not a method of erk' run --integrator erk --method bdf --out "$tmp/out.csv"
