@@ -166,6 +166,34 @@ TEST_CASE("exact solution: near a pure spin, within 1e-13 rad of an independent 
   }
 }
 
+TEST_CASE("exact solution: restarted every second from its own state, near a pure spin, no drift", "[exact]") {
+  // As the splitting method rebuilds it after each torque kick: 6500 restarts at omega0 =
+  // (2, 1e-7, 1e-7) deg/s. omega_a = A dn formed directly rounds dn next to 1 at each restart
+  // and drifted the rate by an ulp every few steps (measured 2.6e-11 rad at 6500 s, growing as
+  // t^2); from its start value plus the change it stays at 5e-14.
+  const State x0 = make_state(Vec3::Zero(), Vec3(deg_to_rad(2.0), deg_to_rad(1e-7), deg_to_rad(1e-7)));
+  Vec4 q(1.0, 0.0, 0.0, 0.0);  // beta(BN), composed from each second's turn
+  Vec3 w = x0.tail<3>();
+  for (int k = 0; k < 6500; ++k) {
+    const State x = EulerPoinsot(capstone_inertia(), make_state(Vec3::Zero(), w)).state(1.0);
+    const Vec3 s = x.head<3>();
+    const double s2 = s.squaredNorm();
+    const Vec4 t((1 - s2) / (1 + s2), 2 * s[0] / (1 + s2), 2 * s[1] / (1 + s2), 2 * s[2] / (1 + s2));
+    Vec4 r;  // beta(B(k+1) N) = beta(B(k+1) B(k)) beta(B(k) N)
+    r[0] = t[0] * q[0] - t.tail<3>().dot(q.tail<3>());
+    r.tail<3>() = t[0] * q.tail<3>() + q[0] * t.tail<3>() - t.tail<3>().cross(q.tail<3>());
+    q = r;
+    w = x.tail<3>();
+  }
+  q /= q.norm();
+  const Vec3 sigma = (q[0] < 0 ? -1.0 : 1.0) * q.tail<3>() / (1.0 + std::abs(q[0]));
+  const auto truth = test::torque_free_truth(Vec3(10, 5, 7.5), x0, 6500.0);
+  const double angle = test::angle_to(sigma, truth), dw = test::omega_error(w, truth);
+  INFO("angle " << angle << " rad, omega " << dw << " rad/s");
+  CHECK(angle < 1e-12);
+  CHECK(dw < 1e-16);  // a few ulps of 0.035 rad/s
+}
+
 TEST_CASE("exact solution: at rest and pure spins are constant rotations", "[exact]") {
   const Vec3 sigma0 = capstone_initial_state().head<3>();
   const EulerPoinsot rest(capstone_inertia(), make_state(sigma0, Vec3::Zero()));
