@@ -169,8 +169,8 @@ TEST_CASE("exact solution: near a pure spin, within 1e-13 rad of an independent 
 TEST_CASE("exact solution: restarted every second from its own state, near a pure spin, no drift", "[exact]") {
   // As the splitting method rebuilds it after each torque kick: 6500 restarts at omega0 =
   // (2, 1e-7, 1e-7) deg/s. omega_a = A dn formed directly rounds dn next to 1 at each restart
-  // and drifted the rate by an ulp every few steps (measured 2.6e-11 rad at 6500 s, growing as
-  // t^2); from its start value plus the change it stays at 5e-14.
+  // and drifted the rate by an ulp every few steps (measured: 1.5e-12 rad and 2.1e-16 rad/s at
+  // 6500 s, growing as t^2); from its start value plus the change, 1.8e-14 rad and 1.5e-17.
   const State x0 = make_state(Vec3::Zero(), Vec3(deg_to_rad(2.0), deg_to_rad(1e-7), deg_to_rad(1e-7)));
   Vec4 q(1.0, 0.0, 0.0, 0.0);  // beta(BN), composed from each second's turn
   Vec3 w = x0.tail<3>();
@@ -190,7 +190,7 @@ TEST_CASE("exact solution: restarted every second from its own state, near a pur
   const auto truth = test::torque_free_truth(Vec3(10, 5, 7.5), x0, 6500.0);
   const double angle = test::angle_to(sigma, truth), dw = test::omega_error(w, truth);
   INFO("angle " << angle << " rad, omega " << dw << " rad/s");
-  CHECK(angle < 1e-12);
+  CHECK(angle < 3e-13);
   CHECK(dw < 1e-16);  // a few ulps of 0.035 rad/s
 }
 
