@@ -4,6 +4,7 @@
 #include <boost/math/special_functions/ellint_rj.hpp>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "marsatt/kinematics.hpp"
 
@@ -14,8 +15,22 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Carlson's symmetric integrals: well conditioned for arguments formed without cancellation.
-double rf(double x, double y, double z) { return boost::math::ellint_rf(x, y, z); }
-double rj(double x, double y, double z, double p) { return boost::math::ellint_rj(x, y, z, p); }
+// Boost reports arguments outside their domain (two zeros, from an underflow in a state of
+// 1e-160 rad/s) as std::domain_error: a run stops with one line, as for any numerical fault.
+double rf(double x, double y, double z) {
+  try {
+    return boost::math::ellint_rf(x, y, z);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("euler-poinsot: ") + e.what());
+  }
+}
+double rj(double x, double y, double z, double p) {
+  try {
+    return boost::math::ellint_rj(x, y, z, p);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("euler-poinsot: ") + e.what());
+  }
+}
 
 // M(e, angle): the DCM [FB] of the frame F turned from B by angle about the unit vector e;
 // 1 - cos written as 2 sin^2(angle / 2), exact for small angles.
@@ -173,7 +188,19 @@ EulerPoinsot::EulerPoinsot(const Mat3& inertia_B, const State& x0) {
   s0 /= r;
   c0 /= r;
   const double as = std::abs(s0), ac = std::abs(c0);
-  const double F_phi = as * rf(ac * ac, ac * ac + m1_ * as * as, 1.0);
+  if (kind_ == Kind::separatrix && !(ac > 0.0)) {  // omega_c / C below the smallest double: on the axis
+    kind_ = Kind::constant_rotation;
+    const double rate = omega0_B.norm();
+    init_closed_form(Vec3(omega0_B / rate), 0.0, omega0_B, dcm_BN0);
+    return;
+  }
+  // F(phi): on the separatrix atanh(sin phi) = ln((1 + |s|) / c), exact however close to the
+  // unstable axis (c down to the smallest double; R_F's arguments would underflow); elsewhere
+  // R_F, or infinity when both its first arguments underflow (then the quarter K is nearer).
+  const double y = ac * ac + m1_ * as * as;
+  const double F_phi = kind_ == Kind::separatrix ? std::log((1.0 + as) / ac)
+                       : y > 0.0                 ? as * rf(ac * ac, y, 1.0)
+                                                 : kInf;
   int q1 = 0;  // first quadrant: u1 = q1 K + r1
   double r1 = F_phi;
   if (kind_ == Kind::elliptic) {
@@ -247,6 +274,8 @@ void EulerPoinsot::jacobi_at(double t, double& sn, double& cn, double& dn, long 
   long long q = q0_;
   if (kind_ == Kind::elliptic) {
     const double shift = std::round(r / K_);
+    if (!(std::abs(shift) < 1e18))  // NaN or beyond a long long: a state far outside any mission
+      throw std::runtime_error("euler-poinsot: the elliptic argument is not finite or out of range");
     q += static_cast<long long>(shift);
     r -= shift * K_;
   }
@@ -284,6 +313,12 @@ double EulerPoinsot::Pi_at(double t) const {
   // w = u - 2jK: an even quarter q = 2j gives w = r; an odd one w = -K + r (r >= 0) or K + r.
   const long long j = q % 2 == 0 ? q / 2 : (r >= 0.0 ? (q + 1) / 2 : (q - 1) / 2);
   if (j % 2 != 0) sn = -sn;  // sn(w) = (-1)^j sn(u); cn^2, dn^2 unchanged
+  if (kind_ == Kind::separatrix) {
+    // k = 1: Pi(n; am u, 1) = int ds / ((1 - n s^2)(1 - s^2)) = [atanh(s) + sqrt(-n) atan(sqrt(-n) s)]
+    // / (1 - n) with s = tanh u, so atanh(s) = u: no special function, no underflow.
+    const double u = r, v = std::sqrt(-n_);
+    return (u + v * std::atan(v * std::tanh(u))) / (1.0 - n_);
+  }
   const double c2 = cn * cn, d2 = dn * dn;
   const double base = sn * rf(c2, d2, 1.0) + n_ / 3.0 * sn * sn * sn * rj(c2, d2, 1.0, 1.0 - n_ * sn * sn);
   return j == 0 ? base : 2.0 * static_cast<double>(j) * Pi_complete_ + base;
