@@ -234,6 +234,14 @@ TEST_CASE("exact solution: on the separatrix and on either side of it", "[exact]
   // 300 s: the motion leaves the unstable axis and returns; the truth's error stays ~1e-15, and
   // the separatrix amplifies rounding by its exponent (about e^3 here), hence 1e-12.
   check_against_truth(moments, on, 300.0, 1e-12);
+  // next to the unstable axis, so close that Delta_mid and (omega_c / C)^2 underflow: a spin
+  // about the middle axis with 1e-170 deg/s about another (R_F of two zeros used to throw)
+  for (const Vec3 w_deg : {Vec3(0.0, 1e-170, 1.0), Vec3(1e-170, 0.0, 1.0), Vec3(1e-170, 1e-300, 1.0)}) {
+    INFO("omega0 " << w_deg.transpose() << " deg/s");
+    const State x = make_state(on.head<3>(), w_deg * kPi / 180.0);
+    REQUIRE_NOTHROW(EulerPoinsot(capstone_inertia(), x));
+    check_against_truth(Vec3(10, 5, 7.5), x, 600.0, 1e-13);
+  }
   for (double d : {-1e-9, -1e-13, 1e-13, 1e-9}) {  // k' ~ 1e-5 to 1e-7, both polhode families
     INFO("omega_3 relative change " << d);
     const State near = make_state(on.head<3>(), Vec3(3.0 / 128, 0.01, (1.0 + d) / 128));
