@@ -124,7 +124,7 @@ TEST_CASE("splitting exact: near a pure spin, advanced a second at a time, withi
   }
 }
 
-TEST_CASE("splitting exact: nadir pointing, a spin about the middle axis with kicks, completes at order 2", "[splitting][exact]") {
+TEST_CASE("splitting exact: nadir pointing, a spin about the middle axis with kicks, completes at order 4", "[splitting][exact]") {
   // Task 9's nadir pointing over 6500 s: the body settles into a spin about its middle axis at
   // the orbit rate, next to the separatrix (k' ~ 1e-6), where the old method threw "on the
   // separatrix" at t = 1516 s. The truth: erk fehlberg8 at h = 1/8 s with the same 1 s hold.
@@ -146,10 +146,11 @@ TEST_CASE("splitting exact: nadir pointing, a spin about the middle axis with ki
     errs.push_back(e);
   }
   INFO("errors " << errs[0] << ", " << errs[1] << ", " << errs[2]);
-  // kick-drift-kick: the error falls 4x per halving (within 30 %); 1e-4 rad at h = 1 s (measured 5.1e-5)
-  CHECK(errs[0] < 1e-4);
-  CHECK(errs[0] / errs[1] == Approx(4.0).epsilon(0.3));
-  CHECK(errs[1] / errs[2] == Approx(4.0).epsilon(0.3));
+  // the triple jump of kick-drift-kick: the error falls 16x per halving (within 30 %); at h = 1 s
+  // 1e-7 rad (measured 3.0e-8, where lp2 is 3.0e-5 and lp4 5.8e-8 off)
+  CHECK(errs[0] < 1e-7);
+  CHECK(errs[0] / errs[1] == Approx(16.0).epsilon(0.3));
+  CHECK(errs[1] / errs[2] == Approx(16.0).epsilon(0.3));
 }
 
 TEST_CASE("splitting: Tasks 7-11 converge to the sampled-control solution as h falls", "[splitting][mission]") {
@@ -164,7 +165,8 @@ TEST_CASE("splitting: Tasks 7-11 converge to the sampled-control solution as h f
       SplittingMethod m;
       double ratio;  // 2^order
     };
-    for (const M& m : {M{SplittingMethod::lp2, 4}, M{SplittingMethod::lp4, 16}, M{SplittingMethod::exact, 4}}) {
+    // exact: with a torque, Yoshida's triple jump of kick - exact drift - kick: order 4
+    for (const M& m : {M{SplittingMethod::lp2, 4}, M{SplittingMethod::lp4, 16}, M{SplittingMethod::exact, 16}}) {
       std::vector<double> errs;
       for (double h : {0.5, 0.25, 0.125}) {
         SplittingIntegrator s(body, settings(m.m, h));
@@ -202,7 +204,10 @@ TEST_CASE("splitting: a general inertia runs in its principal frame", "[splittin
     b.advance(300.0);
     INFO(splitting_method_name(m));
     CHECK(max_abs_diff(mrp_to_dcm(b.state().head<3>()), C * mrp_to_dcm(a.state().head<3>())) < 1e-12);
-    CHECK(max_abs_diff(b.state().tail<3>(), C * a.state().tail<3>()) < 1e-14);
+    INFO("omega difference " << max_abs_diff(b.state().tail<3>(), C * a.state().tail<3>()));
+    // exact: three elliptic solutions a step (the triple jump with the torque), each from the
+    // turned inertia's eigenvectors: measured 3e-14 rad/s after 300 steps
+    CHECK(max_abs_diff(b.state().tail<3>(), C * a.state().tail<3>()) < (m == SplittingMethod::exact ? 1e-13 : 1e-14));
   }
 }
 

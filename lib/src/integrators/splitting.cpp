@@ -222,11 +222,17 @@ void SplittingIntegrator::advance(double t_end) {
       // kick h/2, the exact free flow for h, kick h/2, all in the body frame; beta(BN) followed
       // continuously, as for lp2 and lp4
       max_rate_squared_ = std::max(max_rate_squared_, omega_B.squaredNorm());
-      omega_B += dw_half * h;
       if (!omega_B.allFinite())
         throw std::runtime_error("splitting exact: non-finite rate at t = " + std::to_string(t_) + " s");
-      free_flow(h, torque_free, q_BN, omega_B);
-      omega_B += dw_half * h;
+      if (torque_free) {
+        free_flow(h, true, q_BN, omega_B);
+      } else {  // the triple jump of kick-drift-kick: order 4 with the torque
+        for (const double g : {g1, g2, g1}) {
+          omega_B += dw_half * (g * h);
+          free_flow(g * h, false, q_BN, omega_B);
+          omega_B += dw_half * (g * h);
+        }
+      }
       if ((q_BN[0] < 0.0) != (beta0 < 0.0)) ++stats_.mrp_switches;
       beta0 = q_BN[0];
     } else {

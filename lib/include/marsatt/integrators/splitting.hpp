@@ -19,7 +19,9 @@ class EulerPoinsot;
 enum class SplittingMethod {
   lp2,    ///< Strang composition A_a(h/2) A_b(h/2) A_c(h) A_b(h/2) A_a(h/2): order 2
   lp4,    ///< Yoshida's triple jump of the kick-drift-kick Strang step: order 4
-  exact,  ///< kick h/2, the exact Euler-Poinsot flow for h, kick h/2 (Celledoni et al. 2008)
+  /// the exact Euler-Poinsot flow between the torque's kicks (Celledoni et al. 2008): with a
+  /// torque, Yoshida's triple jump of kick h/2 - flow h - kick h/2 (order 4); without, the flow
+  exact,
 };
 std::string_view splitting_method_name(SplittingMethod m);
 std::optional<SplittingMethod> splitting_method_from_name(std::string_view name);
