@@ -263,6 +263,31 @@ TEST_CASE("a run given the shadow set, or |sigma| = 1, starts from the short set
   // (the shadow of the short set) and (0, 0, 1) (theta0 = 180 deg, growing) both made CVODE
   // miss the switch (its root fires only as |sigma| grows through 1) and fail at 67 s and 90 s.
   const double w = deg_to_rad(2.0);
+  // on |sigma| = 1 with sigma . omega = 0 (|sigma| grows at second order): CVODE's root, set
+  // aside at the initial point, never fired (|sigma| reached 1.75 in 600 s); RK4 is the truth
+  for (const Vec3 w0 : {Vec3(2.0, 0.5, 0.0), Vec3(1.0, 1.75, 0.0)}) {
+    SimulationConfig cfg;
+    cfg.law = ControlLaw::none;
+    cfg.final_time_s = 600.0;
+    cfg.x0 = make_state(Vec3(0.0, 0.0, 1.0), w0 * kPi / 180.0);
+    IntegratorConfig ic;
+    ic.kind = IntegratorKind::cvode;
+    ic.cvode.rtol = 1e-12;
+    auto cv = make_integrator(ic, body);
+    const Recording r = simulate_recorded(cfg, *cv);
+    Rk4Settings fine;
+    fine.dt_s = 1.0 / 16;
+    Rk4Integrator rk(body, fine);
+    const Recording t = simulate_recorded(cfg, rk);
+    INFO("omega0 " << w0.transpose() << " deg/s");
+    double worst = 0, diff = 0;
+    for (std::size_t i = 0; i < r.samples.size(); ++i) {
+      worst = std::max(worst, r.samples[i].x.head<3>().norm());
+      diff = std::max(diff, mrp_principal_angle(sub_mrp(r.samples[i].x.head<3>(), t.samples[i].x.head<3>())));
+    }
+    CHECK(worst <= 1.0 + 1e-12);
+    CHECK(diff < 1e-8);  // RK4 at 1/16 s: ~1e-11 off; CVODE at 1e-12 a few 1e-10
+  }
   for (const double s3 : {1.5, 1.0, -1.0, 0.999}) {
     SimulationConfig cfg;
     cfg.law = ControlLaw::none;

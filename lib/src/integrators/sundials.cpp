@@ -205,6 +205,14 @@ void Driver::advance(double t_end) {
       ++done_.mrp_switches;
       restart_here(false);  // a one-step method restarts for free: not counted as a restart
     }
+    // The root fires only as |sigma| grows through 1; a start on |sigma| = 1 itself (a zero at
+    // the initial point, which the solver sets aside) whose |sigma| then grows at second order
+    // (sigma . omega = 0) is never seen. Switched here, at the return, the same attitude.
+    if (mrp_switch_ == MrpSwitch::at_root && x.head<3>().squaredNorm() > 1.0) {
+      x.head<3>() = mrp_shadow(x.head<3>());
+      ++done_.mrp_switches;
+      restart_here(true);
+    }
   }
   publish();
 }
