@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -344,8 +345,10 @@ int main(int argc, char** argv) {
     if (std::find(names.begin(), names.end(), given) == names.end()) {
       std::string best;
       std::size_t best_d = 3;  // within two edits
+      std::string lower = given;  // RUN, Sweep: the case is no evidence against a command
+      for (char& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
       for (const std::string& n : names) {
-        const std::size_t d = edit_distance(given, n);
+        const std::size_t d = edit_distance(lower, n);
         if (d < best_d || (d == best_d && !best.empty() && n < best)) best_d = d, best = n;
       }
       std::fprintf(stderr, "marsatt: error: unknown command '%s'%s; the commands are %s (see marsatt --help)\n",

@@ -98,6 +98,7 @@ expect_error "no subcommand" "marsatt: error: give a command: tasks, run, scenar
 expect_error "mistyped command" "marsatt: error: unknown command 'swep' (did you mean sweep?); the commands are tasks, run," swep spec.toml
 expect_error "mistyped command" "unknown command 'valdate' (did you mean validate?)" valdate theirs.csv
 expect_error "mistyped command" "unknown command 'rn' (did you mean run?)" rn
+expect_error "command in capitals" "unknown command 'RUN' (did you mean run?)" RUN
 "$bin" frobnicate 2> "$tmp/err" && fail "an unknown command: exit 0"
 grep -q "unknown command 'frobnicate'; the commands are" "$tmp/err" && ! grep -q "did you mean" "$tmp/err" \
   || fail "a command far from any: '$(cat "$tmp/err")'"
