@@ -265,7 +265,7 @@ TEST_CASE("a run given the shadow set, or |sigma| = 1, starts from the short set
   const double w = deg_to_rad(2.0);
   // on |sigma| = 1 with sigma . omega = 0 (|sigma| grows at second order): CVODE's root, set
   // aside at the initial point, never fired (|sigma| reached 1.75 in 600 s); RK4 is the truth
-  for (const Vec3 w0 : {Vec3(2.0, 0.5, 0.0), Vec3(1.0, 1.75, 0.0)}) {
+  for (const Vec3& w0 : {Vec3(2.0, 0.5, 0.0), Vec3(1.0, 1.75, 0.0)}) {
     SimulationConfig cfg;
     cfg.law = ControlLaw::none;
     cfg.final_time_s = 600.0;

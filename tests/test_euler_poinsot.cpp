@@ -214,7 +214,7 @@ TEST_CASE("exact solution: at rest and pure spins are constant rotations", "[exa
 
 TEST_CASE("exact solution: the symmetric top and the sphere", "[exact]") {
   const State x0 = capstone_initial_state();
-  for (const Vec3 moments : {Vec3(10, 10, 5), Vec3(5, 7.5, 7.5), Vec3(6, 3, 6), Vec3(4, 4, 4)}) {
+  for (const Vec3& moments : {Vec3(10, 10, 5), Vec3(5, 7.5, 7.5), Vec3(6, 3, 6), Vec3(4, 4, 4)}) {
     INFO("moments " << moments.transpose());
     const EulerPoinsot ep(moments.asDiagonal(), x0);
     CHECK(ep.kind() == EulerPoinsot::Kind::symmetric_top);
@@ -236,7 +236,7 @@ TEST_CASE("exact solution: on the separatrix and on either side of it", "[exact]
   check_against_truth(moments, on, 300.0, 1e-12);
   // next to the unstable axis, so close that Delta_mid and (omega_c / C)^2 underflow: a spin
   // about the middle axis with 1e-170 deg/s about another (R_F of two zeros used to throw)
-  for (const Vec3 w_deg : {Vec3(0.0, 1e-170, 1.0), Vec3(1e-170, 0.0, 1.0), Vec3(1e-170, 1e-300, 1.0)}) {
+  for (const Vec3& w_deg : {Vec3(0.0, 1e-170, 1.0), Vec3(1e-170, 0.0, 1.0), Vec3(1e-170, 1e-300, 1.0)}) {
     INFO("omega0 " << w_deg.transpose() << " deg/s");
     const State x = make_state(on.head<3>(), w_deg * kPi / 180.0);
     REQUIRE_NOTHROW(EulerPoinsot(capstone_inertia(), x));
