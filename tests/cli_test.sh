@@ -132,7 +132,7 @@ ls "$sc/a" "$sc/b" | grep -q '\.tmp\.' && fail "symlink: a temporary was left"
 ln -s new.csv "$sc/b/dangling.csv"
 "$bin" run --quiet --out "$sc/b/dangling.csv" && cmp -s "$sc/b/new.csv" "$sc/plain.csv" || fail "dangling symlink: the file it names was not written"
 mkfifo "$sc/fifo.csv"
-cat "$sc/fifo.csv" > "$sc/from_fifo.csv" &
+timeout 20 cat "$sc/fifo.csv" > "$sc/from_fifo.csv" &  # bounded: a FIFO replaced by a file would leave it waiting
 reader=$!
 "$bin" run --quiet --out "$sc/fifo.csv" || fail "run --out to a FIFO"
 wait "$reader"
