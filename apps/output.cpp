@@ -134,8 +134,6 @@ OutputTarget resolve_output(const std::string& path) {
   return {OutputTarget::Kind::stream, target};  // a FIFO, a character device, a socket: written as it is
 }
 
-bool standard_output_taken() { return g_stdout_taken; }
-
 void remove_output(const std::string& path) {
   if (path == "-") return;
   const OutputTarget t = resolve_output(path);

@@ -29,8 +29,7 @@ struct OutputTarget {
 };
 /// Throws InputError naming the path for a directory or a loop of links.
 OutputTarget resolve_output(const std::string& path);
-/// Whether an output went to standard output ("-"): the summary then goes to stderr.
-bool standard_output_taken();
+/// stderr once an output went to standard output ("-"), else stdout: where a summary goes.
 std::FILE* summary_stream();
 /// Removes a finished output that a later failure invalidates: the regular file a path names
 /// (links followed), never the link itself, a FIFO or a device.

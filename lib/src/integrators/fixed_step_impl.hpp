@@ -24,13 +24,11 @@ void FixedStepIntegrator::loop(double t_end, long long evals_per_step, const F& 
   const double dt = dt_;
   const double t0 = t_;
   const StepPlan plan = StepPlan::of(t_end - t0, dt);
-  const long long n = plan.full + (plan.last_h > 0.0 ? 1 : 0);
-  for (long long k = 0; k < n; ++k) {
-    const bool clipped = k == plan.full;
-    const double h = clipped ? plan.last_h : dt;
+  for (long long k = 0; k < plan.steps(); ++k) {
+    const double h = plan.h(k, dt);
     max_rate_squared_ = std::max(max_rate_squared_, x_.tail<3>().squaredNorm());
     x_ = step(f, t_, x_, h);
-    t_ = k + 1 == n ? t_end : t0 + static_cast<double>(k + 1) * dt;
+    t_ = plan.end_of(k, t0, dt, t_end);
     ++stats_.steps;
     stats_.rhs_evals += evals_per_step;
     if (switch_mrp_ && x_.head<3>().squaredNorm() > 1.0) {

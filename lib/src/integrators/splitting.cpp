@@ -214,10 +214,8 @@ void SplittingIntegrator::advance(double t_end) {
   const double cbrt2 = std::cbrt(2.0), g1 = 1.0 / (2.0 - cbrt2), g2 = -cbrt2 / (2.0 - cbrt2);  // Yoshida
   const double t0 = t_;
   const StepPlan plan = StepPlan::of(t_end - t0, dt);  // by index: no sliver steps
-  const long long n_steps = plan.full + (plan.last_h > 0.0 ? 1 : 0);
-  for (long long k = 0; k < n_steps; ++k) {
-    const bool last = k + 1 == n_steps;
-    const double h = k == plan.full ? plan.last_h : dt;
+  for (long long k = 0; k < plan.steps(); ++k) {
+    const double h = plan.h(k, dt);
     if (exact) {
       // kick h/2, the exact free flow for h, kick h/2, all in the body frame; beta(BN) followed
       // continuously, as for lp2 and lp4
@@ -248,7 +246,7 @@ void SplittingIntegrator::advance(double t_end) {
       if ((b0 < 0.0) != (beta0 < 0.0)) ++stats_.mrp_switches;
       beta0 = b0;
     }
-    t_ = last ? t_end : t0 + static_cast<double>(k + 1) * dt;
+    t_ = plan.end_of(k, t0, dt, t_end);
     ++stats_.steps;
   }
   t_ = std::max(t_, t_end);

@@ -14,6 +14,12 @@ struct StepPlan {
   long long full = 0;
   double last_h = 0.0;  ///< 0: no clipped step
   static StepPlan of(double span, double dt);
+  long long steps() const { return full + (last_h > 0.0 ? 1 : 0); }
+  /// The length of step k and the time it ends at, from t0: the last lands on t_end exactly.
+  double h(long long k, double dt) const { return k == full ? last_h : dt; }
+  double end_of(long long k, double t0, double dt, double t_end) const {
+    return k + 1 == steps() ? t_end : t0 + static_cast<double>(k + 1) * dt;
+  }
 };
 
 class FixedStepIntegrator : public Integrator {
