@@ -39,7 +39,7 @@ if(SUNDIALS_VERSION VERSION_LESS 6.0 OR NOT SUNDIALS_VERSION VERSION_LESS 7.0)
 endif()
 find_package(CLI11 2 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(tomlplusplus 3 REQUIRED)
+find_package(tomlplusplus 3 REQUIRED)  # its headers only: the implementation is compiled into marsatt::studies
 find_package(fmt REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
@@ -78,13 +78,17 @@ if(MARSATT_WITH_PYTHON)
   endif()
 endif()
 
-# The CMake package: find_package(marsatt) gives marsatt::marsatt.
+# The CMake package: find_package(marsatt) gives marsatt::marsatt (the physics core) and
+# marsatt::studies (scenario files, tasks, compare, sweep, validate).
 include(CMakePackageConfigHelpers)
-install(TARGETS marsatt EXPORT marsattTargets
+install(TARGETS marsatt marsatt_studies EXPORT marsattTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY lib/include/marsatt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS marsatt_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET marsatt_mpi)
+  install(TARGETS marsatt_mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 install(EXPORT marsattTargets NAMESPACE marsatt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/marsatt)
 configure_package_config_file(cmake/marsattConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/marsattConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/marsatt)
@@ -104,6 +108,6 @@ endif()
 option(MARSATT_FUZZ "Build the libFuzzer target fuzz_scenario (clang)" OFF)
 if(MARSATT_FUZZ)
   add_executable(fuzz_scenario tests/fuzz_scenario.cpp)
-  target_link_libraries(fuzz_scenario PRIVATE marsatt_app)
+  target_link_libraries(fuzz_scenario PRIVATE marsatt_studies)
   target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer)
 endif()

@@ -1,15 +1,24 @@
-# The command line. `marsatt_app` holds everything but main(), so tests can reach the loader.
-add_library(marsatt_app STATIC scenario.cpp overrides.cpp output.cpp tasks.cpp compare.cpp sweep.cpp cluster.cpp
-            validate.cpp)
-target_include_directories(marsatt_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(marsatt_app PUBLIC marsatt nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus fmt::fmt
-                      Threads::Threads)
-# `marsatt sweep` spreads its cases over MPI ranks when built with MPI and started by mpirun/srun.
-if(MARSATT_WITH_MPI AND MPI_CXX_FOUND)
-  target_link_libraries(marsatt_app PUBLIC MPI::MPI_CXX)
-  target_compile_definitions(marsatt_app PRIVATE MARSATT_HAVE_MPI)
+# The command line. `marsatt_cli_parts` holds everything but main(): output files, plots,
+# compare's table; the tests reach it. marsatt is the one-process CLI; marsatt-mpi, built when MPI
+# is found, is the same program for mpirun/srun (the field's convention: gmx / gmx_mpi, lmp_serial
+# / lmp_mpi), so the CLI itself starts without loading Open MPI.
+add_library(marsatt_cli_parts STATIC output.cpp compare_cmd.cpp plots.cpp)
+target_include_directories(marsatt_cli_parts PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(marsatt_cli_parts PUBLIC marsatt_studies fmt::fmt-header-only)
+
+add_executable(marsatt_cli main.cpp cluster.cpp)
+set_target_properties(marsatt_cli PROPERTIES OUTPUT_NAME marsatt)
+target_link_libraries(marsatt_cli PRIVATE marsatt_cli_parts CLI11::CLI11)
+# The C++ runtime linked in: the dynamic loader then binds the C library only, which saves about
+# 1 ms a start on this VM (benchmarks/startup.sh). Not under the sanitizers, which want the shared one.
+if(NOT MARSATT_SANITIZE AND NOT MARSATT_FUZZ)
+  target_link_options(marsatt_cli PRIVATE -static-libstdc++ -static-libgcc)
 endif()
 
-add_executable(marsatt_cli main.cpp)
-set_target_properties(marsatt_cli PROPERTIES OUTPUT_NAME marsatt)
-target_link_libraries(marsatt_cli PRIVATE marsatt_app CLI11::CLI11)
+if(MARSATT_WITH_MPI AND MPI_CXX_FOUND)
+  add_executable(marsatt_mpi main.cpp cluster.cpp)
+  set_target_properties(marsatt_mpi PROPERTIES OUTPUT_NAME marsatt-mpi)
+  target_link_libraries(marsatt_mpi PRIVATE marsatt_cli_parts CLI11::CLI11 MPI::MPI_CXX)
+  target_compile_definitions(marsatt_mpi PRIVATE MARSATT_HAVE_MPI)
+  target_compile_definitions(marsatt_cli PRIVATE MARSATT_MPI_SIBLING="marsatt-mpi")
+endif()

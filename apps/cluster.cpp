@@ -44,8 +44,17 @@ Cluster::Cluster(int& argc, char**& argv, bool wanted) {
 #else
   (void)argc;
   (void)argv;
-  (void)wanted;
-  (void)started_by_launcher;
+  // Under mpirun every rank would run the whole sweep and write the same file: refuse, and name
+  // the program that spreads it.
+  if (wanted && started_by_launcher()) {
+#ifdef MARSATT_MPI_SIBLING
+    throw std::runtime_error("started by an MPI launcher: this marsatt runs one process; use " MARSATT_MPI_SIBLING
+                             " under mpirun or srun (`mpirun -n 4 " MARSATT_MPI_SIBLING " sweep SPEC`)");
+#else
+    throw std::runtime_error("started by an MPI launcher, but marsatt was built without MPI (install "
+                             "libopenmpi-dev and rebuild: that builds marsatt-mpi)");
+#endif
+  }
 #endif
 }
 

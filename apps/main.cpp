@@ -1,4 +1,5 @@
-// marsatt: the command line. All I/O of the project lives in apps/.
+// marsatt: the command line. The studies library computes; this prints, plots and spreads a sweep
+// over MPI ranks (marsatt-mpi).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -8,24 +9,26 @@
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <thread>
 
 #include "cluster.hpp"
-#include "compare.hpp"
+#include "marsatt/studies/overrides.hpp"
+#include "marsatt/studies/scenario.hpp"
+#include "marsatt/studies/scenario_toml.hpp"
+#include "marsatt/studies/sweep_runner.hpp"
+#include "marsatt/studies/sweep_summary.hpp"
+#include "marsatt/studies/tasks.hpp"
+#include "marsatt/studies/validate.hpp"
 #include "output.hpp"
-#include "scenario_toml.hpp"
-#include "overrides.hpp"
-#include "scenario.hpp"
-#include "sweep.hpp"
-#include "tasks.hpp"
-#include "validate.hpp"
+#include "reports.hpp"
 
 using namespace marsatt;
 using namespace marsatt::app;
 
 namespace {
 
-// The command-line face of the overrides (apps/overrides.hpp).
+// The command-line face of the overrides (marsatt/studies/overrides.hpp).
 void add_overrides(CLI::App* cmd, Overrides& o) {
   if (!o.runs_two)
     cmd->add_option("--integrator", o.integrator,
@@ -260,7 +263,14 @@ int cmd_sweep(const Cluster& cluster, const SweepOptions& o) {
 
 int main(int argc, char** argv) {
   // MPI starts before anything else reads argv, and only for a sweep under mpirun or srun.
-  const Cluster cluster(argc, argv, argc > 1 && std::string(argv[1]) == "sweep");
+  std::optional<Cluster> started;
+  try {
+    started.emplace(argc, argv, argc > 1 && std::string(argv[1]) == "sweep");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "marsatt: error: %s\n", e.what());
+    return 2;
+  }
+  const Cluster& cluster = *started;
   CLI::App app{
       "marsatt: a high-accuracy attitude propagator for a nano-satellite in low Mars orbit.\n"
       "One right-hand side, five integrators: rk4 (the course's reference), erk (native fixed-step\n"

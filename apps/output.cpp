@@ -15,7 +15,6 @@
 #include <optional>
 
 #include "marsatt/kinematics.hpp"
-#include "scenario.hpp"
 
 namespace marsatt::app {
 

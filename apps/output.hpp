@@ -5,8 +5,11 @@
 #include <vector>
 
 #include "marsatt/simulation.hpp"
+#include "marsatt/studies/scenario.hpp"
 
 namespace marsatt::app {
+
+using namespace marsatt::studies;
 
 /// Writes text to path atomically; throws InputError naming the path when it cannot.
 void write_file_atomically(const std::string& path, const std::string& text);

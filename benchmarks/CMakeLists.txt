@@ -2,8 +2,8 @@ find_package(benchmark REQUIRED)
 
 # Google Benchmark timings: RHS, RK4 step, CVODE step (adapter and bare C API), full missions.
 add_executable(bench_timing timing.cpp)
-target_link_libraries(bench_timing PRIVATE marsatt benchmark::benchmark Boost::headers SUNDIALS::cvode SUNDIALS::arkode
-                      SUNDIALS::nvecserial)
+target_link_libraries(bench_timing PRIVATE marsatt benchmark::benchmark Boost::headers SUNDIALS::cvode_static
+                      SUNDIALS::arkode_static SUNDIALS::nvecserial_static fmt::fmt-header-only)
 target_compile_definitions(bench_timing PRIVATE MARSATT_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 
 if(MARSATT_BUILD_TESTS)
@@ -14,7 +14,7 @@ endif()
 # The studies: each writes CSV, a PNG and a Markdown fragment into docs/results (--out DIR).
 foreach(study conservation work_precision reference_rate exact_solution)
   add_executable(study_${study} ${study}.cpp)
-  target_link_libraries(study_${study} PRIVATE marsatt marsatt_app)
+  target_link_libraries(study_${study} PRIVATE marsatt_studies fmt::fmt-header-only)
   target_compile_definitions(study_${study} PRIVATE MARSATT_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
   if(MARSATT_BUILD_TESTS)
     add_test(NAME study_${study}_quick COMMAND study_${study} --quick --out ${CMAKE_CURRENT_BINARY_DIR}/quick)
@@ -26,4 +26,18 @@ target_include_directories(study_exact_solution PRIVATE ${PROJECT_SOURCE_DIR}/te
 if(MARSATT_BUILD_TESTS)
   add_test(NAME study_quick_dir COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/quick)
   set_tests_properties(study_quick_dir PROPERTIES FIXTURES_SETUP quickdir)
+endif()
+
+# Start-up: a paired whole-process timer and its hello-world baseline (benchmarks/startup.sh).
+add_executable(startup_timer startup_timer.cpp)
+add_executable(startup_hello startup_hello.cpp)
+if(TARGET MPI::MPI_CXX)
+  add_executable(startup_hello_mpi startup_hello.cpp)
+  target_link_libraries(startup_hello_mpi PRIVATE MPI::MPI_CXX)
+  target_link_options(startup_hello_mpi PRIVATE -Wl,--no-as-needed)
+endif()
+if(MARSATT_BUILD_TESTS)
+  add_test(NAME startup_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/startup.sh ${PROJECT_BINARY_DIR}
+           ${CMAKE_CURRENT_BINARY_DIR}/quick/startup.txt 3)
+  set_tests_properties(startup_quick PROPERTIES FIXTURES_REQUIRED quickdir)
 endif()

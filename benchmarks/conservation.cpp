@@ -131,7 +131,7 @@ int main(int argc, char** argv) try {
       const std::string name(integrator_name(sr.kind));
       const IntegratorConfig ic = make_config(sr.kind, sr.method, setting);
       plots += fmt::format("{}{} skip 1 u (strcol(1) eq '{}' && strcol(2) eq '{}' && $3 == {} && $4 == {} ? $5 : 1/0):(${} > 0 ? ${} : 1/0) w l lw 1.5 t '{} {}'",
-                           first ? "" : ", ", first ? app::gnuplot_quoted(args.out_dir + "/conservation_series.csv") : "''",
+                           first ? "" : ", ", first ? quoted(args.out_dir + "/conservation_series.csv") : "''",
                            name, sr.method, g(setting), g(tf), col, col, series_name(ic), setting_label(ic, setting));
       first = false;
     }

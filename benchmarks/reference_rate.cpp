@@ -48,7 +48,7 @@ set xlabel 'h [s]'
 set ylabel 'max |error| [rad/s]'
 plot {0} skip 1 u (strcol(1) eq 'forward' ? $2 : 1/0):3 w lp pt 7 t 'forward (O(h) + O(eps/h))', \
      '' skip 1 u (strcol(1) eq 'central' ? $2 : 1/0):3 w lp pt 5 t 'central (O(h^2) + O(eps/h))'
-)", app::gnuplot_quoted(args.out_dir + "/reference_rate.csv")));
+)", quoted(args.out_dir + "/reference_rate.csv")));
 
   // Closed loop: GMO pointing alone for 400 s (Task 10), each rate method, RK4 and CVODE.
   SimulationConfig cfg;

@@ -12,7 +12,6 @@
 #include <vector>
 
 #include "marsatt/integrators.hpp"
-#include "output.hpp"
 
 namespace marsatt::study {
 
@@ -63,14 +62,46 @@ inline double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-inline void write(const Args& a, const std::string& name, const std::string& text) {
-  app::write_file_atomically(a.out_dir + "/" + name, text);
-  std::fprintf(stderr, "  wrote %s/%s\n", a.out_dir.c_str(), name.c_str());
+/// A name for gnuplot, in single quotes (a quote inside doubled).
+inline std::string quoted(const std::string& text) {
+  std::string q = "'";
+  for (char c : text) q += c == '\'' ? std::string("''") : std::string(1, c);
+  return q + "'";
 }
 
-inline void plot(const Args& a, const std::string& name, const std::string& script) {
-  app::run_gnuplot(script, a.out_dir + "/" + name);
-  std::fprintf(stderr, "  wrote %s/%s\n", a.out_dir.c_str(), name.c_str());
+/// Moves a finished temporary into place, or stops the study with the reason.
+inline void commit(const std::string& tmp, const std::string& path) {
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error(path + ": cannot write it");
+  }
+}
+
+/// Writes out_dir/name whole (through a temporary beside it), so no half-written file is left.
+inline void write(const Args& a, const std::string& name, const std::string& text) {
+  const std::string path = a.out_dir + "/" + name, tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    if (!out) throw std::runtime_error(path + ": cannot write it");
+  }
+  commit(tmp, path);
+  std::fprintf(stderr, "  wrote %s\n", path.c_str());
+}
+
+/// Draws out_dir/name with gnuplot; the script names its output @OUT@.
+inline void plot(const Args& a, const std::string& name, std::string script) {
+  const std::string path = a.out_dir + "/" + name, tmp = path + ".tmp";
+  for (std::size_t p; (p = script.find("@OUT@")) != std::string::npos;) script.replace(p, 5, quoted(tmp));
+  std::FILE* gp = ::popen("gnuplot", "w");
+  if (gp == nullptr) throw std::runtime_error(path + ": cannot start gnuplot (apt-get install gnuplot-nox)");
+  std::fwrite(script.data(), 1, script.size(), gp);
+  if (::pclose(gp) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error(path + ": gnuplot failed to draw it");
+  }
+  commit(tmp, path);
+  std::fprintf(stderr, "  wrote %s\n", path.c_str());
 }
 
 // Shortest round-trip text of a double.
@@ -177,7 +208,7 @@ inline std::string plot_series(const std::string& path, const std::vector<Series
     const std::string kind(integrator_name(s.kind));
     const std::string title = s.method.empty() ? kind : kind + " " + s.method;
     out += fmt::format("{}{} skip 1 u (strcol({}) eq '{}' && strcol({}) eq '{}' && {} ? {} : 1/0):{} w lp pt {} t '{}'",
-                       i ? ", " : "", i ? "''" : app::gnuplot_quoted(path), kind_col, kind, kind_col + 1, s.method,
+                       i ? ", " : "", i ? "''" : quoted(path), kind_col, kind, kind_col + 1, s.method,
                        filter, x, y, points[i % 10], title);
   }
   return out;

@@ -21,8 +21,37 @@ add_library(marsatt
 target_include_directories(marsatt PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # Boost is header-only and used inside src/ only: it stays out of the installed package.
-target_link_libraries(marsatt PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:Boost::headers> fmt::fmt)
+target_link_libraries(marsatt PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:Boost::headers> fmt::fmt-header-only)
 set_target_properties(marsatt PROPERTIES EXPORT_NAME marsatt)
 # Only src/integrators sees SUNDIALS (the adapters and the Butcher tables); the rest of the
 # library is plain C++ and Eigen.
-target_link_libraries(marsatt PRIVATE SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial)
+# Linked statically: a program that uses marsatt loads no SUNDIALS shared library at start-up.
+target_link_libraries(marsatt PRIVATE SUNDIALS::cvode_static SUNDIALS::arkode_static SUNDIALS::nvecserial_static)
+
+# The studies library (marsatt::studies): scenario files, the capstone's tasks, compare, sweep
+# and validate, above the core. It parses text and reads and writes the files it is handed; it
+# prints nothing, runs no gnuplot and knows no MPI. Every front (the CLI, Python, the
+# benchmarks) stands on it.
+add_library(marsatt_studies
+  studies/scenario.cpp
+  studies/overrides.cpp
+  studies/tasks.cpp
+  studies/compare.cpp
+  studies/sweep_spec.cpp
+  studies/sweep_runner.cpp
+  studies/sweep_summary.cpp
+  studies/trajectory.cpp
+  studies/validate.cpp
+  studies/diagnosis.cpp
+  studies/validate_report.cpp
+  studies/toml_impl.cpp
+)
+target_include_directories(marsatt_studies PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# toml++ and nlohmann_json are header-only here (their types are in the studies' headers); toml++'s
+# implementation is compiled once, in toml_impl.cpp. fmt is header-only too: the CLI loads no
+# shared library beyond the C++ runtime.
+target_compile_definitions(marsatt_studies PUBLIC TOML_HEADER_ONLY=0)
+target_link_libraries(marsatt_studies PUBLIC marsatt nlohmann_json::nlohmann_json Threads::Threads
+                      PRIVATE fmt::fmt-header-only)
+set_target_properties(marsatt_studies PROPERTIES EXPORT_NAME studies)

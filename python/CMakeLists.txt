@@ -3,7 +3,7 @@
 # and after `cmake --install` from <prefix>/${MARSATT_PYTHON_INSTALL_DIR}.
 pybind11_add_module(marsatt_python NO_EXTRAS marsatt_module.cpp)  # no LTO: a faster build, the same speed
 set_target_properties(marsatt_python PROPERTIES OUTPUT_NAME marsatt LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(marsatt_python PRIVATE marsatt_app)
+target_link_libraries(marsatt_python PRIVATE marsatt_studies)
 install(TARGETS marsatt_python LIBRARY DESTINATION ${MARSATT_PYTHON_INSTALL_DIR} COMPONENT python)
 
 if(MARSATT_BUILD_TESTS)

@@ -10,19 +10,20 @@
 #include <thread>
 #include <vector>
 
-#include "compare.hpp"
 #include "marsatt/integrators.hpp"
 #include "marsatt/kinematics.hpp"
 #include "marsatt/simulation.hpp"
-#include "overrides.hpp"
-#include "scenario.hpp"
-#include "scenario_toml.hpp"
-#include "sweep.hpp"
-#include "tasks.hpp"
+#include "marsatt/studies/compare.hpp"
+#include "marsatt/studies/overrides.hpp"
+#include "marsatt/studies/scenario.hpp"
+#include "marsatt/studies/scenario_toml.hpp"
+#include "marsatt/studies/sweep_runner.hpp"
+#include "marsatt/studies/sweep_summary.hpp"
+#include "marsatt/studies/tasks.hpp"
 
 namespace py = pybind11;
 using namespace marsatt;
-using namespace marsatt::app;
+using namespace marsatt::studies;
 
 namespace {
 

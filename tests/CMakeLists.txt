@@ -16,7 +16,7 @@ add_executable(marsatt_tests
   test_sinks.cpp
   test_sweep.cpp
 )
-target_link_libraries(marsatt_tests PRIVATE marsatt marsatt_app Catch2::Catch2)
+target_link_libraries(marsatt_tests PRIVATE marsatt_studies marsatt_cli_parts Catch2::Catch2)
 # GCC 12 with the sanitizers warns about std::regex inside Catch2's own main (a known false
 # positive of -Wmaybe-uninitialized in libstdc++), not about our code.
 set_source_files_properties(test_main.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
@@ -27,8 +27,8 @@ add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_
          ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
 # End-to-end tests of `marsatt sweep` (threads, MPI ranks when built with MPI, bad specs).
-if(MARSATT_WITH_MPI AND MPI_CXX_FOUND)
-  set(marsatt_sweep_mpi ON)
+if(TARGET marsatt_mpi)
+  set(marsatt_sweep_mpi $<TARGET_FILE:marsatt_mpi>)
 else()
   set(marsatt_sweep_mpi OFF)
 endif()

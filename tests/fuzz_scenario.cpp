@@ -11,13 +11,13 @@
 #include <string>
 
 #include "marsatt/simulation.hpp"
-#include "scenario.hpp"
+#include "marsatt/studies/scenario.hpp"
 
 namespace {
 
 // The scenario's run, shortened so that one input costs milliseconds: at most 20 control
 // periods and 2000 fixed steps (rk4, erk, splitting), and a step budget of 20 000 (cvode, arkode).
-void short_run(const marsatt::app::Scenario& s) {
+void short_run(const marsatt::studies::Scenario& s) {
   marsatt::SimulationConfig cfg = s.simulation();
   marsatt::IntegratorConfig ic = s.integrator_config();
   cfg.final_time_s = std::min({cfg.final_time_s, 20.0 * cfg.control_period_s, 2000.0 * ic.rk4.dt_s});
@@ -34,16 +34,16 @@ void short_run(const marsatt::app::Scenario& s) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  marsatt::app::Scenario s;
+  marsatt::studies::Scenario s;
   try {
-    s = marsatt::app::parse_scenario(text, "fuzz.toml");
-  } catch (const marsatt::app::InputError& e) {
+    s = marsatt::studies::parse_scenario(text, "fuzz.toml");
+  } catch (const marsatt::studies::InputError& e) {
     if (std::string(e.what()).empty()) __builtin_trap();  // an error must say something
     return 0;
   }
   // a loaded scenario must also dump and reload to the same text
-  const std::string dumped = marsatt::app::dump_scenario(s);
-  if (marsatt::app::dump_scenario(marsatt::app::parse_scenario(dumped, "dump.toml")) != dumped) __builtin_trap();
+  const std::string dumped = marsatt::studies::dump_scenario(s);
+  if (marsatt::studies::dump_scenario(marsatt::studies::parse_scenario(dumped, "dump.toml")) != dumped) __builtin_trap();
   try {
     short_run(s);
   } catch (const std::runtime_error& e) {  // numerical faults and solver failures name themselves

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end tests of `marsatt sweep`: byte-identical files for any thread or rank count, no
 # file after a failure or an interrupt, and one clear line for every bad spec.
-#   sweep_test.sh MARSATT DATA_DIR MPI(ON|OFF)
+#   sweep_test.sh MARSATT DATA_DIR MARSATT_MPI|OFF   (marsatt-mpi, when built with MPI)
 set -uo pipefail
 bin=$1
 data=$2
@@ -41,18 +41,24 @@ grep -q "grid point 2/2: integrator.dt_s = 0.25: 24 cases" "$tmp/summary" || fai
 grep -q "48 cases in .* s wall" "$tmp/summary" || fail "summary lacks the wall time and throughput"
 
 # 2. two MPI ranks on this machine: the same bytes again
-if [ "$mpi" = ON ]; then
+if [ "$mpi" != OFF ]; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
-  mpirun -np 2 "$bin" sweep "$tmp/spec.toml" --out "$tmp/m2.csv" > "$tmp/msummary" 2> "$tmp/merr" ||
+  # the one-process marsatt under a launcher refuses, naming marsatt-mpi
+  mpirun -np 1 "$bin" sweep "$tmp/spec.toml" --out "$tmp/m1.csv" > /dev/null 2> "$tmp/merr" &&
+    fail "marsatt (no MPI) under mpirun: exit 0"
+  grep -q "marsatt: error: started by an MPI launcher: this marsatt runs one process; use marsatt-mpi" "$tmp/merr" ||
+    fail "marsatt (no MPI) under mpirun did not name marsatt-mpi: $(head -1 "$tmp/merr")"
+  [ ! -e "$tmp/m1.csv" ] || fail "marsatt (no MPI) under mpirun wrote its output"
+  mpirun -np 2 "$mpi" sweep "$tmp/spec.toml" --out "$tmp/m2.csv" > "$tmp/msummary" 2> "$tmp/merr" ||
     fail "mpirun -np 2: $(tail -3 "$tmp/merr")"
   cmp -s "$tmp/t1.csv" "$tmp/m2.csv" || fail "2 MPI ranks wrote a different file from 1 thread"
   grep -q "x 2 ranks" "$tmp/msummary" || fail "the MPI run did not say it used 2 ranks"
   # 3 ranks (uneven shares) gathering in messages of 7 numbers: the same bytes (the gather used
   # to be one MPI_Gatherv with int counts, refused past 2^31 - 1 numbers after every case ran)
-  MARSATT_MPI_GATHER_CHUNK=7 mpirun -np 3 "$bin" sweep "$tmp/spec.toml" --out "$tmp/m3.csv" > /dev/null 2> "$tmp/merr" ||
+  MARSATT_MPI_GATHER_CHUNK=7 mpirun -np 3 "$mpi" sweep "$tmp/spec.toml" --out "$tmp/m3.csv" > /dev/null 2> "$tmp/merr" ||
     fail "mpirun -np 3 in chunks: $(tail -3 "$tmp/merr")"
   cmp -s "$tmp/t1.csv" "$tmp/m3.csv" || fail "3 MPI ranks gathering in chunks wrote a different file"
-  mpirun -np 2 "$bin" sweep "$data/bad_sweep/zero_cases.toml" > /dev/null 2> "$tmp/merr" && fail "mpirun: bad spec exit 0"
+  mpirun -np 2 "$mpi" sweep "$data/bad_sweep/zero_cases.toml" > /dev/null 2> "$tmp/merr" && fail "mpirun: bad spec exit 0"
   [ "$(grep -c "marsatt: error" "$tmp/merr")" -eq 1 ] || fail "mpirun: the error was not printed once"
 else
   echo "note: marsatt was built without MPI; the rank comparison is skipped"

@@ -16,8 +16,8 @@
 #include "helpers.hpp"
 #include "marsatt/kinematics.hpp"
 #include "output.hpp"
-#include "scenario.hpp"
-#include "tasks.hpp"
+#include "marsatt/studies/scenario.hpp"
+#include "marsatt/studies/tasks.hpp"
 
 using namespace marsatt;
 using namespace marsatt::app;

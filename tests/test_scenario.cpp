@@ -4,10 +4,10 @@
 
 #include "helpers.hpp"
 #include "marsatt/integrators/rk4.hpp"
-#include "scenario.hpp"
+#include "marsatt/studies/scenario.hpp"
 
 using namespace marsatt;
-using namespace marsatt::app;
+using namespace marsatt::studies;
 
 TEST_CASE("the dumped default scenario loads back to the same configuration", "[scenario]") {
   const Scenario def;

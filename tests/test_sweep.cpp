@@ -7,10 +7,11 @@
 #include "helpers.hpp"
 #include "marsatt/kinematics.hpp"
 #include "marsatt/random.hpp"
-#include "sweep.hpp"
+#include "marsatt/studies/sweep_runner.hpp"
+#include "marsatt/studies/sweep_summary.hpp"
 
 using namespace marsatt;
-using namespace marsatt::app;
+using namespace marsatt::studies;
 
 namespace {
 

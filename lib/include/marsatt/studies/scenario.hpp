@@ -8,7 +8,7 @@
 #include "marsatt/integrators.hpp"
 #include "marsatt/simulation.hpp"
 
-namespace marsatt::app {
+namespace marsatt::studies {
 
 /// A bad scenario or option: the message is one line that names the key (and line, if known).
 class InputError : public std::runtime_error {
@@ -83,6 +83,10 @@ struct Scenario {
   InputError error(const std::string& key, const std::string& what) const;
 };
 
+/// The scenario's integrator settings for "KIND[:METHOD]" (rk4, erk:fehlberg8, cvode:bdf),
+/// validated; option names the command-line option for messages. Throws InputError.
+IntegratorConfig integrator_spec(Scenario scenario, const std::string& spec, const std::string& option);
+
 /// Loads a scenario file over the defaults. Throws InputError ("file:line: key: what").
 Scenario load_scenario(const std::string& path);
 /// Parses scenario text (name is used in messages). Throws InputError.
@@ -90,4 +94,4 @@ Scenario parse_scenario(const std::string& text, const std::string& name);
 /// The scenario as commented TOML that loads back to the same values.
 std::string dump_scenario(const Scenario& s);
 
-}  // namespace marsatt::app
+}  // namespace marsatt::studies

@@ -1,8 +1,8 @@
-#include "overrides.hpp"
+#include "marsatt/studies/overrides.hpp"
 
 #include <fmt/format.h>
 
-namespace marsatt::app {
+namespace marsatt::studies {
 
 void Overrides::apply(Scenario& s) const {
   // A value from the command line replaces the file's: its line no longer says where it came from.
@@ -52,4 +52,4 @@ Scenario scenario_with(const std::string& path, const Overrides& o) {
   return s;
 }
 
-}  // namespace marsatt::app
+}  // namespace marsatt::studies

@@ -3,9 +3,9 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "scenario.hpp"
+#include "marsatt/studies/scenario.hpp"
 
-namespace marsatt::app {
+namespace marsatt::studies {
 
 /// Computes every task on the scenario's geometry and spacecraft with the given integrator
 /// settings (Tasks 7-11 integrate; Tasks 1-6 are closed form).
@@ -13,4 +13,4 @@ nlohmann::ordered_json compute_tasks(const Scenario& scenario);
 /// The same document as a readable table.
 std::string tasks_table(const nlohmann::ordered_json& tasks);
 
-}  // namespace marsatt::app
+}  // namespace marsatt::studies

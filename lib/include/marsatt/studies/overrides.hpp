@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "scenario.hpp"
+#include "marsatt/studies/scenario.hpp"
 
-namespace marsatt::app {
+namespace marsatt::studies {
 
 // Command-line overrides of the scenario's integrator and control settings.
 struct Overrides {
@@ -26,4 +26,4 @@ struct Overrides {
 /// The scenario at path (empty: the built-in mission) with the overrides applied.
 Scenario scenario_with(const std::string& path, const Overrides& o);
 
-}  // namespace marsatt::app
+}  // namespace marsatt::studies

@@ -1,5 +1,5 @@
-#include "scenario.hpp"
-#include "scenario_toml.hpp"
+#include "marsatt/studies/scenario.hpp"
+#include "marsatt/studies/scenario_toml.hpp"
 
 #include <fmt/format.h>
 
@@ -13,7 +13,7 @@
 
 #include "marsatt/errors.hpp"
 
-namespace marsatt::app {
+namespace marsatt::studies {
 
 namespace {
 
@@ -126,6 +126,8 @@ std::string toml_float(double v) {
 }
 
 
+}  // namespace
+
 double read_number(const toml::node& n, const std::string& at) {
   std::optional<double> v;
   if (n.is_integer()) v = static_cast<double>(n.as_integer()->get());
@@ -134,6 +136,8 @@ double read_number(const toml::node& n, const std::string& at) {
   if (!std::isfinite(*v)) throw InputError(at + ": must be a finite number, got " + num(*v));
   return *v;
 }
+
+namespace {
 
 void check_value(double v, Check c, const std::string& at) {
   if (c == Check::positive && !(v > 0.0)) throw InputError(at + ": must be > 0, got " + num(v));
@@ -523,6 +527,21 @@ IntegratorConfig Scenario::integrator_config() const {
   return c;
 }
 
+IntegratorConfig integrator_spec(Scenario scenario, const std::string& spec, const std::string& option) {
+  const auto colon = spec.find(':');
+  const std::string kind = spec.substr(0, colon);
+  if (!integrator_from_name(kind))
+    throw InputError(fmt::format("{}: \"{}\" is not an integrator (rk4, erk, cvode, arkode, splitting)", option, kind));
+  if (kind != scenario.integrator) scenario.method.reset();  // the file's method belonged to its integrator
+  scenario.integrator = kind;
+  if (colon != std::string::npos) scenario.method = spec.substr(colon + 1);
+  try {
+    return scenario.integrator_config();
+  } catch (const InputError& e) {
+    throw InputError(option + " " + spec + ": " + e.what());
+  }
+}
+
 InputError Scenario::error(const std::string& key, const std::string& what) const {
   const auto line = key_lines.find(key);
   if (line != key_lines.end() && !source.empty())
@@ -530,4 +549,4 @@ InputError Scenario::error(const std::string& key, const std::string& what) cons
   return InputError(fmt::format("{}: {}", key, what));
 }
 
-}  // namespace marsatt::app
+}  // namespace marsatt::studies

@@ -1,5 +1,5 @@
 #pragma once
-// marsatt validate: someone else's RK4 trajectory against the converged solution of the same
+// marsatt validate, the comparison and the diagnosis: someone else's RK4 trajectory against the converged solution of the same
 // sampled-control problem, a verdict (RK4's own truncation error, or a modelling difference),
 // and a diagnosis among the known slips of the course's problem.
 #include <map>
@@ -7,31 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "scenario.hpp"
+#include "marsatt/studies/scenario.hpp"
+#include "marsatt/studies/trajectory.hpp"
 
-namespace marsatt::app {
-
-/// Their trajectory: times, sigma_BN and (when they have it) omega_BN_B in rad/s.
-struct Trajectory {
-  std::string source;
-  std::vector<double> t;
-  std::vector<Vec3> sigma_BN;
-  std::vector<Vec3> omega_BN_B;  ///< empty without rate columns
-  std::vector<long> line;        ///< each sample's line in the file
-  double quantum = 0.0;          ///< the coarsest last printed digit of sigma (for the noise floor)
-};
-
-struct ReadOptions {
-  std::map<std::string, std::string> columns;  ///< marsatt's name -> theirs (t, sigma_BN_1, ..., omega_BN_B_3)
-  bool rate_deg_s = false;                     ///< their rates in deg/s
-};
-
-/// Parses "--columns t=time,sigma_BN_1=s1,...": InputError naming the bad entry.
-std::map<std::string, std::string> parse_column_map(const std::string& spec);
-
-/// Reads and checks their CSV against the scenario (times inside the run, increasing, finite;
-/// sigma in the short set when the scenario switches). InputError "file:line: what".
-Trajectory read_trajectory(const std::string& path, const ReadOptions& options, const Scenario& scenario);
+namespace marsatt::studies {
 
 /// The known slips of the course's problem, each a scenario option.
 struct Variant {
@@ -77,6 +56,5 @@ Scenario with_variant(Scenario s, const std::string& name, double parameter);
 std::string validation_json(const Validation& v);
 std::string validation_text(const Validation& v, const Trajectory& theirs);
 std::string validation_csv(const Validation& v, const Trajectory& theirs);
-void plot_validation(const Validation& v, const Trajectory& theirs, const std::string& png_path);
 
-}  // namespace marsatt::app
+}  // namespace marsatt::studies

@@ -4,13 +4,16 @@
 #include <toml++/toml.h>
 #include <vector>
 
-#include "scenario.hpp"
+#include "marsatt/studies/scenario.hpp"
 
-namespace marsatt::app {
+namespace marsatt::studies {
 
 /// Parses TOML text; a syntax error is an InputError "name:line: what".
 toml::table parse_toml(const std::string& text, const std::string& name);
 /// The whole file; InputError "path: cannot read the <what>" when it cannot.
+/// A TOML integer or float as a finite double; InputError "at: expected a number" otherwise.
+/// The one number reader of scenarios and sweep specs.
+double read_number(const toml::node& n, const std::string& at);
 std::string read_text_file(const std::string& path, const char* what);
 /// A scenario from a parsed table (every key checked as parse_scenario checks it), skipping
 /// one section that belongs to another reader (a sweep spec's [sweep]).
@@ -28,4 +31,4 @@ std::size_t edit_distance(const std::string& a, const std::string& b);
 /// Every scenario key as "section.key", in the file's order.
 std::vector<std::string> scenario_keys();
 
-}  // namespace marsatt::app
+}  // namespace marsatt::studies

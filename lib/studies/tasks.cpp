@@ -1,11 +1,11 @@
-#include "tasks.hpp"
+#include "marsatt/studies/tasks.hpp"
 
 #include <fmt/format.h>
 
 #include "marsatt/kinematics.hpp"
 #include "marsatt/tracking.hpp"
 
-namespace marsatt::app {
+namespace marsatt::studies {
 
 using json = nlohmann::ordered_json;
 
@@ -198,4 +198,4 @@ std::string tasks_table(const json& j) {
   return out;
 }
 
-}  // namespace marsatt::app
+}  // namespace marsatt::studies

@@ -2,13 +2,9 @@
 // marsatt compare: two integrators on one scenario, side by side.
 #include <string>
 
-#include "scenario.hpp"
+#include "marsatt/studies/scenario.hpp"
 
-namespace marsatt::app {
-
-/// The scenario's integrator settings for "KIND[:METHOD]" (rk4, erk:fehlberg8, cvode:bdf),
-/// validated; option names the command-line option for messages. Throws InputError.
-IntegratorConfig integrator_spec(Scenario scenario, const std::string& spec, const std::string& option);
+namespace marsatt::studies {
 
 /// What compare measures: each run's invariants, work and wall time, and their difference.
 struct CompareSide {
@@ -24,8 +20,4 @@ struct CompareResult {
 };
 CompareResult compare_runs(const Scenario& scenario, const IntegratorConfig& first, const IntegratorConfig& second);
 
-/// Runs both on the scenario, prints the table, writes the difference CSV when csv_path is set.
-int run_compare(const Scenario& scenario, const IntegratorConfig& first, const IntegratorConfig& second,
-                const std::string& label, const std::string& csv_path);
-
-}  // namespace marsatt::app
+}  // namespace marsatt::studies

@@ -1,0 +1,101 @@
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "output.hpp"
+#include "reports.hpp"
+
+namespace marsatt::app {
+
+namespace {
+
+std::string g(double v) { return fmt::format("{:.2g}", v); }
+
+}  // namespace
+
+void plot_sweep(const SweepSpec& spec, const std::vector<CaseResult>& results, bool with_truth,
+                const std::string& png_path) {
+  // One empirical distribution function per grid point: the fraction of cases at or below x.
+  std::string data;
+  const std::size_t n_points = spec.points.size();
+  std::string plots;
+  for (std::size_t p = 0; p < n_points; ++p) {
+    std::vector<double> v;
+    for (const auto& r : results)
+      if (static_cast<std::size_t>(r.index / spec.cases) == p)
+        v.push_back(std::max(with_truth ? r.max_attitude_error_rad : r.final_pointing_error_deg, 1e-18));
+    std::sort(v.begin(), v.end());
+    data += fmt::format("$D{} << EOD\n", p);
+    for (std::size_t i = 0; i < v.size(); ++i)
+      data += fmt::format("{} {}\n", v[i], static_cast<double>(i + 1) / static_cast<double>(v.size()));
+    data += "EOD\n";
+    std::string label;
+    for (std::size_t i = 0; i < spec.grid.size(); ++i)
+      label += fmt::format("{}{} = {}", i ? ", " : "", spec.grid[i].key, spec.point_labels[p][i]);
+    if (label.empty()) label = "all cases";
+    plots += fmt::format("{}$D{} u 1:2 w steps lw 2 t {}", p ? ", " : "", p, gnuplot_quoted(label));
+  }
+  const std::string script = data + fmt::format(R"(set terminal pngcairo size 1000,650 font ',10'
+set output @OUT@
+set title {} noenhanced
+set key bottom right noenhanced
+set grid
+set logscale x
+set format x '10^{{%L}}'
+set xlabel '{}'
+set ylabel 'fraction of cases at or below'
+set yrange [0:1.02]
+plot {}
+)",
+                                                gnuplot_quoted(fmt::format("{}: {} cases per grid point", spec.source, spec.cases)),
+                                                with_truth ? "maximum attitude error against the truth [rad]"
+                                                           : "final pointing error [deg]",
+                                                plots);
+  run_gnuplot(script, png_path);
+}
+
+void plot_validation(const Validation& v, const Trajectory& theirs, const std::string& png_path) {
+  std::string data = "$V << EOD\n";
+  for (std::size_t i = 0; i < theirs.t.size(); ++i)
+    data += fmt::format("{} {} {} {} {}\n", theirs.t[i], std::max(v.attitude_error[i], 1e-17), std::max(v.truncation[i], 1e-17),
+                        std::max(v.rk4_difference[i], 1e-17),
+                        v.best_residual.empty() ? std::nan("") : std::max(v.best_residual[i], 1e-17));
+  data += "EOD\n";
+  std::string shading;
+  for (std::size_t k = 0; k < v.intervals.size(); ++k) {
+    const Interval& in = v.intervals[k];
+    const char* color = in.mode == "sun" ? "#f0c000" : in.mode == "nadir" ? "#40a040" : "#4080e0";
+    shading += fmt::format("set object {} rect from {},graph 0 to {},graph 1 behind fc rgb '{}' fs transparent solid 0.15 noborder\n",
+                           k + 1, in.t0, in.t1, color);
+  }
+  std::string title = theirs.source + ": ";
+  if (v.consistent) {
+    title += fmt::format("consistent with RK4 at dt = {} s", v.dt_s);
+  } else {
+    title += fmt::format("a modelling difference, {}x RK4's truncation error", g(v.rk4_difference_rad / v.truncation_error_rad));
+    const auto it = std::find_if(v.variants.begin(), v.variants.end(), [&](const Variant& x) { return v.best_variant && x.name == *v.best_variant; });
+    title += it == v.variants.end() ? "; no known slip explains it"
+                                    : "; likely slip " + it->name + (it->parameter.empty() ? "" : " (" + it->parameter + ")");
+  }
+  std::string plots = "$V u 1:2 w l lw 2 lc rgb 'black' t 'theirs - truth', '' u 1:3 w l lc rgb '#808080' t 'RK4 truncation (marsatt RK4 - truth)', "
+                      "'' u 1:4 w l lc rgb '#d03030' t 'theirs - marsatt RK4'";
+  if (v.best_variant) plots += ", '' u 1:5 w l lc rgb '#3060d0' t " + gnuplot_quoted("theirs - " + *v.best_variant);
+  const std::string script = data + fmt::format(R"(set terminal pngcairo size 1100,600 font ',10'
+set output @OUT@
+set title {} noenhanced
+set key outside bottom center horizontal noenhanced
+set grid
+set xrange [0:{}]
+set logscale y
+set format y '10^{{%L}}'
+set xlabel 't [s]'
+set ylabel 'attitude difference (principal angle) [rad]'
+{}
+plot {}
+)",
+                                                gnuplot_quoted(title + "  (shading: sun, nadir, gmo)"), v.intervals.back().t1,
+                                                shading, plots);
+  run_gnuplot(script, png_path);
+}
+
+}  // namespace marsatt::app

@@ -1,0 +1,26 @@
+#pragma once
+// What the command line shows of the studies: compare's table, and the sweep's and validate's
+// plots (gnuplot). The numbers come from the studies library; this is their presentation.
+#include <string>
+#include <vector>
+
+#include "marsatt/studies/compare.hpp"
+#include "marsatt/studies/sweep_summary.hpp"
+#include "marsatt/studies/validate.hpp"
+
+namespace marsatt::app {
+
+using namespace marsatt::studies;
+
+/// Runs both on the scenario, prints the table, writes the difference CSV when csv_path is set.
+int run_compare(const Scenario& scenario, const IntegratorConfig& first, const IntegratorConfig& second,
+                const std::string& label, const std::string& csv_path);
+
+/// The distribution of the error (truth error, else the final pointing error) per grid point.
+void plot_sweep(const SweepSpec& spec, const std::vector<CaseResult>& results, bool with_truth,
+                const std::string& png_path);
+
+/// Their errors against time, log scale, the mode intervals shaded.
+void plot_validation(const Validation& v, const Trajectory& theirs, const std::string& png_path);
+
+}  // namespace marsatt::app

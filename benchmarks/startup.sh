@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Whole-process start-up of the command line against a C++ hello world: paired runs (each round
+# runs every command once, in an order that rotates), medians of the times and of the paired
+# differences. Prints the table and saves it, with the machine and build type.
+#   benchmarks/startup.sh [BUILD_DIR (build)] [OUT (docs/results/startup.txt)] [ROUNDS (31)]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build}
+out=${2:-docs/results/startup.txt}
+rounds=${3:-31}
+timer=$build/benchmarks/startup_timer
+for f in "$timer" "$build/benchmarks/startup_hello" "$build/apps/marsatt"; do
+  [ -x "$f" ] || { echo "benchmarks/startup.sh: $f is not built (scripts/dev build)" >&2; exit 2; }
+done
+commands=("hello=$build/benchmarks/startup_hello"
+          "marsatt_version=$build/apps/marsatt --version"
+          "marsatt_run=$build/apps/marsatt run"
+          "marsatt_tasks=$build/apps/marsatt tasks")
+[ -x "$build/benchmarks/startup_hello_mpi" ] && commands+=("hello_linked_to_mpi=$build/benchmarks/startup_hello_mpi")
+[ -x "$build/apps/marsatt-mpi" ] && commands+=("marsatt-mpi_version=$build/apps/marsatt-mpi --version")
+tmp=$(mktemp)
+trap 'rm -f "$tmp" "$tmp.csv"' EXIT
+{
+  echo "# start-up: benchmarks/startup.sh ($(date -u +%Y-%m-%d))"
+  echo "# machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) cores, $(uname -r)"
+  echo "# build: $(grep -m1 CMAKE_BUILD_TYPE: "$build/CMakeCache.txt" | cut -d= -f2), shared libraries of marsatt: $(ldd "$build/apps/marsatt" | grep -c '=>')"
+  "$timer" --rounds "$rounds" --csv "$tmp.csv" "${commands[@]}"
+} > "$tmp"
+cat "$tmp"
+mkdir -p "$(dirname "$out")"
+mv "$tmp" "$out"
+cp "$tmp.csv" "${out%.txt}.csv"
+echo "wrote $out and ${out%.txt}.csv" >&2

@@ -1,0 +1,160 @@
+#include "marsatt/studies/validate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <future>
+
+#include "marsatt/integrators.hpp"
+#include "marsatt/kinematics.hpp"
+#include "validate_runs.hpp"
+
+namespace marsatt::studies {
+
+namespace detail {
+
+// Each time's state, as a run of the scenario makes it. The control grid comes from the run
+// itself (a sample every control period); a time between two control updates is reached by the
+// same integrator from the last update with the torque held, the step sequence it would take.
+struct GridSink final : SampleSink {
+  std::vector<double> t;
+  std::vector<State> x;
+  std::vector<Vec3> u;
+  std::vector<Mode> mode;
+  void begin(long long n) override {
+    const auto m = static_cast<std::size_t>(n);
+    t.reserve(m);
+    x.reserve(m);
+    u.reserve(m);
+    mode.reserve(m);
+  }
+  void record(const Sample& s) override {
+    t.push_back(s.t);
+    x.push_back(s.x);
+    u.push_back(s.u_B);
+    mode.push_back(s.mode);
+  }
+};
+
+Run run_at(const Scenario& s, const std::vector<double>& times) {
+  SimulationConfig cfg = s.simulation();
+  cfg.output_interval_s = cfg.control_period_s;
+  const IntegratorConfig ic = s.integrator_config();
+  const RigidBody body(cfg.inertia_B);
+  auto integ = make_integrator(ic, body);
+  GridSink grid;
+  const SimulationResult r = simulate(cfg, *integ, &grid);
+  Run out;
+  out.switches = r.mode_switches;
+  out.x.reserve(times.size());
+  out.mode.reserve(times.size());
+  const double tc = cfg.control_period_s;
+  std::unique_ptr<Integrator> side;
+  for (double t : times) {
+    auto k = static_cast<std::size_t>(std::min<double>(std::floor(t / tc + 1e-9), static_cast<double>(grid.t.size() - 1)));
+    if (std::abs(grid.t[k] - t) <= 1e-9 * std::max(1.0, t)) {
+      out.x.push_back(grid.x[k]);
+    } else {
+      if (!side) side = make_integrator(ic, body);
+      side->reset(grid.t[k], grid.x[k]);
+      side->hold_input(grid.u[k]);
+      side->advance(t);
+      out.x.push_back(side->state());
+    }
+    out.mode.push_back(grid.mode[k]);
+  }
+  return out;
+}
+
+double angle(const Vec3& a, const Vec3& b) { return mrp_principal_angle(sub_mrp(a, b)); }
+
+// The attitude error: the principal angle, whichever MRP set each side holds.
+std::vector<double> attitude_errors(const std::vector<Vec3>& theirs, const std::vector<State>& ours) {
+  std::vector<double> d(theirs.size());
+  for (std::size_t i = 0; i < d.size(); ++i) d[i] = angle(theirs[i], ours[i].head<3>());
+  return d;
+}
+
+// The difference of two runs of one problem: the principal angle when both hold the same MRP
+// set, else the distance between the two sets' vectors (~1 to 2): a run that switches at other
+// times, or never, differs from one that switches at |sigma| = 1 even when the attitude agrees.
+std::vector<double> differences(const std::vector<Vec3>& theirs, const std::vector<State>& ours) {
+  std::vector<double> d(theirs.size());
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    const Vec3 s = ours[i].head<3>();
+    const double gap = (theirs[i] - s).norm();
+    const bool same_set = gap <= (theirs[i] - mrp_shadow(s)).norm();
+    d[i] = same_set ? angle(theirs[i], s) : gap;
+  }
+  return d;
+}
+
+double max_of(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); }
+
+}  // namespace detail
+
+using namespace detail;
+
+Validation validate(const Scenario& scenario, const Trajectory& theirs, double dt_s) {
+  Validation v;
+  v.dt_s = dt_s;
+  Scenario base = scenario;
+  base.integrator = "rk4";
+  base.method.reset();
+  base.dt_s = dt_s;
+  base.key_lines.clear();
+  (void)base.integrator_config();
+  // The truth: erk fehlberg8 at an eighth of the control period (the mission's converged run,
+  // 4e-14 from the same at h/16).
+  Scenario truth_s = base;
+  truth_s.integrator = "erk";
+  truth_s.method = "fehlberg8";
+  truth_s.dt_s = scenario.control_period_s / 8.0;
+  auto truth_job = std::async(std::launch::async, [&] { return run_at(truth_s, theirs.t); });
+  const Run rk4 = run_at(base, theirs.t);
+  const Run truth = truth_job.get();
+  v.attitude_error = attitude_errors(theirs.sigma_BN, truth.x);
+  v.rk4_difference = differences(theirs.sigma_BN, rk4.x);
+  v.truncation.resize(theirs.t.size());
+  for (std::size_t i = 0; i < theirs.t.size(); ++i) v.truncation[i] = angle(rk4.x[i].head<3>(), truth.x[i].head<3>());
+  for (Mode m : truth.mode) v.modes.emplace_back(mode_name(m));
+  const auto worst = std::max_element(v.attitude_error.begin(), v.attitude_error.end());
+  v.max_attitude_error_rad = *worst;
+  v.max_at_s = theirs.t[static_cast<std::size_t>(worst - v.attitude_error.begin())];
+  if (!theirs.omega_BN_B.empty()) {
+    v.rate_error.resize(theirs.t.size());
+    for (std::size_t i = 0; i < theirs.t.size(); ++i) v.rate_error[i] = (theirs.omega_BN_B[i] - truth.x[i].tail<3>()).norm();
+    v.max_rate_error_rad_s = max_of(v.rate_error);
+  }
+  v.truncation_error_rad = max_of(v.truncation);
+  v.rk4_difference_rad = max_of(v.rk4_difference);
+  // RK4 at dt, written by other code: roundoff (the independent solution in tests/independent
+  // differs by 1.3e-15 over the mission; the floor is a thousand times that), the printed digits
+  // (an MRP off by q in each component is ~4 sqrt(3) q in angle, three times that), and a
+  // thousandth of RK4's own truncation error.
+  v.tolerance_rad = std::max({2e-12, 3.0 * 4.0 * std::sqrt(3.0) * theirs.quantum, 1e-3 * v.truncation_error_rad});
+  v.consistent = v.rk4_difference_rad <= v.tolerance_rad;
+
+  // The mode intervals, from the truth's timeline.
+  const double tf = scenario.final_time_s;
+  for (std::size_t k = 0; k < truth.switches.size(); ++k) {
+    Interval in{truth.switches[k].t, k + 1 < truth.switches.size() ? truth.switches[k + 1].t : tf,
+                std::string(mode_name(truth.switches[k].mode))};
+    for (std::size_t i = 0; i < theirs.t.size(); ++i) {
+      const double t = theirs.t[i];
+      const bool inside = t >= in.t0 && (t < in.t1 || (k + 1 == truth.switches.size() && t <= in.t1));
+      if (!inside) continue;
+      if (v.attitude_error[i] > in.max_error_rad) in.max_error_rad = v.attitude_error[i], in.max_at_s = t;
+      in.max_rk4_difference_rad = std::max(in.max_rk4_difference_rad, v.rk4_difference[i]);
+    }
+    v.intervals.push_back(in);
+  }
+  for (std::size_t k = 0; k < v.intervals.size() && !v.consistent; ++k)
+    if (v.intervals[k].max_rk4_difference_rad > v.tolerance_rad) {
+      v.first_interval = k;
+      break;
+    }
+  diagnose(v, scenario, base, theirs);
+  return v;
+}
+
+}  // namespace marsatt::studies
