@@ -28,6 +28,27 @@ using namespace marsatt::app;
 
 namespace {
 
+// Number checks with one-line messages: CLI11's own ranges print their bound, 1.797e308, as a
+// 309-digit integer. "--threads: must be >= 0, got -1" (the option's name comes from CLI11).
+CLI::Validator at_least_zero() {
+  return CLI::Validator(
+      [](std::string& v) -> std::string {
+        double x = 0.0;
+        if (!CLI::detail::lexical_cast(v, x) || !(x >= 0.0)) return "must be ≥ 0, got " + v;
+        return {};
+      },
+      "≥ 0");
+}
+CLI::Validator above_zero() {
+  return CLI::Validator(
+      [](std::string& v) -> std::string {
+        double x = 0.0;
+        if (!CLI::detail::lexical_cast(v, x) || !(x > 0.0)) return "must be > 0, got " + v;
+        return {};
+      },
+      "> 0");
+}
+
 // The command-line face of the overrides (marsatt/studies/overrides.hpp).
 void add_overrides(CLI::App* cmd, Overrides& o) {
   if (!o.runs_two)
@@ -318,7 +339,7 @@ int main(int argc, char** argv) {
   auto* va = app.add_subcommand("validate", "Check someone else's RK4 trajectory: a verdict, and the likely slip");
   va->add_option("theirs", va_o.theirs, "their CSV: a time column, sigma_BN (and omega_BN_B) per sample")->required();
   va->add_option("scenario", va_o.scenario, "the scenario they solved (default: the capstone mission)");
-  va->add_option("--dt", va_o.dt, "the RK4 step they used [s] (default 1)")->check(CLI::PositiveNumber);
+  va->add_option("--dt", va_o.dt, "the RK4 step they used [s] (default 1)")->check(above_zero());
   va->add_option("--columns", va_o.columns,
                  "their column names: t=NAME,sigma_BN_1=NAME,... (default: marsatt's own names)");
   va->add_option("--rate-unit", va_o.rate_unit, "rad/s (default) | deg/s")->check(CLI::IsMember({"rad/s", "deg/s"}));
@@ -333,10 +354,10 @@ int main(int argc, char** argv) {
   sw->add_option("--out", sw_o.out, "write one CSV row per case");
   sw->add_option("--truth", sw_o.truth, "KIND[:METHOD] reference run per case, e.g. erk:fehlberg8; adds its attitude error");
   sw->add_option("--truth-dt", sw_o.truth_dt, "fixed-step truth step [s] (default: the control period / 8)")
-      ->check(CLI::PositiveNumber);
-  sw->add_option("--truth-rtol", sw_o.truth_rtol, "adaptive truth tolerance (default 1e-12)")->check(CLI::PositiveNumber);
+      ->check(above_zero());
+  sw->add_option("--truth-rtol", sw_o.truth_rtol, "adaptive truth tolerance (default 1e-12)")->check(above_zero());
   sw->add_option("--threads", sw_o.threads, "threads per process (default: all cores, shared among the ranks on a machine)")
-      ->check(CLI::PositiveNumber);
+      ->check(at_least_zero());
   sw->add_option("--plot", sw_o.png, "draw the error distribution per grid point (PNG, gnuplot)");
   sw->add_flag("--quiet", sw_o.quiet, "print no summary or progress");
 

@@ -5,8 +5,8 @@ bin=$1
 data=$2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+# shellcheck source=tests/lib.sh
+source "$(dirname "$0")/lib.sh"
 
 # 1. the default mission runs and reports the mode timeline, all five intervals (capstone spec)
 out=$("$bin" run) || fail "default run exited non-zero"
@@ -71,17 +71,6 @@ PY
 "$bin" tasks --json --integrator cvode --rtol 1e-12 | grep -q '"name": "cvode"' || fail "tasks with cvode"
 
 # 4. bad input: one line on stderr, non-zero exit, no output file left behind
-expect_error() {  # expect_error "what" "stderr pattern" args...
-  local what=$1 pattern=$2
-  shift 2
-  rm -f "$tmp/out.csv" "$tmp"/out.csv.tmp.*
-  "$bin" "$@" > /dev/null 2> "$tmp/err"
-  local rc=$?
-  [ "$rc" -ne 0 ] || fail "$what: exit code 0"
-  grep -q -- "$pattern" "$tmp/err" || fail "$what: stderr '$(cat "$tmp/err")' lacks '$pattern'"
-  [ "$(wc -l < "$tmp/err")" -le 3 ] || fail "$what: more than a short message on stderr"
-  ls "$tmp"/out.csv* > /dev/null 2>&1 && fail "$what: left an output file behind"
-}
 for f in "$data"/bad/*.toml; do
   want=$(sed -n 's/^# expect: //p' "$f")
   expect_error "$(basename "$f")" "$want" run "$f" --out "$tmp/out.csv"

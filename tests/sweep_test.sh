@@ -8,8 +8,8 @@ data=$2
 mpi=${3:-OFF}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+# shellcheck source=tests/lib.sh
+source "$(dirname "$0")/lib.sh"
 
 cat > "$tmp/spec.toml" <<'TOML'
 [simulation]
@@ -95,16 +95,9 @@ kill -INT "$pid"
 wait "$pid" && fail "interrupted sweep exit 0"
 ls "$tmp"/long.csv* > /dev/null 2>&1 && fail "an interrupted sweep left $(ls "$tmp"/long.csv*)"
 
-expect_error() {  # expect_error "what" "stderr pattern" args...
-  local what=$1 pattern=$2
-  shift 2
-  rm -f "$tmp"/out.csv*
-  "$bin" "$@" > /dev/null 2> "$tmp/err"
-  [ $? -ne 0 ] || fail "$what: exit code 0"
-  grep -q -- "$pattern" "$tmp/err" || fail "$what: stderr '$(cat "$tmp/err")' lacks '$pattern'"
-  [ "$(wc -l < "$tmp/err")" -eq 1 ] || fail "$what: not one line on stderr: $(cat "$tmp/err")"
-  ls "$tmp"/out.csv* > /dev/null 2>&1 && fail "$what: left an output file behind"
-}
+# option values: one line naming the option and the rule (CLI11's own range printed 1.797e308 in full)
+expect_error "--threads -1" "^marsatt: error: --threads: must be ≥ 0, got -1" sweep "$tmp/spec.toml" --threads -1 --out "$tmp/out.csv"
+expect_error "--truth-dt 0" "^marsatt: error: --truth-dt: must be > 0, got 0" sweep "$tmp/spec.toml" --truth-dt 0 --out "$tmp/out.csv"
 for f in "$data"/bad_sweep/*.toml; do
   expect_error "$(basename "$f")" "$(sed -n 's/^# expect: //p' "$f")" sweep "$f" --out "$tmp/out.csv" --quiet
 done

@@ -7,8 +7,8 @@ set -uo pipefail
 bin=$1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+# shellcheck source=tests/lib.sh
+source "$(dirname "$0")/lib.sh"
 json() {  # json FILE EXPR: prints the Python expression over the parsed object j
   python3 -c "import json, sys; j = json.load(open(sys.argv[1])); print($2)" "$1"
 }
@@ -115,17 +115,7 @@ json "$tmp/flipped.json" 'j["intervals"][1]["max_rk4_difference_rad"] == 0 and j
   grep -q True || fail "flipped: the difference is not confined to the GMO interval"
 
 # 5. bad input: one line, exit 2, no output file
-expect_error() {  # expect_error "what" "stderr pattern" args...
-  local what=$1 pattern=$2
-  shift 2
-  rm -f "$tmp"/out.csv*
-  "$bin" "$@" > /dev/null 2> "$tmp/err"
-  local rc=$?
-  [ "$rc" -eq 2 ] || fail "$what: exit code $rc"
-  grep -q -- "$pattern" "$tmp/err" || fail "$what: stderr '$(cat "$tmp/err")' lacks '$pattern'"
-  [ "$(wc -l < "$tmp/err")" -eq 1 ] || fail "$what: not one line on stderr"
-  ls "$tmp"/out.csv* > /dev/null 2>&1 && fail "$what: left an output file behind"
-}
+expect_rc=2  # bad input
 head -3 "$tmp/mine.csv" > "$tmp/ok_head.csv"
 printf '' > "$tmp/empty.csv"
 cut -d, -f1,2,3,5 "$tmp/mine.csv" > "$tmp/no_sigma3.csv"

@@ -1,0 +1,22 @@
+# Shared by the shell tests (sourced): counting failures, and the expected-error check.
+#   fail "what went wrong"                 counts one failure and prints it
+#   expect_error "what" "pattern" ARGS...  runs "$bin" ARGS: it must exit non-zero without a crash
+#                                          (exactly $expect_rc when set), print one line on stderr
+#                                          holding the grep pattern, and leave no $tmp/out.csv*
+fails=0
+fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+expect_error() {
+  local what=$1 pattern=$2
+  shift 2
+  rm -f "$tmp"/out.csv*
+  "$bin" "$@" > /dev/null 2> "$tmp/err"
+  local rc=$?
+  if [ -n "${expect_rc:-}" ]; then
+    [ "$rc" -eq "$expect_rc" ] || fail "$what: exit code $rc, expected $expect_rc"
+  else
+    [ "$rc" -ne 0 ] && [ "$rc" -lt 128 ] || fail "$what: exit code $rc"
+  fi
+  grep -q -- "$pattern" "$tmp/err" || fail "$what: stderr '$(cat "$tmp/err")' lacks '$pattern'"
+  [ "$(wc -l < "$tmp/err")" -eq 1 ] || fail "$what: not one line on stderr: $(cat "$tmp/err")"
+  ls "$tmp"/out.csv* > /dev/null 2>&1 && fail "$what: left an output file behind"
+}
