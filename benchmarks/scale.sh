@@ -51,11 +51,11 @@ t2=$(median < "$tmp/threads2")
 log "3. 1000-case RK4 mission sweep: 1 thread $t1 s, 2 threads $t2 s: speed-up $(awk -v a="$t1" -v b="$t2" 'BEGIN { printf "%.2f", a / b }')x (median of 5, interleaved)"
 log "4. 1000-case RK4 mission sweep on $(nproc) cores: $t2 s wall"
 
-if grep -q "MPI_CXX_FOUND:BOOL=TRUE\|MPI_CXX_LIB_NAMES" "$build/CMakeCache.txt" && command -v mpirun > /dev/null; then
+if [ -x "$build/apps/marsatt-mpi" ] && command -v mpirun > /dev/null; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
   for _ in 1 2 3 4 5; do
     "$bin" sweep "$tmp/sweep.toml" --threads 2 2> /dev/null | wall >> "$tmp/mt2"
-    mpirun -np 2 "$bin" sweep "$tmp/sweep.toml" 2> /dev/null | wall >> "$tmp/mpi2"
+    mpirun -np 2 "$build/apps/marsatt-mpi" sweep "$tmp/sweep.toml" 2> /dev/null | wall >> "$tmp/mpi2"
   done
   m=$(median < "$tmp/mpi2")
   t=$(median < "$tmp/mt2")

@@ -7,8 +7,10 @@ target_link_libraries(marsatt_python PRIVATE marsatt_studies)
 install(TARGETS marsatt_python LIBRARY DESTINATION ${MARSATT_PYTHON_INSTALL_DIR} COMPONENT python)
 
 if(MARSATT_BUILD_TESTS)
-  add_test(NAME python COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(python PROPERTIES ENVIRONMENT
+  # skipped (77), with the reason, where that interpreter has no pytest (python3-pytest)
+  add_test(NAME python COMMAND bash -c "\"$0\" -c 'import pytest' 2> /dev/null || { echo \"SKIP: $0 has no pytest (apt-get install python3-pytest)\"; exit 77; }; exec \"$0\" -m pytest -q -p no:cacheprovider \"$1\""
+           ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT
     "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};MARSATT_CLI=$<TARGET_FILE:marsatt_cli>;MARSATT_DATA=${PROJECT_SOURCE_DIR}/tests/data")
   add_test(NAME python_example COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/accuracy_study.py
            ${CMAKE_CURRENT_BINARY_DIR}/accuracy_study.png)

@@ -15,6 +15,7 @@ add_executable(marsatt_tests
   test_splitting.cpp
   test_sinks.cpp
   test_sweep.cpp
+  test_sweep_output.cpp
 )
 target_link_libraries(marsatt_tests PRIVATE marsatt_studies marsatt_cli_parts Catch2::Catch2)
 # GCC 12 with the sanitizers warns about std::regex inside Catch2's own main (a known false
@@ -35,12 +36,18 @@ endif()
 add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:marsatt_cli>
          ${CMAKE_CURRENT_SOURCE_DIR}/data ${marsatt_sweep_mpi})
 # AddressSanitizer reserves terabytes of address space: the test's ulimit -v check skips there.
-if(MARSATT_SANITIZE)
+if(MARSATT_SANITIZE OR MARSATT_FUZZ)
   set_tests_properties(cli_sweep PROPERTIES ENVIRONMENT "MARSATT_SANITIZED=1")
 endif()
 
-# End-to-end tests of `marsatt validate` (verdicts, diagnoses, bad input).
-# The independent solution it feeds to validate is Python with NumPy (python3-numpy).
-find_package(Python3 COMPONENTS Interpreter)
+# End-to-end tests of `marsatt validate` (verdicts, bad input).
 add_test(NAME cli_validate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_test.sh $<TARGET_FILE:marsatt_cli>)
-set_tests_properties(cli_validate PROPERTIES ENVIRONMENT "PYTHON=${Python3_EXECUTABLE}")
+# ... and on independent solutions (Python with NumPy, the interpreter the top level chose: see
+# MARSATT_PYTHON_NUMPY), made once per suite run by a fixture; both skip (77) without NumPy.
+set(marsatt_independent ${CMAKE_CURRENT_BINARY_DIR}/independent)
+add_test(NAME independent_solutions COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/independent/make_solutions.sh
+         ${marsatt_independent} ${MARSATT_PYTHON_NUMPY})
+set_tests_properties(independent_solutions PROPERTIES FIXTURES_SETUP independent SKIP_RETURN_CODE 77)
+add_test(NAME cli_validate_independent COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_independent_test.sh
+         $<TARGET_FILE:marsatt_cli> ${marsatt_independent})
+set_tests_properties(cli_validate_independent PROPERTIES FIXTURES_REQUIRED independent SKIP_RETURN_CODE 77)

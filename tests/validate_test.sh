@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# End-to-end tests of `marsatt validate`: marsatt's own RK4 is consistent, each known slip's own
-# output is diagnosed as that slip, a sign flipped in one mode is a modelling difference in that
-# mode's interval, and every bad input gets one line and no output file.
+# End-to-end tests of `marsatt validate`: marsatt's own RK4 is consistent, a sign flipped in one
+# mode is a modelling difference in that mode's interval, and every bad input gets one line and
+# no output file. (The independent solutions and their slips: validate_independent_test.sh.)
 #   validate_test.sh MARSATT
 set -uo pipefail
 bin=$1
@@ -71,40 +71,6 @@ grep -q "beyond truncation error by a factor" "$tmp/text" || fail "text report: 
 [ "$(head -1 "$tmp/cmp.csv")" = "t,mode,attitude_error_rad,rate_error_rad_s,rk4_difference_rad,rk4_truncation_rad,best_variant_residual_rad" ] ||
   fail "per-sample CSV header"
 [ "$(($(wc -l < "$tmp/cmp.csv") - 1))" -eq 6501 ] || fail "per-sample CSV rows"
-
-# 3. an independent RK4 solution of the course's problem (tests/independent/capstone_rk4.py,
-# written from the spec, not from marsatt), correct and with each slip: verdict and diagnosis
-indep=$(dirname "$0")/independent/capstone_rk4.py
-python=${PYTHON:-python3}
-while read -r name args; do
-  # shellcheck disable=SC2086
-  "$python" "$indep" "$tmp/i-$name.csv" --final 4100 $args &  # through the GMO interval
-done <<'LIST'
-correct
-mu-rates --mu-rates
-stagewise-control --stagewise
-gmo-backward-fd --gmo-fd backward --h 0.1
-gmo-forward-fd --gmo-fd forward --h 0.01
-gmo-central-fd --gmo-fd central --h 0.1
-gmo-dr-reversed --dr-reversed
-no-mrp-switch --no-switch
-rk4-step --dt 0.5
-LIST
-wait
-for name in correct mu-rates stagewise-control gmo-backward-fd gmo-forward-fd gmo-central-fd gmo-dr-reversed no-mrp-switch rk4-step; do
-  [ -s "$tmp/i-$name.csv" ] || { fail "independent $name: no output"; continue; }
-  "$bin" validate "$tmp/i-$name.csv" --json > "$tmp/i-$name.json" || { fail "validate independent $name"; continue; }
-  want="modelling $name"
-  [ "$name" = correct ] && want="consistent None"
-  got=$(json "$tmp/i-$name.json" 'j["verdict"], j["best_variant"]')
-  [ "$got" = "$want" ] || fail "independent $name diagnosed as '$got'"
-done
-
-# samples between the control updates: their RK4 at dt = 0.25 s, written after every step
-"$python" "$indep" "$tmp/i-quarter.csv" --final 1000 --dt 0.25 --every-step
-"$bin" validate "$tmp/i-quarter.csv" --dt 0.25 --json > "$tmp/i-quarter.json" || fail "validate off-grid samples"
-[ "$(json "$tmp/i-quarter.json" 'j["verdict"], len(open(sys.argv[1].replace(".json", ".csv")).readlines()) - 1')" = "consistent 4001" ] ||
-  fail "samples every 0.25 s: $(json "$tmp/i-quarter.json" 'j["verdict"], j["rk4_difference_rad"]')"
 
 # 4. a sign flipped in one mode (sigma_BN_3 in the GMO interval): a modelling difference there
 awk -F, 'BEGIN { OFS = "," } NR > 1 && $2 == "gmo" { $5 = -$5 } { print }' "$tmp/mine.csv" > "$tmp/flipped.csv"

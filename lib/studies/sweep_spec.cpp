@@ -54,7 +54,10 @@ std::string label_of(const toml::node& n) {
   if (n.is_boolean()) return n.as_boolean()->get() ? "true" : "false";
   if (const toml::array* a = n.as_array()) {
     std::string s = "[";
-    for (std::size_t i = 0; i < a->size(); ++i) s += (i ? " " : "") + label_of(*a->get(i));
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      if (i) s += ' ';
+      s += label_of(*a->get(i));
+    }
     return s + "]";
   }
   return "?";

@@ -245,3 +245,58 @@ def test_scenario_equality_with_other_types():
     t = marsatt.default_scenario()
     t["integrator.dt_s"] = 0.5
     assert s != t and not (s == t)
+
+
+def test_scenario_operators_against_their_definitions(tmp_path):
+    """Each operator of Scenario written out from the keys, with Python's own TOML reader:
+    s[k] is the value at k in s.to_toml(); s == t holds exactly when s[k] == t[k] for every key;
+    != is its negation; a pickle round trip keeps every key; repr names the file it came from."""
+    import glob
+    import pickle
+    import tomllib
+
+    def at(doc, key):
+        section, name = key.split(".")
+        return doc.get(section, {}).get(name)  # unset optional keys are left out of the file
+
+    scenarios = [marsatt.default_scenario()]
+    for path in sorted(glob.glob(os.path.join(DATA, "*.toml"))):
+        scenarios.append(marsatt.load_scenario(path))
+    edited = marsatt.default_scenario()
+    edited["integrator.dt_s"] = 0.5
+    scenarios += [edited, marsatt.parse_scenario(edited.to_toml())]
+    gains = marsatt.default_scenario()
+    gains.update({"control.K": 0.0055, "control.P": 0.166})
+    scenarios.append(gains)
+    for s in scenarios:
+        doc = tomllib.loads(s.to_toml())
+        for k in s.keys():
+            want = at(doc, k)
+            assert s[k] == want, (k, s[k], want)
+    pairs = 0
+    for a in scenarios:
+        for b in scenarios:
+            same = all(a[k] == b[k] for k in a.keys())
+            assert (a == b) is same and (a != b) is (not same)
+            pairs += same
+    assert len(scenarios) < pairs < len(scenarios) ** 2  # equal pairs beyond a == a, and unequal ones
+    for s in scenarios:
+        back = pickle.loads(pickle.dumps(s))
+        assert all(back[k] == s[k] for k in s.keys())
+    assert repr(marsatt.default_scenario()) == "<marsatt.Scenario>"
+    path = os.path.join(DATA, "fast_spin.toml")
+    assert repr(marsatt.load_scenario(path)) == f"<marsatt.Scenario from {path}>"
+
+
+def test_sweep_table_columns_are_the_csv_columns(tmp_path):
+    """table[name][i] is float(row i's field name) of the sweep CSV, for every column."""
+    spec = tmp_path / "spec.toml"
+    spec.write_text('[simulation]\nfinal_time_s = 300.0\n[sweep]\ncases = 4\n[sweep.dispersion]\n'
+                    'omega_BN_B0_sigma_deg_s = 0.3\n[sweep.grid]\n"integrator.dt_s" = [0.5, 1.0]\n')
+    s = marsatt.sweep(str(spec), threads=2)
+    rows = list(csv.DictReader(io.StringIO(s["csv"])))
+    t = s["table"]
+    assert list(t.dtype.names) == list(rows[0].keys())
+    assert len(t) == len(rows) == 8
+    for name in t.dtype.names:
+        assert [float(r[name]) for r in rows] == list(t[name]), name

@@ -30,7 +30,7 @@ struct Dispersion {
 
 struct GridAxis {
   std::string key;                  ///< "section.key"
-  std::vector<std::string> labels;  ///< each value as written, for the CSV and the summary
+  std::vector<std::string> labels;  ///< each value as text (a string as written, a number as its shortest round-trip decimal: 1.0 is "1"), for the CSV and the summary
 };
 
 struct SweepSpec {
