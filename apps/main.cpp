@@ -219,8 +219,8 @@ int cmd_sweep(const Cluster& cluster, const SweepOptions& o) {
   std::vector<double> packed = {0.0, -1.0};  // [status: 0 ok | 1 input | 2 run, failing index]
   std::string failure;
   try {
-    const std::vector<CaseResult> results = run_cases(spec, truth, mine, threads, progress);
-    for (const CaseResult& r : results) pack(r, packed);
+    // each case packed as it finishes (in any order: rank 0 sorts them by index)
+    run_cases_into(spec, truth, mine, threads, [&](std::size_t, CaseResult&& r) { pack(r, packed); }, progress);
   } catch (const CaseError& e) {
     packed = {e.input_error ? 1.0 : 2.0, static_cast<double>(e.index)};
     failure = e.what();

@@ -247,3 +247,29 @@ TEST_CASE("a sweep that cannot hold its results is refused before it runs", "[sw
   CHECK_THROWS_WITH(check_sweep_fits(small, 0.99 * sweep_memory_bytes(small)),
                     Catch::Contains("1000 cases need about") && Catch::Contains("split the sweep"));
 }
+
+TEST_CASE("the runner hands every case to its sink once, and a failing sink fails the case", "[sweep]") {
+  const SweepSpec spec = spec_of("cases = 8\n[sweep.dispersion]\nomega_BN_B0_sigma_deg_s = 0.2\n",
+                                 "[simulation]\nfinal_time_s = 100.0\n");
+  std::vector<long long> all(8);
+  std::iota(all.begin(), all.end(), 0LL);
+  const std::vector<CaseResult> kept = run_cases(spec, std::nullopt, all, 1);
+  std::vector<int> seen(8, 0);
+  std::vector<CaseResult> handed(8);
+  run_cases_into(spec, std::nullopt, all, 3, [&](std::size_t k, CaseResult&& r) {
+    ++seen[k];
+    handed[k] = std::move(r);
+  });
+  CHECK(seen == std::vector<int>(8, 1));
+  CHECK(sweep_csv(spec, handed, false) == sweep_csv(spec, kept, false));
+  // a sink that refuses case 5 fails the run with that case's index
+  try {
+    run_cases_into(spec, std::nullopt, all, 2, [](std::size_t k, CaseResult&&) {
+      if (k == 5) throw std::runtime_error("disk full");
+    });
+    FAIL("no CaseError");
+  } catch (const CaseError& e) {
+    CHECK(e.index == 5);
+    CHECK(std::string(e.what()) == "case 5 (grid point 1, case 5): disk full");
+  }
+}

@@ -129,6 +129,14 @@ std::vector<CaseResult> run_cases(const SweepSpec& spec, const std::optional<Tru
                                   const std::vector<long long>& indices, int threads,
                                   const std::function<void(long long)>& progress) {
   std::vector<CaseResult> out(indices.size());
+  run_cases_into(spec, truth, indices, threads, [&](std::size_t k, CaseResult&& r) { out[k] = std::move(r); },
+                 progress);
+  return out;
+}
+
+void run_cases_into(const SweepSpec& spec, const std::optional<TruthSpec>& truth, const std::vector<long long>& indices,
+                    int threads, const CaseSink& sink, const std::function<void(long long)>& progress) {
+  std::mutex sink_mutex;
   std::atomic<std::size_t> next{0};
   std::atomic<long long> done{0};
   std::atomic<bool> failed{false};
@@ -147,7 +155,9 @@ std::vector<CaseResult> run_cases(const SweepSpec& spec, const std::optional<Tru
         return;
       }
       try {
-        out[k] = run_case(spec, truth, indices[k]);
+        CaseResult r = run_case(spec, truth, indices[k]);
+        const std::lock_guard<std::mutex> lock(sink_mutex);
+        sink(k, std::move(r));
       } catch (const std::exception& e) {
         const std::lock_guard<std::mutex> lock(m);
         if (indices[k] < fail_index) {  // the lowest failing case is reported, whatever the timing
@@ -199,7 +209,6 @@ std::vector<CaseResult> run_cases(const SweepSpec& spec, const std::optional<Tru
                     fail_index, fail_input);
   }
   if (progress) progress(done);
-  return out;
 }
 
 void pack(const CaseResult& r, std::vector<double>& out) {

@@ -46,9 +46,18 @@ class CaseError : public std::runtime_error {
   bool input_error;
 };
 
-/// Runs the given cases on `threads` threads; results in the order of `indices`. progress is
-/// called from this thread with the number done, now and then. A failing case stops the run;
-/// the lowest failing index is thrown as a CaseError.
+/// Where the runner hands each finished case: `position` is its place in `indices`. Called from
+/// the worker threads one call at a time (the runner serializes them), in the order the cases
+/// finish; an exception from the sink fails that case.
+using CaseSink = std::function<void(std::size_t position, CaseResult&& result)>;
+
+/// Runs the given cases on `threads` threads, handing each result to `sink`. progress is called
+/// from this thread with the number done, now and then. A failing case stops the run (the cases
+/// running finish; no new one starts); the lowest failing index is thrown as a CaseError.
+void run_cases_into(const SweepSpec& spec, const std::optional<TruthSpec>& truth, const std::vector<long long>& indices,
+                    int threads, const CaseSink& sink, const std::function<void(long long done)>& progress = {});
+
+/// run_cases_into with every result kept, in the order of `indices`.
 std::vector<CaseResult> run_cases(const SweepSpec& spec, const std::optional<TruthSpec>& truth,
                                   const std::vector<long long>& indices, int threads,
                                   const std::function<void(long long done)>& progress = {});
