@@ -3,6 +3,8 @@
 #   expect_error "what" "pattern" ARGS...  runs "$bin" ARGS: it must exit non-zero without a crash
 #                                          (exactly $expect_rc when set), print one line on stderr
 #                                          holding the grep pattern, and leave no $tmp/out.csv*
+#   json FILE EXPR                         prints the Python expression EXPR over the parsed JSON j
+#                                          (any python3: the standard library's json)
 fails=0
 fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 expect_error() {
@@ -19,4 +21,7 @@ expect_error() {
   grep -q -- "$pattern" "$tmp/err" || fail "$what: stderr '$(cat "$tmp/err")' lacks '$pattern'"
   [ "$(wc -l < "$tmp/err")" -eq 1 ] || fail "$what: not one line on stderr: $(cat "$tmp/err")"
   ls "$tmp"/out.csv* > /dev/null 2>&1 && fail "$what: left an output file behind"
+}
+json() {
+  python3 -c "import json, sys; j = json.load(open(sys.argv[1])); print($2)" "$1"
 }

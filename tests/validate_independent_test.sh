@@ -10,9 +10,6 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 # shellcheck source=tests/lib.sh
 source "$(dirname "$0")/lib.sh"
-json() {  # json FILE EXPR: prints the Python expression over the parsed object j
-  python3 -c "import json, sys; j = json.load(open(sys.argv[1])); print($2)" "$1"
-}
 if [ ! -s "$dir/correct.csv" ]; then
   echo "SKIP: no independent solutions in $dir (they need NumPy: see the independent_solutions test)"
   exit 77

@@ -9,9 +9,6 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 # shellcheck source=tests/lib.sh
 source "$(dirname "$0")/lib.sh"
-json() {  # json FILE EXPR: prints the Python expression over the parsed object j
-  python3 -c "import json, sys; j = json.load(open(sys.argv[1])); print($2)" "$1"
-}
 
 # 1. marsatt's own RK4, written at full precision and at 12 decimals (as course code prints)
 "$bin" run --out "$tmp/mine.csv" --quiet || fail "run"
