@@ -23,6 +23,9 @@ target_link_libraries(marsatt_tests PRIVATE marsatt_studies marsatt_cli_parts Ca
 set_source_files_properties(test_main.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 catch_discover_tests(marsatt_tests)
 
+# The house: fronts -> studies -> core, nothing back, drawn from the includes (no build needed).
+add_test(NAME house COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/house_test.sh ${PROJECT_SOURCE_DIR})
+
 # End-to-end tests of the command line (bash, against the built binary).
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:marsatt_cli>
          ${CMAKE_CURRENT_SOURCE_DIR}/data)

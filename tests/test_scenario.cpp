@@ -88,3 +88,32 @@ TEST_CASE("bad scenario input: one line naming the key and the line", "[scenario
   }
   CHECK_THROWS_WITH(load_scenario("/nonexistent/s.toml"), Catch::Contains("cannot read"));
 }
+
+TEST_CASE("characters beyond ASCII: in strings and comments they load, elsewhere one line names it", "[scenario][errors]") {
+  // TOML 1.0 allows them only in strings and comments (bare keys are A-Za-z0-9_-). toml++ 3.3
+  // reaches undefined behaviour on U+00A1..U+0499 elsewhere (scripts/fuzz's finding
+  // tests/data/fuzz/non-ascii-bare-key.toml): marsatt refuses them before toml++ looks.
+  const Scenario ok = parse_scenario(
+      "# orbite basse de Mars: période \u2248 2 h\n"
+      "[integrator]\n"
+      "kind = \"rk4\" # pas fixe, sûr\n"
+      "[simulation]\n"
+      "final_time_s = 100.0  # '''\u00e9''' \"\u00e9\"\n",
+      "ok.toml");
+  CHECK(ok.final_time_s == 100.0);
+  // in every kind of string: basic (with an escaped quote), literal, multi-line (with quotes
+  // just before the closing three): the unknown key is reported, not the characters
+  for (const char* value : {"\"caf\u00e9 \\\" \u00e9\"", "'caf\u00e9'", "\"\"\"caf\u00e9\n\u00e9\"\"\"\"\"",
+                            "'''caf\u00e9\n\u00e9'''''"}) {
+    INFO(value);
+    CHECK_THROWS_WITH(parse_scenario(std::string("[integrator]\nnote = ") + value + "\nkind = \"rk4\"\n", "s.toml"),
+                      Catch::Contains("integrator.note") && !Catch::Contains("beyond ASCII"));
+  }
+  // outside them: the line, whatever toml++ would have done with it
+  CHECK_THROWS_WITH(parse_scenario("[spacecraft]\nin\u00e9rtia = 1\n", "bad.toml"),
+                    "bad.toml:2: a character beyond ASCII outside a string or a comment");
+  CHECK_THROWS_WITH(parse_scenario("[simulation]\nfinal_time_s = 1.0\nt\u0490 = 2\n", "bad.toml"),
+                    "bad.toml:3: a character beyond ASCII outside a string or a comment");
+  CHECK_THROWS_WITH(parse_scenario("x = \"\"\"a\n\"\"\" \u00e9\n", "bad.toml"),
+                    "bad.toml:2: a character beyond ASCII outside a string or a comment");
+}

@@ -203,7 +203,12 @@ TEST_CASE("splitting: a general inertia runs in its principal frame", "[splittin
     a.advance(300.0);
     b.advance(300.0);
     INFO(splitting_method_name(m));
-    CHECK(max_abs_diff(mrp_to_dcm(b.state().head<3>()), C * mrp_to_dcm(a.state().head<3>())) < 1e-12);
+    INFO("attitude difference " << max_abs_diff(mrp_to_dcm(b.state().head<3>()), C * mrp_to_dcm(a.state().head<3>())));
+    // roundoff only (a frame mix-up, the bug this guards, is O(0.1)): lp2 and lp4 under 1e-12;
+    // exact, three elliptic solutions a step, measured 1.0e-12 with clang 14 (under 1e-12 with
+    // GCC 12): 1e-11
+    CHECK(max_abs_diff(mrp_to_dcm(b.state().head<3>()), C * mrp_to_dcm(a.state().head<3>())) <
+          (m == SplittingMethod::exact ? 1e-11 : 1e-12));
     INFO("omega difference " << max_abs_diff(b.state().tail<3>(), C * a.state().tail<3>()));
     // exact: three elliptic solutions a step (the triple jump with the torque), each from the
     // turned inertia's eigenvectors: measured 3e-14 rad/s after 300 steps

@@ -289,7 +289,67 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
+namespace {
+
+// TOML allows characters beyond ASCII only inside strings and comments. Elsewhere toml++ 3.3
+// (Debian 12's) tests them for whitespace and, for U+00A1 to U+0499, reaches its
+// __builtin_unreachable (undefined behaviour; found by scripts/fuzz once toml++ was compiled with
+// the sanitizers). They are refused here first, with their line.
+void check_non_ascii_placement(const std::string& text, const std::string& name) {
+  enum class In { value, comment, basic, literal, ml_basic, ml_literal } in = In::value;
+  long line = 1;
+  const auto run_of = [&](std::size_t i, char q) {  // how many q start at i
+    std::size_t n = 0;
+    while (i + n < text.size() && text[i + n] == q) ++n;
+    return n;
+  };
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      if (in == In::comment) in = In::value;
+      continue;
+    }
+    switch (in) {
+      case In::value:
+        if (static_cast<unsigned char>(c) >= 0x80)
+          throw InputError(fmt::format("{}:{}: a character beyond ASCII outside a string or a comment", name, line));
+        if (c == '#') {
+          in = In::comment;
+        } else if (c == '"' || c == '\'') {
+          const bool multi = run_of(i, c) >= 3;
+          in = c == '"' ? (multi ? In::ml_basic : In::basic) : (multi ? In::ml_literal : In::literal);
+          if (multi) i += 2;
+        }
+        break;
+      case In::comment:
+        break;
+      case In::basic:
+      case In::ml_basic:
+        if (c == '\\' && i + 1 < text.size() && text[i + 1] != '\n') {
+          ++i;  // an escaped character (an escaped quote does not close)
+        } else if (c == '"') {
+          const std::size_t n = run_of(i, '"');
+          if (in == In::basic) in = In::value;
+          else if (n >= 3) in = In::value, i += n - 1;  // up to two quotes before the closing three
+        }
+        break;
+      case In::literal:
+      case In::ml_literal:
+        if (c == '\'') {
+          const std::size_t n = run_of(i, '\'');
+          if (in == In::literal) in = In::value;
+          else if (n >= 3) in = In::value, i += n - 1;
+        }
+        break;
+    }
+  }
+}
+
+}  // namespace
+
 toml::table parse_toml(const std::string& text, const std::string& name) {
+  check_non_ascii_placement(text, name);
   try {
     return toml::parse(text, name);
   } catch (const toml::parse_error& e) {
