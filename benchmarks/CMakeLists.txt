@@ -31,11 +31,20 @@ endif()
 # Start-up: a paired whole-process timer and its hello-world baseline (benchmarks/startup.sh).
 add_executable(startup_timer startup_timer.cpp)
 add_executable(startup_hello startup_hello.cpp)
+# What each part of the old start-up cost: the hello world loading Open MPI, loading the shared
+# libraries marsatt used to load besides (SUNDIALS x3, toml++, fmt), and with the C++ runtime
+# linked in, as marsatt now has it.
 if(TARGET MPI::MPI_CXX)
   add_executable(startup_hello_mpi startup_hello.cpp)
   target_link_libraries(startup_hello_mpi PRIVATE MPI::MPI_CXX)
   target_link_options(startup_hello_mpi PRIVATE -Wl,--no-as-needed)
 endif()
+add_executable(startup_hello_libs startup_hello.cpp)
+target_link_libraries(startup_hello_libs PRIVATE SUNDIALS::cvode_shared SUNDIALS::arkode_shared
+                      SUNDIALS::nvecserial_shared tomlplusplus::tomlplusplus fmt::fmt)
+target_link_options(startup_hello_libs PRIVATE -Wl,--no-as-needed)
+add_executable(startup_hello_static_runtime startup_hello.cpp)
+target_link_options(startup_hello_static_runtime PRIVATE -static-libstdc++ -static-libgcc)
 if(MARSATT_BUILD_TESTS)
   add_test(NAME startup_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/startup.sh ${PROJECT_BINARY_DIR}
            ${CMAKE_CURRENT_BINARY_DIR}/quick/startup.txt 3)

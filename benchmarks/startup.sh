@@ -3,20 +3,28 @@
 # runs every command once, in an order that rotates), medians of the times and of the paired
 # differences. Prints the table and saves it, with the machine and build type.
 #   benchmarks/startup.sh [BUILD_DIR (build)] [OUT (docs/results/startup.txt)] [ROUNDS (31)]
+# BEFORE=path/to/an/older/marsatt adds its --version and run, paired in the same rounds (the
+# figures of docs/performance.md: BEFORE = marsatt built at 5b3ca5e, before the start-up work).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
 out=${2:-docs/results/startup.txt}
 rounds=${3:-31}
 timer=$build/benchmarks/startup_timer
-for f in "$timer" "$build/benchmarks/startup_hello" "$build/apps/marsatt"; do
+for f in "$timer" "$build/benchmarks/startup_hello" "$build/benchmarks/startup_hello_libs" \
+         "$build/benchmarks/startup_hello_static_runtime" "$build/apps/marsatt"; do
   [ -x "$f" ] || { echo "benchmarks/startup.sh: $f is not built (scripts/dev build)" >&2; exit 2; }
 done
 commands=("hello=$build/benchmarks/startup_hello"
           "marsatt_version=$build/apps/marsatt --version"
           "marsatt_run=$build/apps/marsatt run"
           "marsatt_tasks=$build/apps/marsatt tasks")
-[ -x "$build/benchmarks/startup_hello_mpi" ] && commands+=("hello_linked_to_mpi=$build/benchmarks/startup_hello_mpi")
+if [ -n "${BEFORE:-}" ]; then
+  commands+=("before_version=$BEFORE --version" "before_run=$BEFORE run")
+fi
+[ -x "$build/benchmarks/startup_hello_mpi" ] && commands+=("hello_loading_mpi=$build/benchmarks/startup_hello_mpi")
+commands+=("hello_loading_sundials_toml_fmt=$build/benchmarks/startup_hello_libs"
+           "hello_static_cxx_runtime=$build/benchmarks/startup_hello_static_runtime")
 [ -x "$build/apps/marsatt-mpi" ] && commands+=("marsatt-mpi_version=$build/apps/marsatt-mpi --version")
 tmp=$(mktemp)
 trap 'rm -f "$tmp" "$tmp.csv"' EXIT

@@ -101,14 +101,14 @@ int main(int argc, char** argv) {
     }
   std::ostringstream out;
   out << "name,command,median_ms,median_minus_baseline_ms\n";
-  std::printf("%-24s %12s %22s   (%d paired rounds)\n", "command", "median [ms]", "minus baseline [ms]", rounds);
+  std::printf("%-34s %12s %22s   (%d paired rounds)\n", "command", "median [ms]", "minus baseline [ms]", rounds);
   for (std::size_t j = 0; j < n; ++j) {
     std::vector<double> diff(static_cast<std::size_t>(rounds));
     for (int r = 0; r < rounds; ++r) diff[r] = times[j][r] - times[0][r];
     const double m = median(times[j]), d = median(diff);
     std::string cmd;
     for (const auto& w : commands[j].argv) cmd += (cmd.empty() ? "" : " ") + w;
-    std::printf("%-24s %12.2f %22.2f\n", commands[j].name.c_str(), m, d);
+    std::printf("%-34s %12.2f %22.2f\n", commands[j].name.c_str(), m, d);
     out << commands[j].name << ",\"" << cmd << "\"," << m << "," << d << "\n";
   }
   if (!csv.empty()) {
