@@ -14,6 +14,8 @@ source "$(dirname "$0")/lib.sh"
 "$bin" run --out "$tmp/mine.csv" --quiet || fail "run"
 "$bin" validate "$tmp/mine.csv" --json > "$tmp/mine.json" || fail "validate mine"
 [ "$(json "$tmp/mine.json" 'j["verdict"], j["best_variant"]')" = "consistent None" ] || fail "own RK4 not consistent: $(cat "$tmp/mine.json")"
+# consistent: there is no difference for a slip to explain, and none is tried
+[ "$(json "$tmp/mine.json" 'len(j["variants"]), len(j["variant_parameters"])')" = "0 0" ] || fail "variants tried on a consistent run"
 # the error is RK4's own truncation: 5.9e-9 rad against the converged solution (README)
 json "$tmp/mine.json" 'j["max_attitude_error_rad"] == j["truncation_error_rad"] and 5e-9 < j["truncation_error_rad"] < 7e-9' |
   grep -q True || fail "own RK4: error is not the truncation error"

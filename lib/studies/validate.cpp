@@ -153,7 +153,8 @@ Validation validate(const Scenario& scenario, const Trajectory& theirs, double d
       v.first_interval = k;
       break;
     }
-  diagnose(v, scenario, base, theirs);
+  // The known slips explain a difference: none is looked for where there is none.
+  if (!v.consistent) diagnose(v, scenario, base, theirs);
   return v;
 }
 

@@ -36,7 +36,7 @@ struct Validation {
   double tolerance_rad = 0.0;          ///< below this they are RK4 at dt (roundoff, printed digits)
   bool consistent = false;
   std::optional<std::string> best_variant;
-  std::vector<Variant> variants;
+  std::vector<Variant> variants;  ///< tried only when not consistent (else empty)
   std::vector<Interval> intervals;
   std::optional<std::size_t> first_interval;  ///< where the difference from RK4 starts
   // per sample, for --out and --plot
