@@ -29,7 +29,7 @@ using namespace marsatt::app;
 namespace {
 
 // Number checks with one-line messages: CLI11's own ranges print their bound, 1.797e308, as a
-// 309-digit integer. "--threads: must be >= 0, got -1" (the option's name comes from CLI11).
+// 309-digit integer. "--threads: must be ≥ 0, got -1" (the option's name comes from CLI11).
 CLI::Validator at_least_zero() {
   return CLI::Validator(
       [](std::string& v) -> std::string {

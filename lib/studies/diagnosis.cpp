@@ -1,3 +1,5 @@
+// marsatt validate, the diagnosis: each known slip of the course's problem run as RK4 at their
+// dt, its parameter (a finite-difference h, a step) fitted, and the one that explains their data.
 #include <fmt/format.h>
 
 #include <algorithm>

@@ -1,3 +1,5 @@
+// marsatt sweep, the runner: one case and its truth, the metrics taken as the run goes, the
+// thread pool handing each result to a sink, the memory check, and the packing for MPI.
 #include "marsatt/studies/sweep_runner.hpp"
 
 #include <fmt/format.h>

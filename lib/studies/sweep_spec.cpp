@@ -1,20 +1,13 @@
+// marsatt sweep, the spec and its laws: [sweep] read and checked, the grid expanded, and each
+// case's dispersed scenario drawn from its own counter-based streams.
 #include "marsatt/studies/sweep_spec.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <chrono>
-#include <condition_variable>
 #include <cmath>
-#include <exception>
-#include <limits>
-#include <map>
-#include <mutex>
-#include <set>
-#include <system_error>
-#include <thread>
-
-#include <unistd.h>
+#include <tuple>
+#include <utility>
 
 #include "marsatt/kinematics.hpp"
 #include "marsatt/random.hpp"

@@ -1,3 +1,4 @@
+// marsatt sweep, the summary: the per-case CSV and the nearest-rank percentiles per grid point.
 #include "marsatt/studies/sweep_summary.hpp"
 
 #include <fmt/format.h>

@@ -1,3 +1,4 @@
+// marsatt validate, the trajectory reader: their CSV, its columns mapped, every sample checked.
 #include "marsatt/studies/trajectory.hpp"
 
 #include <fmt/format.h>

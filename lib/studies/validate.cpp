@@ -1,3 +1,5 @@
+// marsatt validate, the comparison: their samples against the converged solution and against
+// marsatt's RK4 at their dt, per sample and per mode interval, and the verdict's tolerance.
 #include "marsatt/studies/validate.hpp"
 
 #include <algorithm>

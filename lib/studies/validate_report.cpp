@@ -1,3 +1,5 @@
+// marsatt validate, the report: the verdict in words, and the JSON, text and per-sample CSV that
+// the command line and the web page show.
 #include <fmt/format.h>
 
 #include <nlohmann/json.hpp>
