@@ -1,36 +1,24 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
-# Two Catch2 programs on one compiled main: the core's tests link the physics core only, so a
-# mutation of a core header (scripts/mutants) rebuilds the core and its tests, not the studies.
+# One Catch2 program per test file, all on one compiled main: a mutation (scripts/mutants)
+# rebuilds only the program of the test that kills it, and a core header's mutation only the core.
 add_library(marsatt_catch_main OBJECT test_main.cpp)
 target_link_libraries(marsatt_catch_main PRIVATE Catch2::Catch2)
 # GCC 12 with the sanitizers warns about std::regex inside Catch2's own main (a known false
 # positive of -Wmaybe-uninitialized in libstdc++), not about our code.
 set_source_files_properties(test_main.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
-
-add_executable(marsatt_core_tests
-  test_kinematics.cpp
-  test_frames.cpp
-  test_dynamics.cpp
-  test_control.cpp
-  test_cvode.cpp
-  test_euler_poinsot.cpp
-  test_erk.cpp
-  test_splitting.cpp
-)
-target_link_libraries(marsatt_core_tests PRIVATE marsatt_catch_main marsatt Catch2::Catch2)
-catch_discover_tests(marsatt_core_tests)
-
-add_executable(marsatt_studies_tests
-  test_app.cpp
-  test_scenario.cpp
-  test_sinks.cpp
-  test_sweep.cpp
-  test_sweep_output.cpp
-)
-target_link_libraries(marsatt_studies_tests PRIVATE marsatt_catch_main marsatt_studies marsatt_cli_parts Catch2::Catch2)
-catch_discover_tests(marsatt_studies_tests)
+# the physics core's tests link the core only; the studies' and the CLI parts' link those
+foreach(unit kinematics frames dynamics control cvode euler_poinsot erk splitting)
+  add_executable(test_${unit} test_${unit}.cpp)
+  target_link_libraries(test_${unit} PRIVATE marsatt_catch_main marsatt Catch2::Catch2)
+  catch_discover_tests(test_${unit})
+endforeach()
+foreach(unit app scenario sinks sweep sweep_output)
+  add_executable(test_${unit} test_${unit}.cpp)
+  target_link_libraries(test_${unit} PRIVATE marsatt_catch_main marsatt_studies marsatt_cli_parts Catch2::Catch2)
+  catch_discover_tests(test_${unit})
+endforeach()
 
 # The house: fronts -> studies -> core, nothing back, drawn from the includes (no build needed).
 add_test(NAME house COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/house_test.sh ${PROJECT_SOURCE_DIR})
