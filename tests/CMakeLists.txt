@@ -51,3 +51,8 @@ set_tests_properties(independent_solutions PROPERTIES FIXTURES_SETUP independent
 add_test(NAME cli_validate_independent COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_independent_test.sh
          $<TARGET_FILE:marsatt_cli> ${marsatt_independent})
 set_tests_properties(cli_validate_independent PROPERTIES FIXTURES_REQUIRED independent SKIP_RETURN_CODE 77)
+
+# The longest tests first (CTest starts the dearest first when it has no timings of its own yet,
+# as on a clean clone): the short ones then fill the other cores instead of waiting behind them.
+set_tests_properties(cli_validate cli_validate_independent cli cli_sweep PROPERTIES COST 1000)
+set_tests_properties(independent_solutions PROPERTIES COST 2000)
