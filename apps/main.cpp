@@ -30,24 +30,17 @@ namespace {
 
 // Number checks with one-line messages: CLI11's own ranges print their bound, 1.797e308, as a
 // 309-digit integer. "--threads: must be ≥ 0, got -1" (the option's name comes from CLI11).
-CLI::Validator at_least_zero() {
+CLI::Validator number_rule(const std::string& rule, bool (*holds)(double)) {
   return CLI::Validator(
-      [](std::string& v) -> std::string {
+      [rule, holds](std::string& v) -> std::string {
         double x = 0.0;
-        if (!CLI::detail::lexical_cast(v, x) || !(x >= 0.0)) return "must be ≥ 0, got " + v;
+        if (!CLI::detail::lexical_cast(v, x) || !holds(x)) return "must be " + rule + ", got " + v;
         return {};
       },
-      "≥ 0");
+      rule);
 }
-CLI::Validator above_zero() {
-  return CLI::Validator(
-      [](std::string& v) -> std::string {
-        double x = 0.0;
-        if (!CLI::detail::lexical_cast(v, x) || !(x > 0.0)) return "must be > 0, got " + v;
-        return {};
-      },
-      "> 0");
-}
+CLI::Validator at_least_zero() { return number_rule("≥ 0", [](double x) { return x >= 0.0; }); }
+CLI::Validator above_zero() { return number_rule("> 0", [](double x) { return x > 0.0; }); }
 
 // The command-line face of the overrides (marsatt/studies/overrides.hpp).
 void add_overrides(CLI::App* cmd, Overrides& o) {

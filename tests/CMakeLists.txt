@@ -9,15 +9,16 @@ target_link_libraries(marsatt_catch_main PRIVATE Catch2::Catch2)
 # positive of -Wmaybe-uninitialized in libstdc++), not about our code.
 set_source_files_properties(test_main.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 # the physics core's tests link the core only; the studies' and the CLI parts' link those
-foreach(unit kinematics frames dynamics control cvode euler_poinsot erk splitting)
+function(marsatt_test_program unit)
   add_executable(test_${unit} test_${unit}.cpp)
-  target_link_libraries(test_${unit} PRIVATE marsatt_catch_main marsatt Catch2::Catch2)
+  target_link_libraries(test_${unit} PRIVATE marsatt_catch_main Catch2::Catch2 ${ARGN})
   catch_discover_tests(test_${unit})
+endfunction()
+foreach(unit kinematics frames dynamics control cvode euler_poinsot erk splitting)
+  marsatt_test_program(${unit} marsatt)
 endforeach()
 foreach(unit app scenario sinks sweep sweep_output)
-  add_executable(test_${unit} test_${unit}.cpp)
-  target_link_libraries(test_${unit} PRIVATE marsatt_catch_main marsatt_studies marsatt_cli_parts Catch2::Catch2)
-  catch_discover_tests(test_${unit})
+  marsatt_test_program(${unit} marsatt_studies marsatt_cli_parts)
 endforeach()
 
 # The house: fronts -> studies -> core, nothing back, drawn from the includes (no build needed).

@@ -125,7 +125,6 @@ std::string toml_float(double v) {
   return s;
 }
 
-
 }  // namespace
 
 double read_number(const toml::node& n, const std::string& at) {
