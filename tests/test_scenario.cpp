@@ -1,6 +1,7 @@
 // Scenario files: the dump loads back to the same run; bad input names the key and the line.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <fmt/format.h>
 
 #include "helpers.hpp"
 #include "marsatt/integrators/rk4.hpp"
@@ -116,4 +117,16 @@ TEST_CASE("characters beyond ASCII: in strings and comments they load, elsewhere
                     "bad.toml:3: a character beyond ASCII outside a string or a comment");
   CHECK_THROWS_WITH(parse_scenario("x = \"\"\"a\n\"\"\" \u00e9\n", "bad.toml"),
                     "bad.toml:2: a character beyond ASCII outside a string or a comment");
+  // after a backslash in a multi-line basic string toml++ tests for whitespace, up to the first
+  // other character after a line-ending backslash (CI's fuzz finding
+  // tests/data/fuzz/non-ascii-after-backslash.toml): escaped, after spaces, on the next line
+  for (const char* value : {"\"\"\"\\\u00e9\"\"\"", "\"\"\"\\ \u00e9\"\"\"", "\"\"\"\\\n\n  \u00e9\"\"\""}) {
+    INFO(value);
+    const int line = std::string(value).find('\n') == std::string::npos ? 2 : 4;
+    CHECK_THROWS_WITH(parse_scenario(std::string("[integrator]\nnote = ") + value + "\n", "bad.toml"),
+                      fmt::format("bad.toml:{}: a character beyond ASCII after a backslash in a multi-line string", line));
+  }
+  // once a character of their own follows, it loads as before
+  CHECK_THROWS_WITH(parse_scenario("[integrator]\nnote = \"\"\"\\\n  caf\u00e9 \\\\\u00e9\"\"\"\nkind = \"rk4\"\n", "s.toml"),
+                    Catch::Contains("integrator.note") && !Catch::Contains("beyond ASCII"));
 }

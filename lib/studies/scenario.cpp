@@ -291,9 +291,10 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 namespace {
 
 // TOML allows characters beyond ASCII only inside strings and comments. Elsewhere toml++ 3.3
-// (Debian 12's) tests them for whitespace and, for U+00A1 to U+0499, reaches its
-// __builtin_unreachable (undefined behaviour; found by scripts/fuzz once toml++ was compiled with
-// the sanitizers). They are refused here first, with their line.
+// (Debian 12's) tests them for whitespace and, for U+00A1 to U+0499 (and U+2C8E to U+3088, U+FB26
+// to U+FF20), reaches its __builtin_unreachable (undefined behaviour; found by scripts/fuzz once
+// toml++ was compiled with the sanitizers). It does the same after a backslash in a multi-line
+// basic string (found by CI's fuzz run). They are refused here first, with their line.
 void check_non_ascii_placement(const std::string& text, const std::string& name) {
   enum class In { value, comment, basic, literal, ml_basic, ml_literal } in = In::value;
   long line = 1;
@@ -325,7 +326,17 @@ void check_non_ascii_placement(const std::string& text, const std::string& name)
         break;
       case In::basic:
       case In::ml_basic:
-        if (c == '\\' && i + 1 < text.size() && text[i + 1] != '\n') {
+        if (c == '\\' && in == In::ml_basic) {
+          // toml++ tests what follows a backslash in a multi-line string for whitespace, up to
+          // the first other character after a line-ending backslash: none may be beyond ASCII.
+          std::size_t j = i + 1;
+          long at = line;
+          for (; j < text.size() && (text[j] == ' ' || text[j] == '\t' || text[j] == '\n' || text[j] == '\r'); ++j)
+            at += text[j] == '\n';
+          if (j < text.size() && static_cast<unsigned char>(text[j]) >= 0x80)
+            throw InputError(fmt::format("{}:{}: a character beyond ASCII after a backslash in a multi-line string", name, at));
+          if (j == i + 1) ++i;  // an escaped character (an escaped quote does not close)
+        } else if (c == '\\' && i + 1 < text.size() && text[i + 1] != '\n') {
           ++i;  // an escaped character (an escaped quote does not close)
         } else if (c == '"') {
           const std::size_t n = run_of(i, '"');
