@@ -69,17 +69,21 @@ void plot_validation(const Validation& v, const Trajectory& theirs, const std::s
                            k + 1, in.t0, in.t1, color);
   }
   std::string title = theirs.source + ": ";
-  if (v.consistent) {
+  if (v.verdict == "consistent") {
     title += fmt::format("consistent with RK4 at dt = {} s", v.dt_s);
+  } else if (v.verdict == "inconclusive") {
+    title += "inconclusive at this precision";
   } else {
-    title += fmt::format("a modelling difference, {}x RK4's truncation error", g(v.rk4_difference_rad / v.truncation_error_rad));
-    const auto it = std::find_if(v.variants.begin(), v.variants.end(), [&](const Variant& x) { return v.best_variant && x.name == *v.best_variant; });
-    title += it == v.variants.end() ? "; no known slip explains it"
-                                    : "; likely slip " + it->name + (it->parameter.empty() ? "" : " (" + it->parameter + ")");
+    title += fmt::format("a modelling difference, {}x the tolerance", g(v.rk4_difference_rad / v.tolerance_rad));
+    std::string names;
+    for (const Slip& s : v.diagnosis) names += (names.empty() ? "" : " + ") + s.variant;
+    title += v.diagnosis.empty() ? "; no known slip explains it"
+                                 : (v.diagnosis.size() == 1 ? "; likely slip " : "; likely slips ") + names +
+                                       (v.explained ? "" : fmt::format(" (unexplained {} rad)", g(v.residual_rad)));
   }
   std::string plots = "$V u 1:2 w l lw 2 lc rgb 'black' t 'theirs - truth', '' u 1:3 w l lc rgb '#808080' t 'RK4 truncation (marsatt RK4 - truth)', "
                       "'' u 1:4 w l lc rgb '#d03030' t 'theirs - marsatt RK4'";
-  if (v.best_variant) plots += ", '' u 1:5 w l lc rgb '#3060d0' t " + gnuplot_quoted("theirs - " + *v.best_variant);
+  if (!v.best_residual.empty()) plots += ", '' u 1:5 w l lc rgb '#3060d0' t 'theirs - RK4 with the slips found'";
   const std::string script = data + fmt::format(R"(set terminal pngcairo size 1100,600 font ',10'
 set output @OUT@
 set title {} noenhanced

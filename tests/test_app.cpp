@@ -241,11 +241,16 @@ std::map<std::string, double> fields(const Scenario& s) {
   f["gmo_rate"] = static_cast<double>(c.geometry.gmo_rate);
   f["gmo_rate_h"] = c.geometry.gmo_rate_h_s;
   f["gmo_dr_reversed"] = c.geometry.gmo_dr_reversed ? 1.0 : 0.0;
+  f["gmo_rate_reading"] = static_cast<double>(c.geometry.gmo_rate_reading);
+  f["gmo_rate_mapped_with_BR"] = c.geometry.gmo_rate_mapped_with_BR ? 1.0 : 0.0;
+  f["sigma_BR_by_subtraction"] = c.sigma_BR_by_subtraction ? 1.0 : 0.0;
+  f["segment_handoff"] = c.segment_handoff_s;
   f["final_time"] = c.final_time_s;
   f["output_interval"] = c.output_interval_s;
   f["kind"] = static_cast<double>(i.kind);
   f["rk4.dt"] = i.rk4.dt_s;
   f["rk4.switch"] = i.rk4.switch_mrp;
+  f["rk4.switch_in_stages"] = i.rk4.switch_in_stages;
   f["erk.dt"] = i.erk.dt_s;
   f["erk.switch"] = i.erk.switch_mrp;
   f["erk.method"] = static_cast<double>(i.erk.method);
@@ -317,6 +322,15 @@ TEST_CASE("every scenario key changes exactly its own fields", "[app][scenario]"
       {"[control]\ngmo_rate_h_s = 0.01", {{"gmo_rate_h", 0.01}}},
       {"[control]\ngmo_rate = \"backward\"", {{"gmo_rate", static_cast<double>(RateMethod::backward)}}},
       {"[control]\ngmo_dr = \"lmo_minus_gmo\"", {{"gmo_dr_reversed", 1.0}}},
+      {"[planet]\norbit_rates = \"from_mu_lmo\"", {{"lmo.rate", std::sqrt(42828.3 / std::pow(3796.19, 3))}}},
+      {"[planet]\norbit_rates = \"from_mu_gmo\"", {{"gmo.rate", std::sqrt(42828.3 / std::pow(20424.2, 3))}}},
+      {"[control]\ngmo_rate_reading = \"upper\"", {{"gmo_rate_reading", static_cast<double>(TildeReading::upper)}}},
+      {"[control]\ngmo_rate_map = \"BRc\"", {{"gmo_rate_mapped_with_BR", 1.0}}},
+      {"[control]\nsigma_BR = \"subtraction\"", {{"sigma_BR_by_subtraction", 1.0}}},
+      {"[control]\nsegment_handoff_s = 0.5", {{"segment_handoff", 0.5}}},
+      // K = P^2 / 5 with P = 2 * 10 / 120 (max decay 120 s on I = 10, critical damping on I = 5)
+      {"[control]\ngain_decimals = 5", {{"K", 0.00556}, {"P", 0.16667}}},
+      {"[integrator]\nswitch_mrp_in_stages = true", {{"rk4.switch_in_stages", 1.0}}},
       {"[control]\ntiming = \"stagewise\"", {{"timing", static_cast<double>(ControlTiming::continuous)}}},
       {"[simulation]\nfinal_time_s = 100.0", {{"final_time", 100.0}}},
       {"[simulation]\noutput_interval_s = 2.0", {{"output_interval", 2.0}}},

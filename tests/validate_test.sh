@@ -49,6 +49,13 @@ gmo-central-fd [control]\ngmo_rate = "central"\ngmo_rate_h_s = 1.0
 gmo-dr-reversed [control]\ngmo_dr = "lmo_minus_gmo"
 no-mrp-switch [integrator]\nswitch_mrp = false
 rk4-step [integrator]\ndt_s = 0.25
+mu-rate-lmo [planet]\norbit_rates = "from_mu_lmo"
+mu-rate-gmo [planet]\norbit_rates = "from_mu_gmo"
+rate-frame [control]\ngmo_rate_map = "BRc"
+mrp-switch-in-stages [integrator]\nswitch_mrp_in_stages = true
+gains-rounded [control]\ngain_decimals = 4
+segment-handoff [control]\nsegment_handoff_s = 1.0
+mrp-subtraction [control]\nsigma_BR = "subtraction"
 LIST
 # the variants are scenario options that tasks takes too: from_mu moves Task 1's r_LMO by about
 # 5e-4 km (the spec's figure for the stated rates against sqrt(mu / r^3))
@@ -65,9 +72,9 @@ grep -q '"rk4-step": "dt = 0.25 s"' "$tmp/rk4-step.json" || fail "rk4-step: fitt
 # the text report names the slip, and the plot and the per-sample CSV are written
 "$bin" validate "$tmp/mu-rates.csv" --out "$tmp/cmp.csv" --plot "$tmp/cmp.png" > "$tmp/text" || fail "validate --out --plot"
 grep -q "likely slip: mu-rates" "$tmp/text" || fail "text report: no slip named"
-grep -q "beyond truncation error by a factor" "$tmp/text" || fail "text report: no verdict"
+grep -q "verdict: a modelling difference: .* rad from RK4 at dt = 1 s, .*x the tolerance" "$tmp/text" || fail "text report: no verdict"
 [ -s "$tmp/cmp.png" ] || fail "no plot"
-[ "$(head -1 "$tmp/cmp.csv")" = "t,mode,attitude_error_rad,rate_error_rad_s,rk4_difference_rad,rk4_truncation_rad,best_variant_residual_rad" ] ||
+[ "$(head -1 "$tmp/cmp.csv")" = "t,mode,mrp_set,attitude_error_rad,rate_error_rad_s,rk4_difference_rad,rk4_truncation_rad,diagnosis_residual_rad" ] ||
   fail "per-sample CSV header"
 [ "$(($(wc -l < "$tmp/cmp.csv") - 1))" -eq 6501 ] || fail "per-sample CSV rows"
 
@@ -88,7 +95,6 @@ cut -d, -f1,2,3,5 "$tmp/mine.csv" > "$tmp/no_sigma3.csv"
 printf 't,sigma_BN_1,sigma_BN_2,sigma_BN_3\n0,0.3,-0.4,0.5\n2,0.3,-0.4,0.5\n1,0.3,-0.4,0.5\n' > "$tmp/backwards.csv"
 printf 't,sigma_BN_1,sigma_BN_2,sigma_BN_3\n0,0.3,-0.4,0.5\n1,nan,-0.4,0.5\n' > "$tmp/nan.csv"
 printf 't,sigma_BN_1,sigma_BN_2,sigma_BN_3\n0,0.3,-0.4,0.5\n7000,0.3,-0.4,0.5\n' > "$tmp/late.csv"
-printf 't,sigma_BN_1,sigma_BN_2,sigma_BN_3\n0,0.3,-0.4,0.5\n1,0.3,-0.4,0.5\n2,1.2,0.4,-0.5\n' > "$tmp/long.csv"
 printf 't,sigma_BN_1,sigma_BN_2,sigma_BN_3\n' > "$tmp/header_only.csv"
 printf 't,sigma_BN_1,sigma_BN_2,sigma_BN_3\n0,0.3,x,0.5\n' > "$tmp/text.csv"
 expect_error "empty file" "empty file" validate "$tmp/empty.csv" --out "$tmp/out.csv"
@@ -98,7 +104,6 @@ expect_error "time outside the run" ":3: t = 7000 s is outside the run (0 to 650
 expect_error "time backwards" ":4: t = 1 s does not come after the previous sample's 2 s" validate "$tmp/backwards.csv" --out "$tmp/out.csv"
 expect_error "non-finite" ":3: sigma_BN_1 = nan is not finite" validate "$tmp/nan.csv" --out "$tmp/out.csv"
 expect_error "not a number" ':2: sigma_BN_2 = "x" is not a number' validate "$tmp/text.csv" --out "$tmp/out.csv"
-expect_error "long set" ":4: |sigma_BN| = 1.36015 > 1 where the short set is expected" validate "$tmp/long.csv" --out "$tmp/out.csv"
 expect_error "missing file" "cannot read the trajectory file" validate "$tmp/nope.csv" --out "$tmp/out.csv"
 expect_error "bad --columns" '--columns: "s1" is not NAME=THEIRS' validate "$tmp/mine.csv" --columns s1 --out "$tmp/out.csv"
 expect_error "unknown --columns name" '--columns: "sigma" is not one of' validate "$tmp/mine.csv" --columns sigma=s --out "$tmp/out.csv"

@@ -138,6 +138,13 @@ Vec3 add_mrp(const Vec3& sigma_BN, const Vec3& sigma_FB) {
   return mrp_short(num / den);
 }
 
+Vec3 sub_mrp_unguarded(const Vec3& sigma_BN, const Vec3& sigma_RN) {
+  const Vec3& s1 = sigma_BN;
+  const Vec3& s2 = sigma_RN;
+  const double den = 1.0 + s1.squaredNorm() * s2.squaredNorm() + 2.0 * s1.dot(s2);
+  return ((1.0 - s2.squaredNorm()) * s1 - (1.0 - s1.squaredNorm()) * s2 + 2.0 * s1.cross(s2)) / den;
+}
+
 Vec3 sub_mrp(const Vec3& sigma_BN, const Vec3& sigma_RN) {
   Vec3 s1 = sigma_BN;
   const Vec3& s2 = sigma_RN;

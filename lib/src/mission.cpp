@@ -32,9 +32,13 @@ Reference MissionGeometry::reference(Mode mode, const At& g) const {
   switch (mode) {
     case Mode::sun: return sun_reference();
     case Mode::nadir: return nadir_reference(g.lmo, lmo.rate_rad_s());
-    case Mode::gmo:
-      if (gmo_rate == RateMethod::closed_form) return gmo_reference(g.lmo, g.gmo, gmo_dr_reversed);
-      return gmo_reference(lmo, gmo, g.t, gmo_rate, gmo_rate_h_s, gmo_dr_reversed);
+    case Mode::gmo: {
+      Reference r = gmo_rate == RateMethod::closed_form
+                        ? gmo_reference(g.lmo, g.gmo, gmo_dr_reversed)
+                        : gmo_reference(lmo, gmo, g.t, gmo_rate, gmo_rate_h_s, gmo_dr_reversed, gmo_rate_reading);
+      if (gmo_rate_mapped_with_BR) r.omega_RN_N = r.dcm_RN.transpose() * r.omega_RN_N;
+      return r;
+    }
   }
   throw std::logic_error("unknown mode");
 }

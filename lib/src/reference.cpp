@@ -23,6 +23,33 @@ std::optional<RateMethod> rate_method_from_name(std::string_view name) {
   return std::nullopt;
 }
 
+std::string_view tilde_reading_name(TildeReading r) {
+  switch (r) {
+    case TildeReading::antisymmetric: return "antisymmetric";
+    case TildeReading::vee: return "vee";
+    case TildeReading::upper: return "upper";
+    case TildeReading::lower: return "lower";
+  }
+  return "?";
+}
+
+std::optional<TildeReading> tilde_reading_from_name(std::string_view name) {
+  for (TildeReading r : {TildeReading::antisymmetric, TildeReading::vee, TildeReading::upper, TildeReading::lower})
+    if (name == tilde_reading_name(r)) return r;
+  return std::nullopt;
+}
+
+Vec3 read_tilde(const Mat3& W, TildeReading reading) {
+  // [a~] = [[0, -a3, a2], [a3, 0, -a1], [-a2, a1, 0]]
+  switch (reading) {
+    case TildeReading::antisymmetric: return untilde(W);
+    case TildeReading::vee: return Vec3(W(2, 1), W(0, 2), W(1, 0));
+    case TildeReading::upper: return Vec3(-W(1, 2), W(0, 2), -W(0, 1));
+    case TildeReading::lower: return Vec3(W(2, 1), -W(2, 0), W(1, 0));
+  }
+  return untilde(W);
+}
+
 Reference sun_reference() {
   Reference r;
   r.dcm_RN << -1.0, 0.0, 0.0,  //
@@ -70,7 +97,7 @@ Reference gmo_reference(const OrbitState& lmo, const OrbitState& gmo, bool dr_re
 }
 
 Reference gmo_reference(const CircularOrbit& lmo, const CircularOrbit& gmo, double t,
-                        RateMethod method, double h, bool dr_reversed) {
+                        RateMethod method, double h, bool dr_reversed, TildeReading reading) {
   if (method == RateMethod::closed_form) return gmo_reference(orbit_state(lmo, t), orbit_state(gmo, t), dr_reversed);
   if (!(h > 0.0)) throw std::invalid_argument("finite-difference step h must be > 0");
   auto dcm = [&](double tt) { return gmo_dcm_RN(lmo.position_N(tt), gmo.position_N(tt), dr_reversed); };
@@ -80,8 +107,9 @@ Reference gmo_reference(const CircularOrbit& lmo, const CircularOrbit& gmo, doub
                        : method == RateMethod::backward ? Mat3((r.dcm_RN - dcm(t - h)) / h)
                                                         : Mat3((dcm(t + h) - dcm(t - h)) / (2.0 * h));
   // Eq. 18: d[RN]/dt = -[omega~][RN], omega in R components; eq. 19 solves for it. The
-  // antisymmetric part is taken, which removes the symmetric part of the truncation error.
-  const Vec3 omega_RN_R = untilde(-dcm_dot * r.dcm_RN.transpose());
+  // antisymmetric part is taken by default, which removes the symmetric part of the truncation
+  // error; the other readings are slips seen in course code.
+  const Vec3 omega_RN_R = read_tilde(-dcm_dot * r.dcm_RN.transpose(), reading);
   r.omega_RN_N = r.dcm_RN.transpose() * omega_RN_R;
   return r;
 }

@@ -171,6 +171,12 @@ void SimulationConfig::validate() const {
             name,
             "orbit angles and rates must be finite");
   }
+  require(std::isfinite(segment_handoff_s) && segment_handoff_s >= 0.0 &&
+              segment_handoff_s <= control_period_s * (1.0 + 1e-12),
+          "segment_handoff_s", "the segment hand-off must be 0 (off) or in (0, control period]");
+  require(timing == ControlTiming::sampled || (segment_handoff_s == 0.0 && !sigma_BR_by_subtraction),
+          segment_handoff_s > 0.0 ? "segment_handoff_s" : "sigma_BR_by_subtraction",
+          "the segment hand-off and sigma_BR by subtraction are slips of sampled control");
   require(std::isfinite(geometry.gmo_rate_h_s) && geometry.gmo_rate_h_s > 0.0, "gmo_rate_h_s",
           "finite-difference step must be a finite number > 0");
   rules.validate();
@@ -257,19 +263,33 @@ SimulationResult simulate(const SimulationConfig& cfg, Integrator& integ, Sample
     const auto n_periods = static_cast<long long>(std::ceil(tf / tc - 1e-9));
     if (sink != nullptr) sink->begin((n_periods + every - 1) / every + 1);
     long long until_sample = 0;  // control periods to the next recorded sample (no division per step)
+    State x_before = x0;         // the state and input one control period back (segment hand-off)
+    Vec3 u_before = Vec3::Zero();
     for (long long k = 0;; ++k) {
       const double t = std::min(static_cast<double>(k) * tc, tf);
-      const State& x = integ.state();
-      check_finite(x, t);
       const MissionGeometry::At geo = cfg.geometry.at(t);
       const Mode mode = ctl.mode_at(geo);
+      const bool switched = !res.mode_switches.empty() && res.mode_switches.back().mode != mode;
+      if (switched && cfg.segment_handoff_s > 0.0) {  // the new segment starts from an older state
+        const double t_from = t - cfg.segment_handoff_s, t_before = static_cast<double>(k - 1) * tc;
+        integ.reset(t_before, x_before);
+        if (t_from > t_before + 1e-9 * tc) {
+          integ.hold_input(u_before);
+          integ.advance(t_from);
+        }
+        integ.reset(t, integ.state());
+      }
+      const State& x = integ.state();
+      check_finite(x, t);
       const Mat3 dcm_BN = mrp_to_dcm(x.head<3>());
       const Reference ref = cfg.geometry.reference(mode, geo);
-      const TrackingError e = tracking_error_from_dcm(dcm_BN, x.tail<3>(), ref);
+      TrackingError e = tracking_error_from_dcm(dcm_BN, x.tail<3>(), ref);
+      if (cfg.sigma_BR_by_subtraction) e.sigma_BR = mrp_short(sub_mrp_unguarded(x.head<3>(), dcm_to_mrp(ref.dcm_RN)));
       const Vec3 u = ctl.torque(e);
       check_finite(ref, u, t);
-      if (res.mode_switches.empty() || res.mode_switches.back().mode != mode)
-        res.mode_switches.push_back({t, mode});
+      if (res.mode_switches.empty() || switched) res.mode_switches.push_back({t, mode});
+      x_before = x;
+      u_before = u;
       const bool done = k >= n_periods;
       if (until_sample == 0 || done) {
         emit(make_sample(body, dcm_BN, t, mode, x, ref, e, u));

@@ -1,112 +1,360 @@
 // marsatt validate, the diagnosis: each known slip of the course's problem run as RK4 at their
-// dt, its parameter (a finite-difference h, a step) fitted, and the one that explains their data.
+// dt with its parameter fitted (a finite-difference h and reading, a step, decimals), the best
+// one kept, and the others searched on top of it while each halves what is left.
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <future>
 #include <limits>
+#include <map>
 
 #include "validate_runs.hpp"
 
 namespace marsatt::studies {
 
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+bool is_fd(const std::string& name) { return name.rfind("gmo-", 0) == 0 && name.size() > 7 && name.substr(name.size() - 3) == "-fd"; }
+
+// Slips that cannot stand together: one finite difference, one set of orbit rates.
+int group_of(const std::string& name) {
+  if (is_fd(name)) return 1;
+  if (name.rfind("mu-rate", 0) == 0) return 2;
+  return 0;
+}
+
+}  // namespace
+
 const std::vector<std::string>& variant_names() {
-  static const std::vector<std::string> names = {"mu-rates",       "stagewise-control", "gmo-backward-fd",
-                                                 "gmo-forward-fd", "gmo-central-fd",    "gmo-dr-reversed",
-                                                 "no-mrp-switch",  "rk4-step"};
+  static const std::vector<std::string> names = {
+      "mu-rates",       "mu-rate-lmo",       "mu-rate-gmo",   "stagewise-control", "gmo-backward-fd",
+      "gmo-forward-fd", "gmo-central-fd",    "gmo-dr-reversed", "rate-frame",      "mrp-switch-in-stages",
+      "gains-rounded",  "segment-handoff",   "mrp-subtraction", "rk4-step"};
   return names;
 }
 
-Scenario with_variant(Scenario s, const std::string& name, double parameter) {
+std::string Slip::detail() const {
+  if (!parameter) return "";
+  const double p = *parameter;
+  if (is_fd(variant)) {
+    if (roundoff) return fmt::format("h ~ {:.0e} s, roundoff", p);
+    return fmt::format("h = {:.3g} s{}", p, reading.empty() || reading == "antisymmetric" ? "" : ", " + reading + " reading");
+  }
+  if (variant == "gains-rounded") return fmt::format("decimals = {}", p);
+  return fmt::format("dt = {:.6g} s", p);
+}
+
+Scenario with_variant(Scenario s, const std::string& name, double parameter, const std::string& reading) {
   if (name == "mu-rates") s.orbit_rates = "from_mu";
+  else if (name == "mu-rate-lmo") s.orbit_rates = "from_mu_lmo";
+  else if (name == "mu-rate-gmo") s.orbit_rates = "from_mu_gmo";
   else if (name == "stagewise-control") s.timing = "stagewise";
-  else if (name == "gmo-backward-fd") s.gmo_rate = "backward", s.gmo_rate_h_s = parameter;
-  else if (name == "gmo-forward-fd") s.gmo_rate = "forward", s.gmo_rate_h_s = parameter;
-  else if (name == "gmo-central-fd") s.gmo_rate = "central", s.gmo_rate_h_s = parameter;
-  else if (name == "gmo-dr-reversed") s.gmo_dr = "lmo_minus_gmo";
+  else if (is_fd(name)) {
+    s.gmo_rate = name.substr(4, name.size() - 7);  // backward | forward | central
+    s.gmo_rate_h_s = parameter;
+    s.gmo_rate_reading = reading.empty() ? "antisymmetric" : reading;
+  } else if (name == "gmo-dr-reversed") s.gmo_dr = "lmo_minus_gmo";
+  else if (name == "rate-frame") s.gmo_rate_map = "BRc";
+  else if (name == "mrp-switch-in-stages") s.switch_mrp_in_stages = true;
+  else if (name == "gains-rounded") s.gain_decimals = parameter;
+  else if (name == "segment-handoff") s.segment_handoff_s = parameter;
+  else if (name == "mrp-subtraction") s.sigma_BR = "subtraction";
   else if (name == "no-mrp-switch") s.switch_mrp = false;
   else if (name == "rk4-step") s.dt_s = parameter;
   else throw InputError(name + ": not a variant");
   return s;
 }
 
+Scenario with_slips(Scenario s, const std::vector<Slip>& slips) {
+  for (const Slip& x : slips) s = with_variant(std::move(s), x.variant, x.parameter.value_or(0.0), x.reading);
+  return s;
+}
+
 namespace detail {
 
-void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, const Trajectory& theirs) {
-  const double dt_s = v.dt_s;
-  // The variants, each RK4 at dt with one slip; fitted parameters by a search on a log scale.
-  auto residual = [&](const std::string& name, double p) {
+namespace {
+
+// A fit's two measures: the largest attitude difference (what is reported, and what decides
+// whether a slip is kept) and the root-mean-square one (what parameters are fitted by: every
+// sample counts, so one slip's parameter is not bent to offset another slip's worst sample).
+struct Score {
+  double max = kInf, rms = kInf;
+};
+
+// A parameter near a round number is usually that number (h = 0.1 s, not 0.10004 s): the
+// fitted value rounded to 1, 2 and 3 significant digits is tried as well.
+std::vector<double> round_values(double x) {
+  std::vector<double> out;
+  if (!(x > 0.0) || !std::isfinite(x)) return out;
+  const double e = std::floor(std::log10(x));
+  for (int digits = 1; digits <= 3; ++digits) {
+    const double q = std::pow(10.0, e - digits + 1);
+    out.push_back(std::round(x / q) * q);
+  }
+  return out;
+}
+
+struct Search {
+  const Validation& v;
+  const Scenario& scenario;
+  const Scenario& base;
+  const Trajectory& theirs;
+
+  // Their data against RK4 at dt with these slips.
+  Score score(const std::vector<Slip>& slips) const {
     try {
-      return max_of(differences(theirs.sigma_BN, run_at(with_variant(base, name, p), theirs.t).x));
-    } catch (const std::exception&) {  // a variant that cannot run (a step that does not divide) explains nothing
-      return std::numeric_limits<double>::infinity();
+      const std::vector<double> d = attitude_errors(theirs.sigma_BN, run_at(with_slips(base, slips), theirs.t).x);
+      double sq = 0.0;
+      for (double x : d) sq += x * x;
+      return {max_of(d), std::sqrt(sq / static_cast<double>(std::max<std::size_t>(d.size(), 1)))};
+    } catch (const std::exception&) {  // a combination that cannot run explains nothing
+      return {};
+    }
+  }
+  double residual(const std::vector<Slip>& slips) const { return score(slips).max; }
+
+  // The best fit so far of one slip on top of others, by rms.
+  struct Best {
+    const Search& search;
+    const std::vector<Slip>& others;
+    Variant out;
+    double rms = kInf;
+    double consider(const Slip& s) {
+      std::vector<Slip> all = others;
+      all.push_back(s);
+      const Score sc = search.score(all);
+      if (sc.rms < rms) rms = sc.rms, out.max_error_rad = sc.max, out.fit = s;
+      return sc.rms;
+    }
+    void consider_round(const Slip& s) {  // s's parameter rounded to 1, 2, 3 digits
+      for (double x : round_values(s.parameter.value_or(0.0))) {
+        Slip r = s;
+        r.parameter = x;
+        consider(r);
+      }
     }
   };
-  // Each variant on its own thread (pure runs, each with its own integrator).
-  auto score = [&](const std::string& name) {
-    Variant var{name, 0.0, "", 0.0};
-    if (name.rfind("gmo-", 0) == 0 && name.size() > 3 && name.substr(name.size() - 3) == "-fd") {
+
+  // Fits `name` on top of `others`, its parameter searched in full: a finite difference's h over
+  // eight decades (with the reading given), a step, a hand-off, decimals.
+  Variant fit(const std::string& name, const std::vector<Slip>& others, const std::string& reading = "") const {
+    Best best{*this, others, Variant{name, kInf, Slip{name, std::nullopt, reading, false}, {}}};
+    if (is_fd(name)) {
+      auto at = [&](double x) { return best.consider(Slip{name, std::pow(10.0, x), reading, false}); };
       // h from 1e-6 to 100 s by decades, then golden-section on log10 h within a decade of the best
-      double best_x = -6.0, best_r = residual(name, 1e-6);
+      double best_x = -6.0, best_r = at(-6.0);
       for (double x = -5.0; x <= 2.0 + 1e-9; x += 1.0) {
-        const double r = residual(name, std::pow(10.0, x));
+        const double r = at(x);
         if (r < best_r) best_r = r, best_x = x;
       }
-      double a = best_x - 1.0, b = best_x + 1.0;
-      const double phi = (std::sqrt(5.0) - 1.0) / 2.0;
-      double c = b - phi * (b - a), d = a + phi * (b - a);
-      double rc = residual(name, std::pow(10.0, c)), rd = residual(name, std::pow(10.0, d));
-      for (int it = 0; it < 16; ++it) {
-        if (rc < rd) b = d, d = c, rd = rc, c = b - phi * (b - a), rc = residual(name, std::pow(10.0, c));
-        else a = c, c = d, rc = rd, d = a + phi * (b - a), rd = residual(name, std::pow(10.0, d));
-      }
-      const double x = rc < rd ? c : d;
-      const double r = std::min(rc, rd);
-      if (r < best_r) best_r = r, best_x = x;
-      var.max_error_rad = best_r;
-      var.value = std::pow(10.0, best_x);
-      var.parameter = fmt::format("h = {:.3g} s", var.value);
+      golden(at, best_x - 1.0, best_x + 1.0, 14);
+      best.consider_round(best.out.fit);
     } else if (name == "rk4-step") {
-      // RK4's error goes as dt^4: their error against the truth points at the step; try the
-      // divisors of the control period around it.
+      // RK4's error goes as dt^4: their error against the truth points at the step, where RK4's
+      // own truncation error is largest (there it outweighs the other slips most).
+      std::size_t at = 0;
+      for (std::size_t i = 0; i < v.truncation.size(); ++i)
+        if (v.truncation[i] > v.truncation[at]) at = i;
+      const double err = v.truncation.empty() ? v.max_attitude_error_rad : v.attitude_error[at];
+      const double guess = v.dt_s * std::pow(std::max(err, 1e-300) / std::max(v.truncation_error_rad, 1e-300), 0.25);
+      walk_steps(best, std::lround(std::clamp(scenario.control_period_s / guess, 1.0, 1000.0)));
+    } else if (name == "segment-handoff") {
       const double tc = scenario.control_period_s;
-      const double guess = dt_s * std::pow(std::max(v.max_attitude_error_rad, 1e-300) / std::max(v.truncation_error_rad, 1e-300), 0.25);
-      const double n_guess = std::clamp(tc / guess, 1.0, 1000.0);
-      double best_r = std::numeric_limits<double>::infinity(), best_dt = dt_s;
-      for (long n = std::max(1L, static_cast<long>(std::floor(n_guess)) - 1); n <= static_cast<long>(std::ceil(n_guess)) + 1; ++n) {
-        const double dt = tc / static_cast<double>(n);
-        if (std::abs(dt - dt_s) <= 1e-12 * dt_s) continue;  // that is not a variant
-        const double r = residual(name, dt);
-        if (r < best_r) best_r = r, best_dt = dt;
-      }
-      var.max_error_rad = best_r;
-      var.value = best_dt;
-      var.parameter = fmt::format("dt = {:.6g} s", best_dt);
+      std::vector<double> hs = {v.dt_s};
+      for (int n = 1; n <= 8; ++n)
+        if (std::abs(tc / n - v.dt_s) > 1e-12 * v.dt_s) hs.push_back(tc / n);
+      for (double h : hs) best.consider(Slip{name, h, "", false});
+    } else if (name == "gains-rounded") {
+      for (int d = 1; d <= 8; ++d) best.consider(Slip{name, static_cast<double>(d), "", false});
     } else {
-      var.max_error_rad = residual(name, 0.0);
+      best.consider(Slip{name, std::nullopt, "", false});
     }
-    return var;
-  };
-  std::vector<std::future<Variant>> jobs;
-  for (const std::string& name : variant_names()) jobs.push_back(std::async(std::launch::async, score, name));
-  for (auto& j : jobs) v.variants.push_back(j.get());
-  std::vector<const Variant*> ranked;
-  for (const Variant& x : v.variants) ranked.push_back(&x);
-  std::stable_sort(ranked.begin(), ranked.end(), [](const Variant* a, const Variant* b) { return a->max_error_rad < b->max_error_rad; });
-  const Variant* best = ranked.front();
-  const double runner_up = ranked.size() > 1 ? ranked[1]->max_error_rad : std::numeric_limits<double>::infinity();
-  // A variant explains their data when it brings the difference down to RK4's own noise, or to
-  // a quarter of what it was and at least twice as far as any other variant does. (Other code
-  // reads the finite-difference rate off [w~] differently, which leaves a few per cent: the
-  // independent solution in tests/independent leaves 6 %.)
-  const bool explains = best->max_error_rad <= v.tolerance_rad ||
-                        (best->max_error_rad <= 0.25 * v.rk4_difference_rad && runner_up >= 2.0 * best->max_error_rad);
-  if (!v.consistent && explains) {
-    v.best_variant = best->name;
-    // the per-sample residual of the fit the score came from (the unrounded h or dt)
-    const Run r = run_at(with_variant(base, best->name, best->value), theirs.t);
-    v.best_residual = differences(theirs.sigma_BN, r.x);
+    return best.out;
+  }
+
+  // Refits a found slip near its parameter, the others fixed (cheaper than fit).
+  Variant refit(const Slip& slip, const std::vector<Slip>& others, int iterations = 14) const {
+    Best best{*this, others, Variant{slip.variant, kInf, slip, {}}};
+    best.consider(slip);
+    if (!slip.parameter) return best.out;
+    const double p = *slip.parameter;
+    if (is_fd(slip.variant)) {
+      golden([&](double x) { return best.consider(Slip{slip.variant, std::pow(10.0, x), slip.reading, false}); },
+             std::log10(p) - 0.3, std::log10(p) + 0.3, iterations);
+      best.consider_round(best.out.fit);
+    } else if (slip.variant == "rk4-step") {
+      walk_steps(best, std::lround(scenario.control_period_s / p));
+    } else if (slip.variant == "gains-rounded") {
+      for (double d : {p - 1.0, p + 1.0})
+        if (d >= 1.0) best.consider(Slip{slip.variant, d, "", false});
+    } else {
+      return fit(slip.variant, others);
+    }
+    return best.out;
+  }
+
+  // Golden-section search of f on [a, b], `iterations` times.
+  template <class F>
+  static void golden(const F& f, double a, double b, int iterations) {
+    const double phi = (std::sqrt(5.0) - 1.0) / 2.0;
+    double c = b - phi * (b - a), d = a + phi * (b - a);
+    double rc = f(c), rd = f(d);
+    for (int it = 0; it < iterations; ++it) {
+      if (rc < rd) b = d, d = c, rd = rc, c = b - phi * (b - a), rc = f(c);
+      else a = c, c = d, rc = rd, d = a + phi * (b - a), rd = f(d);
+    }
+  }
+
+  // Every RK4 step that divides the control period is a candidate: from n0 steps per period,
+  // walk while the fit improves (a true 0.1 s comes out 0.1 s).
+  void walk_steps(Best& best, long n0) const {
+    const double tc = scenario.control_period_s;
+    std::map<long, double> seen;
+    auto r_of = [&](long n) {
+      const auto it = seen.find(n);
+      if (it != seen.end()) return it->second;
+      const double dt = tc / static_cast<double>(n);
+      double r = kInf;
+      if (n >= 1 && n <= 1000 && std::abs(dt - v.dt_s) > 1e-12 * v.dt_s)  // their dt is no variant
+        r = best.consider(Slip{"rk4-step", dt, "", false});
+      return seen[n] = r;
+    };
+    for (long n : {n0 - 1, n0, n0 + 1}) r_of(n);
+    for (int dir : {-1, 1}) {
+      long n = n0 + dir;
+      while (n + dir >= 1 && n + dir <= 1000 && r_of(n + dir) < r_of(n)) n += dir;
+    }
+  }
+
+  // Refits every found slip with a parameter, the others fixed, one pass.
+  void refit_all(std::vector<Slip>& found, int iterations = 14) const {
+    for (std::size_t k = 0; k < found.size(); ++k) {
+      if (!found[k].parameter || found[k].roundoff) continue;
+      std::vector<Slip> others = found;
+      others.erase(others.begin() + static_cast<long>(k));
+      found[k] = refit(found[k], others, iterations).fit;
+    }
+  }
+
+  // The reading of a found finite difference's [omega~]: each refitted, the best kept.
+  void refit_reading(std::vector<Slip>& found, std::size_t k) const {
+    std::vector<Slip> others = found;
+    others.erase(others.begin() + static_cast<long>(k));
+    std::vector<std::future<Variant>> jobs;  // the four readings side by side
+    for (const char* reading : {"antisymmetric", "vee", "upper", "lower"}) {
+      Slip s = found[k];
+      s.reading = reading;
+      jobs.push_back(std::async(std::launch::async, [this, s, &others] { return refit(s, others); }));
+    }
+    Variant pick = jobs.front().get();
+    for (std::size_t j = 1; j < jobs.size(); ++j) {
+      const Variant r = jobs[j].get();
+      if (r.max_error_rad < pick.max_error_rad) pick = r;
+    }
+    found[k] = pick.fit;
+  }
+};
+
+}  // namespace
+
+void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, const Trajectory& theirs) {
+  const Search search{v, scenario, base, theirs};
+  std::vector<Slip> found;
+  // A run that never switches MRP sets is found from the sets, not from the attitudes.
+  if (v.mrp_set.convention == "never" && scenario.switch_mrp) found.push_back(Slip{"no-mrp-switch", std::nullopt, "", false});
+  double left = found.empty() ? v.rk4_difference_rad : search.residual(found);
+  for (int round = 0; round < 5 && left > v.tolerance_rad; ++round) {
+    // Each slip not yet found, on top of those found, on its own thread (pure runs). One that
+    // helps at all gets the found slips' parameters refitted with it (a slip fitted alone
+    // takes up some of another's effect).
+    std::vector<std::future<Variant>> jobs;
+    for (const std::string& name : variant_names()) {
+      const bool clash = std::any_of(found.begin(), found.end(), [&](const Slip& s) {
+        return s.variant == name || (group_of(name) != 0 && group_of(name) == group_of(s.variant));
+      });
+      if (clash) continue;
+      jobs.push_back(std::async(std::launch::async, [&search, &found, name, left] {
+        Variant x = search.fit(name, found);
+        if (x.max_error_rad < left &&
+            std::any_of(found.begin(), found.end(), [](const Slip& s) { return s.parameter.has_value(); })) {
+          std::vector<Slip> all = found;
+          all.push_back(x.fit);
+          search.refit_all(all, 10);
+          x.max_error_rad = search.residual(all);
+          x.fit = all.back();
+          x.with = all;
+        }
+        return x;
+      }));
+    }
+    std::vector<Variant> scores;
+    for (auto& j : jobs) scores.push_back(j.get());
+    if (round == 0) v.variants = scores;  // each slip alone (on no-mrp-switch when found from the sets)
+    if (scores.empty()) break;
+    const Variant best = *std::min_element(scores.begin(), scores.end(),
+                                           [](const Variant& a, const Variant& b) { return a.max_error_rad < b.max_error_rad; });
+    // A slip is kept when it cuts what is left by a tenth or more; whether each is needed is
+    // checked at the end.
+    if (!(best.max_error_rad <= 0.9 * left)) break;
+    if (!best.with.empty()) found = best.with;
+    else found.push_back(best.fit);
+    // A finite difference just found: its reading of [omega~]; then the parameters together.
+    if (is_fd(best.name)) search.refit_reading(found, found.size() - 1);
+    search.refit_all(found);
+    left = search.residual(found);
+    // Still unexplained: a reading chosen while another slip was unknown may have been bent by
+    // it; each finite difference's reading again, now with the new slip.
+    if (left > v.tolerance_rad && !is_fd(best.name))
+      for (std::size_t k = 0; k < found.size(); ++k)
+        if (is_fd(found[k].variant)) {
+          search.refit_reading(found, k);
+          left = search.residual(found);
+        }
+  }
+  // Each slip must be needed: without it (the others as fitted) what is left at least doubles.
+  for (std::size_t k = found.size(); k-- > 0;) {
+    if (found.size() == 1) break;
+    std::vector<Slip> others = found;
+    others.erase(others.begin() + static_cast<long>(k));
+    const double without = search.residual(others);
+    if (without < 2.0 * std::max(left, v.tolerance_rad)) {
+      found = others;
+      left = std::min(left, without);
+    }
+  }
+  // A central difference at a small h leaves roundoff (eps / h) that no rerun reproduces sample
+  // by sample, but whose size it does: an unexplained difference at that size is named so.
+  const bool has_fd = std::any_of(found.begin(), found.end(), [](const Slip& s) { return is_fd(s.variant); });
+  if (left > v.tolerance_rad && left <= 1e-8 && !has_fd) {
+    const Run plain = run_at(with_slips(base, found), theirs.t);
+    double best_gap = kInf, best_h = 0.0;
+    for (double h : {1e-3, 1e-4, 1e-5, 1e-6, 1e-7}) {
+      std::vector<Slip> with = found;
+      with.push_back(Slip{"gmo-central-fd", h, "", false});
+      double effect = 0.0;
+      try {
+        const Run r = run_at(with_slips(base, with), theirs.t);
+        for (std::size_t i = 0; i < r.x.size(); ++i) effect = std::max(effect, angle(r.x[i].head<3>(), plain.x[i].head<3>()));
+      } catch (const std::exception&) {
+        continue;
+      }
+      const double gap = std::abs(std::log(std::max(effect, 1e-300) / left));
+      if (gap < best_gap) best_gap = gap, best_h = h * effect / left;  // roundoff goes as 1 / h
+    }
+    if (best_gap <= std::log(3.0)) found.push_back(Slip{"gmo-central-fd", best_h, "", true});
+  }
+  v.diagnosis = found;
+  v.residual_rad = left;
+  v.explained = !found.empty() && left <= v.tolerance_rad;
+  if (!found.empty()) {
+    v.best_variant = found.front().variant;
+    std::vector<Slip> rerun;
+    for (const Slip& s : found)
+      if (!s.roundoff) rerun.push_back(s);
+    v.best_residual = attitude_errors(theirs.sigma_BN, run_at(with_slips(base, rerun), theirs.t).x);
   }
 }
 

@@ -45,7 +45,9 @@ std::vector<Section> bind(Scenario& s) {
         {"mu_km3_s2", &s.planet_mu_km3_s2, "gravitational parameter [km^3/s^2] (used by orbit_rates = \"from_mu\")",
          {}, C::positive},
         {"orbit_rates", &s.orbit_rates,
-         "stated (the course's) | from_mu (each orbit's rate sqrt(mu / r^3): a known slip)", {"stated", "from_mu"}}}},
+         "stated (the course's) | from_mu (each orbit's rate sqrt(mu / r^3): a known slip) | from_mu_lmo | from_mu_gmo "
+         "(only that orbit's)",
+         {"stated", "from_mu", "from_mu_lmo", "from_mu_gmo"}}}},
       {"lmo", "The science spacecraft's circular orbit: 3-1-3 angles (Omega, i, theta0 + rate t).",
        {{"radius_km", &s.lmo.radius_km, "orbit radius [km]", {}, C::positive},
         {"rate_rad_s", &s.lmo.rate_rad_s, "orbit rate theta_dot [rad/s]"},
@@ -81,6 +83,20 @@ std::vector<Section> bind(Scenario& s) {
         {"gmo_rate", &s.gmo_rate, "GMO-frame rate: closed_form | forward | central | backward (finite differences)",
          {"closed_form", "forward", "central", "backward"}},
         {"gmo_rate_h_s", &s.gmo_rate_h_s, "finite-difference step h [s]", {}, C::positive},
+        {"gmo_rate_reading", &s.gmo_rate_reading,
+         "finite differences: the rate read off [omega~] by its antisymmetric part | vee (W32, W13, W21) | upper "
+         "(-W23, W13, -W12) | lower (W32, -W31, W21) (the last three: known slips)",
+         {"antisymmetric", "vee", "upper", "lower"}},
+        {"gmo_rate_map", &s.gmo_rate_map,
+         "GMO frame's rate into B with BN (the course's) | BRc (N components mapped as if Rc ones: a known slip)",
+         {"BN", "BRc"}},
+        {"sigma_BR", &s.sigma_BR,
+         "sigma_B/R from dcm ([BN][RN]^T, the course's) | subtraction (the MRP formula, unguarded: a known slip)",
+         {"dcm", "subtraction"}},
+        {"segment_handoff_s", &s.segment_handoff_s,
+         "0, or each mode segment started from the state this long before its start (a known slip) [s]", {},
+         C::nonnegative},
+        {"gain_decimals", &s.gain_decimals, "K and P rounded to this many decimals (a known slip)", {}, C::nonnegative},
         {"gmo_dr", &s.gmo_dr,
          "GMO-frame dr: gmo_minus_lmo (the course's) | lmo_minus_gmo (the report's Task 5 sign: a known slip)",
          {"gmo_minus_lmo", "lmo_minus_gmo"}}}},
@@ -94,6 +110,8 @@ std::vector<Section> bind(Scenario& s) {
        {{"kind", &s.integrator, "rk4 | erk | cvode | arkode | splitting", {"rk4", "erk", "cvode", "arkode", "splitting"}},
         {"dt_s", &s.dt_s, "rk4, erk and splitting step [s] (erk, splitting: must divide period_s)", {}, C::positive},
         {"switch_mrp", &s.switch_mrp, "switch sigma_B/N to the shadow set when |sigma| > 1"},
+        {"switch_mrp_in_stages", &s.switch_mrp_in_stages,
+         "rk4: the switch applied to each stage's state as well (a known slip)"},
         {"method", &s.method,
          "cvode: adams | bdf (default adams); erk, arkode: dopri5 | verner6 | fehlberg8 (default verner6, dopri5); "
          "splitting: lp2 | lp4 | exact (default lp2)",
@@ -234,6 +252,8 @@ std::string key_of_setting(const std::string& setting) {
       {"lmo", "lmo"},
       {"gmo", "gmo"},
       {"gmo_rate_h_s", "control.gmo_rate_h_s"},
+      {"segment_handoff_s", "control.segment_handoff_s"},
+      {"sigma_BR_by_subtraction", "control.sigma_BR"},
       {"gmo_cone_deg", "control.gmo_cone_deg"},
       {"gains", "control.K"},
       {"max_decay_time_s", "control.max_decay_time_s"},
@@ -497,11 +517,15 @@ SimulationConfig Scenario::simulation() const {
   c.geometry.gmo_rate = *rate_method_from_name(gmo_rate);  // one of the key's choices
   c.geometry.gmo_rate_h_s = gmo_rate_h_s;
   c.geometry.gmo_dr_reversed = gmo_dr == "lmo_minus_gmo";
-  if (orbit_rates == "from_mu") {  // each orbit's Keplerian rate instead of the stated one
-    for (CircularOrbit* o : {&c.geometry.lmo, &c.geometry.gmo})
+  c.geometry.gmo_rate_reading = *tilde_reading_from_name(gmo_rate_reading);
+  c.geometry.gmo_rate_mapped_with_BR = gmo_rate_map == "BRc";
+  c.sigma_BR_by_subtraction = sigma_BR == "subtraction";
+  c.segment_handoff_s = segment_handoff_s;
+  // each orbit's (or one orbit's) Keplerian rate instead of the stated one
+  for (const auto& [which, o] : {std::pair{"lmo", &c.geometry.lmo}, std::pair{"gmo", &c.geometry.gmo}})
+    if (orbit_rates == "from_mu" || orbit_rates == std::string("from_mu_") + which)
       *o = CircularOrbit(o->radius_km(), std::sqrt(planet_mu_km3_s2 / std::pow(o->radius_km(), 3)), o->raan_rad(),
                          o->inclination_rad(), o->theta0_rad());
-  }
   for (const auto& [key, o] : {std::pair{"lmo", &lmo}, std::pair{"gmo", &gmo}})
     if (!(o->radius_km > planet_radius_km))
       throw error(std::string(key) + ".radius_km", fmt::format("the orbit ({} km) must be above the planet's radius ({} km)",
@@ -526,6 +550,20 @@ SimulationConfig Scenario::simulation() const {
   c.rules.gmo_cone_deg = gmo_cone_deg;
   c.final_time_s = final_time_s;
   c.output_interval_s = output_interval_s;
+  if (gain_decimals) {
+    if (*gain_decimals != std::round(*gain_decimals) || *gain_decimals > 15)
+      throw error("control.gain_decimals", "must be a whole number from 0 to 15, got " + num(*gain_decimals));
+    PdGains g;
+    try {
+      g = c.resolved_gains();
+    } catch (const InvalidSetting& e) {
+      throw error(key_of_setting(e.setting()), e.what());
+    }
+    const double scale = std::pow(10.0, *gain_decimals);
+    c.gains = PdGains{std::round(g.K * scale) / scale, std::round(g.P * scale) / scale};
+    if (!(c.gains->K > 0.0 && c.gains->P > 0.0))
+      throw error("control.gain_decimals", fmt::format("rounds a gain to 0 (K = {}, P = {})", num(g.K), num(g.P)));
+  }
   try {
     c.validate();
   } catch (const InvalidSetting& e) {
@@ -548,6 +586,9 @@ IntegratorConfig Scenario::integrator_config() const {
   }
   c.rk4.dt_s = dt_s;
   c.rk4.switch_mrp = switch_mrp;
+  c.rk4.switch_in_stages = switch_mrp_in_stages;
+  if (switch_mrp_in_stages && c.kind != IntegratorKind::rk4)
+    throw error("integrator.switch_mrp_in_stages", "is a slip of rk4's stages (kind = \"" + integrator + "\")");
   c.erk.dt_s = dt_s;
   c.erk.switch_mrp = switch_mrp;
   if (method && c.kind == IntegratorKind::erk) c.erk.method = *erk_method_from_name(*method);

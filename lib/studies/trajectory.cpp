@@ -109,13 +109,7 @@ Trajectory read_trajectory(const std::string& path, const ReadOptions& o, const 
       throw InputError(fmt::format("{}:{}: t = {} s is outside the run (0 to {} s)", path, n, t, cfg.final_time_s));
     if (!tr.t.empty() && !(t > tr.t.back()))
       throw InputError(fmt::format("{}:{}: t = {} s does not come after the previous sample's {} s", path, n, t, tr.t.back()));
-    const Vec3 sigma(v[1], v[2], v[3]);
-    // A trajectory that never switches is continuous through |sigma| = 1; a row beyond 1 that
-    // jumps from the one before cannot be either set of a switching run.
-    if (scenario.switch_mrp && sigma.norm() > 1.0 + 1e-9 &&
-        (tr.sigma_BN.empty() || (sigma - tr.sigma_BN.back()).norm() > 0.5))
-      throw InputError(fmt::format("{}:{}: |sigma_BN| = {:.6g} > 1 where the short set is expected (t = {} s)", path, n,
-                                   sigma.norm(), t));
+    const Vec3 sigma(v[1], v[2], v[3]);  // either set: an attitude (validate finds which set they hold)
     tr.t.push_back(std::max(t, 0.0));
     tr.sigma_BN.push_back(sigma);
     if (any_rate) tr.omega_BN_B.push_back(Vec3(v[4], v[5], v[6]) * scale);

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <future>
 
+#include <fmt/format.h>
+
 #include "marsatt/integrators.hpp"
 #include "marsatt/kinematics.hpp"
 #include "validate_runs.hpp"
@@ -39,7 +41,20 @@ struct GridSink final : SampleSink {
 
 Run run_at(const Scenario& s, const std::vector<double>& times) {
   SimulationConfig cfg = s.simulation();
-  cfg.output_interval_s = cfg.control_period_s;
+  const double tc = cfg.control_period_s;
+  // Sampled control: a sample every control period, and a time between two updates reached by
+  // the same integrator from the last update with the torque held (the step sequence the run
+  // takes). Control inside the steps (stagewise): the torque is not held, so the run itself
+  // records at their cadence when their times are a regular grid.
+  double every = tc;
+  if (cfg.timing != ControlTiming::sampled && times.size() > 1) {
+    double d = 0.0;
+    for (std::size_t i = 1; i < times.size(); ++i) d = i == 1 ? times[1] - times[0] : std::min(d, times[i] - times[i - 1]);
+    bool regular = d > 0.0;
+    for (double t : times) regular = regular && std::abs(std::round(t / d) * d - t) <= 1e-9 * std::max(1.0, t);
+    if (regular) every = d;
+  }
+  cfg.output_interval_s = every;
   const IntegratorConfig ic = s.integrator_config();
   const RigidBody body(cfg.inertia_B);
   auto integ = make_integrator(ic, body);
@@ -49,10 +64,9 @@ Run run_at(const Scenario& s, const std::vector<double>& times) {
   out.switches = r.mode_switches;
   out.x.reserve(times.size());
   out.mode.reserve(times.size());
-  const double tc = cfg.control_period_s;
   std::unique_ptr<Integrator> side;
   for (double t : times) {
-    auto k = static_cast<std::size_t>(std::min<double>(std::floor(t / tc + 1e-9), static_cast<double>(grid.t.size() - 1)));
+    auto k = static_cast<std::size_t>(std::min<double>(std::floor(t / every + 1e-9), static_cast<double>(grid.t.size() - 1)));
     if (std::abs(grid.t[k] - t) <= 1e-9 * std::max(1.0, t)) {
       out.x.push_back(grid.x[k]);
     } else {
@@ -67,26 +81,13 @@ Run run_at(const Scenario& s, const std::vector<double>& times) {
   return out;
 }
 
+// The principal angle of the relative attitude, from the quaternions: valid for either MRP set
+// on either side (the subtraction of two MRP vectors would not be).
 double angle(const Vec3& a, const Vec3& b) { return mrp_principal_angle(sub_mrp(a, b)); }
 
-// The attitude error: the principal angle, whichever MRP set each side holds.
 std::vector<double> attitude_errors(const std::vector<Vec3>& theirs, const std::vector<State>& ours) {
   std::vector<double> d(theirs.size());
   for (std::size_t i = 0; i < d.size(); ++i) d[i] = angle(theirs[i], ours[i].head<3>());
-  return d;
-}
-
-// The difference of two runs of one problem: the principal angle when both hold the same MRP
-// set, else the distance between the two sets' vectors (~1 to 2): a run that switches at other
-// times, or never, differs from one that switches at |sigma| = 1 even when the attitude agrees.
-std::vector<double> differences(const std::vector<Vec3>& theirs, const std::vector<State>& ours) {
-  std::vector<double> d(theirs.size());
-  for (std::size_t i = 0; i < d.size(); ++i) {
-    const Vec3 s = ours[i].head<3>();
-    const double gap = (theirs[i] - s).norm();
-    const bool same_set = gap <= (theirs[i] - mrp_shadow(s)).norm();
-    d[i] = same_set ? angle(theirs[i], s) : gap;
-  }
   return d;
 }
 
@@ -96,9 +97,39 @@ double max_of(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max
 
 using namespace detail;
 
+namespace {
+
+// Which MRP set their samples hold: runs of consecutive samples with |sigma| > 1. None: the
+// short set. Each run a single sample: the set switched one sample after each crossing. A run
+// of two or more: they stay on the set they are on (never switch).
+MrpSets mrp_sets(const Trajectory& theirs, std::vector<bool>& shadow) {
+  MrpSets m;
+  shadow.assign(theirs.t.size(), false);
+  std::size_t run = 0, longest = 0;
+  for (std::size_t i = 0; i < theirs.t.size(); ++i) {
+    shadow[i] = theirs.sigma_BN[i].squaredNorm() > 1.0;
+    if (shadow[i]) {
+      if (m.samples_off_short++ == 0) m.first_off_short_s = theirs.t[i];
+      longest = std::max(longest, ++run);
+    } else {
+      run = 0;
+    }
+  }
+  m.convention = longest == 0 ? "short" : longest == 1 ? "shadow-after-crossing" : "never";
+  return m;
+}
+
+}  // namespace
+
 Validation validate(const Scenario& scenario, const Trajectory& theirs, double dt_s) {
   Validation v;
   v.dt_s = dt_s;
+  const double tc = scenario.control_period_s;
+  const double n = std::round(tc / dt_s);
+  if (!(std::isfinite(dt_s) && dt_s > 0.0 && n >= 1.0 && std::abs(n * dt_s - tc) <= 1e-9 * tc))
+    throw InputError(fmt::format("--dt: their RK4 step ({} s) must divide the control period ({} s): a step across a "
+                                 "control update would be clipped there",
+                                 dt_s, tc));
   Scenario base = scenario;
   base.integrator = "rk4";
   base.method.reset();
@@ -115,7 +146,8 @@ Validation validate(const Scenario& scenario, const Trajectory& theirs, double d
   const Run rk4 = run_at(base, theirs.t);
   const Run truth = truth_job.get();
   v.attitude_error = attitude_errors(theirs.sigma_BN, truth.x);
-  v.rk4_difference = differences(theirs.sigma_BN, rk4.x);
+  v.rk4_difference = attitude_errors(theirs.sigma_BN, rk4.x);
+  v.mrp_set = mrp_sets(theirs, v.shadow);
   v.truncation.resize(theirs.t.size());
   for (std::size_t i = 0; i < theirs.t.size(); ++i) v.truncation[i] = angle(rk4.x[i].head<3>(), truth.x[i].head<3>());
   for (Mode m : truth.mode) v.modes.emplace_back(mode_name(m));
@@ -133,30 +165,58 @@ Validation validate(const Scenario& scenario, const Trajectory& theirs, double d
   // differs by 1.3e-15 over the mission; the floor is a thousand times that), the printed digits
   // (an MRP off by q in each component is ~4 sqrt(3) q in angle, three times that), and a
   // thousandth of RK4's own truncation error.
-  v.tolerance_rad = std::max({2e-12, 3.0 * 4.0 * std::sqrt(3.0) * theirs.quantum, 1e-3 * v.truncation_error_rad});
-  v.consistent = v.rk4_difference_rad <= v.tolerance_rad;
+  v.digits_rad = 3.0 * 4.0 * std::sqrt(3.0) * theirs.quantum;
+  v.tolerance_rad = std::max({2e-12, v.digits_rad, 1e-3 * v.truncation_error_rad});
+  // Never switching is a slip of a scenario that switches, whatever the attitudes.
+  const bool unswitched = v.mrp_set.convention == "never" && scenario.switch_mrp;
+  if (v.rk4_difference_rad <= v.tolerance_rad && !unswitched)
+    // Their digits must be able to tell RK4 at dt from the exact solution, or agreeing says nothing.
+    v.verdict = v.digits_rad >= v.truncation_error_rad ? "inconclusive" : "consistent";
+  v.consistent = v.verdict == "consistent";
 
   // The mode intervals, from the truth's timeline.
   const double tf = scenario.final_time_s;
   for (std::size_t k = 0; k < truth.switches.size(); ++k) {
     Interval in{truth.switches[k].t, k + 1 < truth.switches.size() ? truth.switches[k + 1].t : tf,
                 std::string(mode_name(truth.switches[k].mode))};
-    for (std::size_t i = 0; i < theirs.t.size(); ++i) {
-      const double t = theirs.t[i];
-      const bool inside = t >= in.t0 && (t < in.t1 || (k + 1 == truth.switches.size() && t <= in.t1));
-      if (!inside) continue;
-      if (v.attitude_error[i] > in.max_error_rad) in.max_error_rad = v.attitude_error[i], in.max_at_s = t;
-      in.max_rk4_difference_rad = std::max(in.max_rk4_difference_rad, v.rk4_difference[i]);
-    }
     v.intervals.push_back(in);
   }
-  for (std::size_t k = 0; k < v.intervals.size() && !v.consistent; ++k)
+  auto interval_of = [&](double t) {
+    std::size_t k = 0;
+    while (k + 1 < v.intervals.size() && t >= v.intervals[k + 1].t0) ++k;
+    return k;
+  };
+  for (std::size_t i = 0; i < theirs.t.size(); ++i) {
+    Interval& in = v.intervals[interval_of(theirs.t[i])];
+    if (v.attitude_error[i] > in.max_error_rad) in.max_error_rad = v.attitude_error[i], in.max_at_s = theirs.t[i];
+    in.max_rk4_difference_rad = std::max(in.max_rk4_difference_rad, v.rk4_difference[i]);
+  }
+  for (std::size_t k = 0; k < v.intervals.size() && v.verdict == "modelling"; ++k)
     if (v.intervals[k].max_rk4_difference_rad > v.tolerance_rad) {
       v.first_interval = k;
       break;
     }
   // The known slips explain a difference: none is looked for where there is none.
-  if (!v.consistent) diagnose(v, scenario, base, theirs);
+  if (v.verdict == "modelling") {
+    diagnose(v, scenario, base, theirs);
+    if (!v.best_residual.empty()) {
+      std::size_t worst_i = 0;
+      for (std::size_t i = 0; i < theirs.t.size(); ++i) {
+        Interval& in = v.intervals[interval_of(theirs.t[i])];
+        in.max_residual_rad = std::max(in.max_residual_rad, v.best_residual[i]);
+        if (v.best_residual[i] > v.best_residual[worst_i]) worst_i = i;
+      }
+      if (!v.explained) {
+        const std::size_t k = interval_of(theirs.t[worst_i]);
+        v.residual_interval = k;
+        for (std::size_t i = 0; i < theirs.t.size(); ++i)
+          if (interval_of(theirs.t[i]) == k && v.best_residual[i] > v.tolerance_rad) {
+            v.residual_from_s = theirs.t[i];
+            break;
+          }
+      }
+    }
+  }
   return v;
 }
 

@@ -4,6 +4,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
+
 #include "marsatt/studies/validate.hpp"
 
 namespace marsatt::studies {
@@ -15,13 +18,49 @@ std::string g(double v) { return fmt::format("{:.2g}", v); }
 }  // namespace
 
 std::string Validation::verdict_text() const {
-  if (consistent)
+  if (verdict == "consistent")
     return fmt::format("consistent with RK4 at dt = {} s (error {} rad, truncation {})", dt_s, g(max_attitude_error_rad),
                        g(truncation_error_rad));
-  return fmt::format("beyond truncation error by a factor {}: a modelling difference ({} rad from RK4 at dt = {} s, "
-                     "whose truncation error is {} rad)",
-                     g(rk4_difference_rad / std::max(truncation_error_rad, 1e-300)), g(rk4_difference_rad), dt_s,
+  if (verdict == "inconclusive")
+    return fmt::format("inconclusive at this precision: their printed digits allow {} rad, as much as RK4's truncation "
+                       "error ({} rad), so RK4 at dt = {} s cannot be told from the exact solution (print 17 significant "
+                       "digits)",
+                       g(digits_rad), g(truncation_error_rad), dt_s);
+  if (rk4_difference_rad <= tolerance_rad)  // the attitudes agree, the sets do not
+    return fmt::format("a modelling difference: their sigma_BN never switches to the short set (the attitudes agree "
+                       "with RK4 at dt = {} s to {} rad)",
+                       dt_s, g(rk4_difference_rad));
+  return fmt::format("a modelling difference: {} rad from RK4 at dt = {} s, {}x the tolerance ({} rad; RK4's "
+                     "truncation error is {} rad)",
+                     g(rk4_difference_rad), dt_s, g(rk4_difference_rad / tolerance_rad), g(tolerance_rad),
                      g(truncation_error_rad));
+}
+
+std::string Validation::diagnosis_text() const {
+  if (verdict != "modelling") return "";
+  if (diagnosis.empty())
+    return fmt::format("likely slip: none of the known variants explains their data (unexplained: {} rad, {}x the "
+                       "tolerance)",
+                       g(residual_rad), g(residual_rad / tolerance_rad));
+  std::string names;
+  for (const Slip& s : diagnosis) {
+    if (!names.empty()) names += " + ";
+    names += s.variant + (s.detail().empty() ? "" : " (" + s.detail() + ")");
+  }
+  const bool one = diagnosis.size() == 1;
+  std::string o = fmt::format("likely slip{}: {}", one ? "" : "s", names);
+  if (explained)
+    return o + fmt::format("; {} their data to {} rad", one ? "it explains" : "together they explain", g(residual_rad));
+  const bool roundoff = diagnosis.back().roundoff;
+  o += fmt::format("; unexplained: {} rad ({}x the tolerance)", g(residual_rad), g(residual_rad / tolerance_rad));
+  if (residual_interval) {
+    const Interval& in = intervals[*residual_interval];
+    o += fmt::format(", largest in interval {} ({}) from {} s", *residual_interval + 1, in.mode, residual_from_s);
+  }
+  if (roundoff)
+    o += "; that is the size of a central difference's roundoff (eps / h) at that h, which no rerun reproduces "
+         "sample by sample";
+  return o;
 }
 
 std::string validation_json(const Validation& v) {
@@ -32,19 +71,36 @@ std::string validation_json(const Validation& v) {
   j["truncation_error_rad"] = v.truncation_error_rad;
   j["rk4_difference_rad"] = v.rk4_difference_rad;
   j["tolerance_rad"] = v.tolerance_rad;
+  j["digits_rad"] = v.digits_rad;
   j["dt_s"] = v.dt_s;
-  j["verdict"] = v.consistent ? "consistent" : "modelling";
+  j["verdict"] = v.verdict;
+  j["mrp_set"] = {{"convention", v.mrp_set.convention},
+                  {"samples_off_short", v.mrp_set.samples_off_short},
+                  {"first_off_short_s", v.mrp_set.first_off_short_s ? nlohmann::ordered_json(*v.mrp_set.first_off_short_s) : nullptr}};
+  j["diagnosis"] = nlohmann::ordered_json::array();
+  for (const Slip& s : v.diagnosis) {
+    nlohmann::ordered_json d = {{"variant", s.variant},
+                                {"parameter", s.parameter ? nlohmann::ordered_json(*s.parameter) : nullptr}};
+    if (!s.reading.empty() && s.reading != "antisymmetric") d["reading"] = s.reading;
+    if (s.roundoff) d["roundoff"] = true;
+    d["detail"] = s.detail();
+    j["diagnosis"].push_back(d);
+  }
+  j["residual_rad"] = v.verdict == "modelling" ? nlohmann::ordered_json(v.residual_rad) : nullptr;
+  j["explained"] = v.explained;
   j["best_variant"] = v.best_variant ? nlohmann::ordered_json(*v.best_variant) : nullptr;
   j["variants"] = nlohmann::ordered_json::object();
   j["variant_parameters"] = nlohmann::ordered_json::object();
   for (const Variant& x : v.variants) {
     j["variants"][x.name] = std::isfinite(x.max_error_rad) ? nlohmann::ordered_json(x.max_error_rad) : nullptr;
-    if (!x.parameter.empty()) j["variant_parameters"][x.name] = x.parameter;
+    if (!x.fit.detail().empty()) j["variant_parameters"][x.name] = x.fit.detail();
   }
   j["intervals"] = nlohmann::ordered_json::array();
   for (const Interval& in : v.intervals)
     j["intervals"].push_back({{"t0", in.t0}, {"t1", in.t1}, {"mode", in.mode}, {"max_attitude_error_rad", in.max_error_rad},
-                              {"max_at_s", in.max_at_s}, {"max_rk4_difference_rad", in.max_rk4_difference_rad}});
+                              {"max_at_s", in.max_at_s}, {"max_rk4_difference_rad", in.max_rk4_difference_rad},
+                              {"max_residual_rad", v.best_residual.empty() ? nlohmann::ordered_json(nullptr)
+                                                                           : nlohmann::ordered_json(in.max_residual_rad)}});
   j["first_interval"] = v.first_interval ? nlohmann::ordered_json(*v.first_interval + 1) : nullptr;
   return j.dump(2) + "\n";
 }
@@ -58,37 +114,39 @@ std::string validation_text(const Validation& v, const Trajectory& theirs) {
   o += "    per mode interval:\n";
   for (std::size_t k = 0; k < v.intervals.size(); ++k) {
     const Interval& in = v.intervals[k];
-    o += fmt::format("      {} {:>6.0f} .. {:>6.0f} s  {:<6} max {:.3g} rad at {} s; from RK4 {:.3g}\n", k + 1, in.t0, in.t1,
+    o += fmt::format("      {} {:>6.0f} .. {:>6.0f} s  {:<6} max {:.3g} rad at {} s; from RK4 {:.3g}", k + 1, in.t0, in.t1,
                      in.mode, in.max_error_rad, in.max_at_s, in.max_rk4_difference_rad);
+    if (!v.best_residual.empty()) o += fmt::format("; after the slips {:.3g}", in.max_residual_rad);
+    o += "\n";
   }
+  if (v.mrp_set.samples_off_short == 0)
+    o += "  MRP set: short (every sample |sigma_BN| <= 1)\n";
+  else
+    o += fmt::format("  MRP set: {} ({} sample{} with |sigma_BN| > 1, the first at {} s)\n", v.mrp_set.convention,
+                     v.mrp_set.samples_off_short, v.mrp_set.samples_off_short == 1 ? "" : "s", *v.mrp_set.first_off_short_s);
   o += fmt::format("  verdict: {}\n", v.verdict_text());
-  if (!v.consistent) {
+  if (v.verdict == "modelling") {
     if (v.first_interval) {
       const Interval& in = v.intervals[*v.first_interval];
       o += fmt::format("    the difference starts in interval {} ({}, {:.0f} .. {:.0f} s)\n", *v.first_interval + 1, in.mode,
                        in.t0, in.t1);
     }
-    o += "  diagnosis (RK4 at dt with one known slip; max difference from their data):\n";
-    std::vector<Variant> sorted = v.variants;
-    std::stable_sort(sorted.begin(), sorted.end(), [](const Variant& a, const Variant& b) { return a.max_error_rad < b.max_error_rad; });
-    for (const Variant& x : sorted)
-      o += fmt::format("    {:<18} {:>10.3g} rad{}\n", x.name, x.max_error_rad, x.parameter.empty() ? "" : "  (" + x.parameter + ")");
-    if (v.best_variant) {
-      const auto it = std::find_if(v.variants.begin(), v.variants.end(), [&](const Variant& x) { return x.name == *v.best_variant; });
-      o += fmt::format("  likely slip: {}{}: it explains their data to {:.2g} rad ({:.2g} of the difference)\n", *v.best_variant,
-                       it->parameter.empty() ? "" : " (" + it->parameter + ")", it->max_error_rad,
-                       it->max_error_rad / v.rk4_difference_rad);
-    } else {
-      o += "  likely slip: none of the known variants explains their data\n";
+    if (!v.variants.empty()) {
+      o += "  each known slip alone (RK4 at dt with it; max attitude difference from their data):\n";
+      std::vector<Variant> sorted = v.variants;
+      std::stable_sort(sorted.begin(), sorted.end(), [](const Variant& a, const Variant& b) { return a.max_error_rad < b.max_error_rad; });
+      for (const Variant& x : sorted)
+        o += fmt::format("    {:<20} {:>10.3g} rad{}\n", x.name, x.max_error_rad, x.fit.detail().empty() ? "" : "  (" + x.fit.detail() + ")");
     }
+    o += "  " + v.diagnosis_text() + "\n";
   }
   return o;
 }
 
 std::string validation_csv(const Validation& v, const Trajectory& theirs) {
-  std::string out = "t,mode,attitude_error_rad,rate_error_rad_s,rk4_difference_rad,rk4_truncation_rad,best_variant_residual_rad\n";
+  std::string out = "t,mode,mrp_set,attitude_error_rad,rate_error_rad_s,rk4_difference_rad,rk4_truncation_rad,diagnosis_residual_rad\n";
   for (std::size_t i = 0; i < theirs.t.size(); ++i) {
-    out += fmt::format("{},{},{},", theirs.t[i], v.modes[i], v.attitude_error[i]);
+    out += fmt::format("{},{},{},{},", theirs.t[i], v.modes[i], v.shadow[i] ? "shadow" : "short", v.attitude_error[i]);
     if (!v.rate_error.empty()) out += fmt::format("{}", v.rate_error[i]);
     out += fmt::format(",{},{},", v.rk4_difference[i], v.truncation[i]);
     if (!v.best_residual.empty()) out += fmt::format("{}", v.best_residual[i]);

@@ -16,17 +16,13 @@ struct Run {
 
 /// The scenario's run, its state at each of the given times.
 Run run_at(const Scenario& s, const std::vector<double>& times);
-/// The attitude error: the principal angle, whichever MRP set each side holds.
-std::vector<double> attitude_errors(const std::vector<Vec3>& theirs, const std::vector<State>& ours);
-// The difference of two runs of one problem: the principal angle when both hold the same MRP
-// set, else the distance between the two sets' vectors (~1 to 2): a run that switches at other
-// times, or never, differs from one that switches at |sigma| = 1 even when the attitude agrees.
-std::vector<double> differences(const std::vector<Vec3>& theirs, const std::vector<State>& ours);
-/// The principal angle between two MRP attitudes.
+/// The principal angle between two MRP attitudes, whichever set each holds.
 double angle(const Vec3& a, const Vec3& b);
+/// Per sample: the principal angle between their attitude and the run's.
+std::vector<double> attitude_errors(const std::vector<Vec3>& theirs, const std::vector<State>& ours);
 double max_of(const std::vector<double>& v);
-/// The variants fitted to their data: fills v.variants, and v.best_variant with its residual when
-/// one explains a difference RK4 at dt does not. base: the scenario as RK4 at their dt.
+/// The slips fitted to their data: fills v.variants, v.diagnosis, v.residual_rad, v.explained,
+/// v.best_variant and v.best_residual. base: the scenario as RK4 at their dt.
 void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, const Trajectory& theirs);
 
 }  // namespace marsatt::studies::detail

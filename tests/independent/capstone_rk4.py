@@ -4,8 +4,11 @@
 writes: t, sigma_BN_1..3, omega_BN_B_1..3 every second. tests/validate_test.sh feeds its output
 to `marsatt validate` and checks the verdict and the diagnosis against what produced it.
 
-    capstone_rk4.py OUT.csv [--mu-rates] [--stagewise] [--gmo-fd backward|forward|central --h H]
+    capstone_rk4.py OUT.csv [--mu-rates | --mu-rate-lmo | --mu-rate-gmo] [--stagewise]
+                    [--gmo-fd backward|forward|central --h H --reading vee|upper|lower|antisymmetric]
                     [--dr-reversed] [--no-switch] [--dt DT] [--final T] [--every-step]
+                    [--rate-frame] [--switch-in-stages] [--gains-decimals D] [--segment-handoff]
+                    [--mrp-subtraction] [--record-before-switch]
 """
 import argparse
 import math
@@ -33,7 +36,7 @@ def m3(a):
 
 class Orbit:
     def __init__(self, o, mu_rates):
-        self.r = o["r"]
+        self.r = o["r"]  # mu_rates: this orbit's rate from sqrt(mu / r^3)
         self.rate = math.sqrt(MU / o["r"] ** 3) if mu_rates else o["rate"]
         self.raan, self.inc, self.th0 = (math.radians(o[k]) for k in ("raan", "inc", "th0"))
 
@@ -77,9 +80,12 @@ def dcm_to_mrp(c):  # Shepperd's method, then the short set
 class Mission:
     def __init__(self, a):
         self.a = a
-        self.lmo, self.gmo = Orbit(LMO, a.mu_rates), Orbit(GMO, a.mu_rates)
+        self.lmo = Orbit(LMO, a.mu_rates or a.mu_rate_lmo)
+        self.gmo = Orbit(GMO, a.mu_rates or a.mu_rate_gmo)
         self.P = 2 * 10.0 / 120.0            # the slowest axis decays in 120 s
         self.K = self.P ** 2 / 5.0            # critical damping on the smallest moment
+        if a.gains_decimals is not None:     # K = 0.00556, P = 0.16667 at 5
+            self.K, self.P = round(self.K, a.gains_decimals), round(self.P, a.gains_decimals)
 
     def rcn(self, t):
         r_l, _ = self.lmo.rv(t)
@@ -112,7 +118,15 @@ class Mission:
         else:
             cdot = (self.rcn(t + h) - self.rcn(t - h)) / (2 * h)
         w_tilde = -cdot @ c.T                 # eq. 19: [w~] in R components
-        w_r = np.array([w_tilde[2, 1], w_tilde[0, 2], w_tilde[1, 0]])
+        if self.a.reading == "vee":           # one element each, as [w~] is written
+            w_r = np.array([w_tilde[2, 1], w_tilde[0, 2], w_tilde[1, 0]])
+        elif self.a.reading == "upper":
+            w_r = np.array([-w_tilde[1, 2], w_tilde[0, 2], -w_tilde[0, 1]])
+        elif self.a.reading == "lower":
+            w_r = np.array([w_tilde[2, 1], -w_tilde[2, 0], w_tilde[1, 0]])
+        else:                                 # the antisymmetric part
+            a = (w_tilde - w_tilde.T) / 2
+            w_r = np.array([a[2, 1], a[0, 2], a[1, 0]])
         return c, c.T @ w_r
 
     def mode(self, t):
@@ -126,8 +140,17 @@ class Mission:
     def torque(self, mode, t, x):
         rn, w_rn = self.reference(mode, t)
         bn = mrp_to_dcm(x[:3])
-        s_br = dcm_to_mrp(bn @ rn.T)
-        w_br = x[3:] - bn @ w_rn
+        if self.a.mrp_subtraction:            # the MRP subtraction formula, then the short set
+            s1, s2 = x[:3], dcm_to_mrp(rn)
+            s_br = ((1 - s2 @ s2) * s1 - (1 - s1 @ s1) * s2 + 2 * np.cross(s1, s2)) / (1 + (s1 @ s1) * (s2 @ s2) + 2 * s1 @ s2)
+            if s_br @ s_br > 1:
+                s_br = -s_br / (s_br @ s_br)
+        else:
+            s_br = dcm_to_mrp(bn @ rn.T)
+        if self.a.rate_frame and mode == "gmo":  # N components mapped into B with [B Rc]
+            w_br = x[3:] - bn @ rn.T @ w_rn
+        else:
+            w_br = x[3:] - bn @ w_rn
         return -self.K * s_br - self.P * w_br
 
     @staticmethod
@@ -136,18 +159,27 @@ class Mission:
         b = (1 - s @ s) * np.eye(3) + 2 * tilde(s) + 2 * np.outer(s, s)
         return np.concatenate([0.25 * b @ w, INV_INERTIA @ (-np.cross(w, INERTIA @ w) + u)])
 
+    def switch(self, s):
+        return -s / (s @ s) if not self.a.no_switch and s @ s > 1 else s
+
     def run(self, out):
         a = self.a
         x = np.concatenate([[0.3, -0.4, 0.5], np.radians([1.0, 1.75, -2.2])])
         steps = round(1.0 / a.dt)
+        x_before, mode_before = x.copy(), None
         with open(out, "w") as f:
             f.write("t,sigma_BN_1,sigma_BN_2,sigma_BN_3,omega_BN_B_1,omega_BN_B_2,omega_BN_B_3\n")
             for k in range(int(a.final) + 1):
                 t = float(k)
+                mode = self.mode(t)
+                if a.segment_handoff and mode_before is not None and mode != mode_before:
+                    x = x_before.copy()           # the new mode's segment starts one step back
+                x_before, mode_before = x.copy(), mode
                 f.write(",".join(repr(float(v)) for v in [t, *x]) + "\n")
                 if k == int(a.final):
                     break
-                mode = self.mode(t)
+                if a.record_before_switch:        # the set switched after the sample is written
+                    x[:3] = self.switch(x[:3])
                 u = self.torque(mode, t, x)       # held over the control period
                 for j in range(steps):
                     t0 = t + j * a.dt
@@ -155,13 +187,17 @@ class Mission:
                         g = lambda tt, xx: self.f(xx, self.torque(mode, tt, xx))
                     else:
                         g = lambda tt, xx: self.f(xx, u)
+                    if a.switch_in_stages:        # each stage state switched before its slope
+                        st = lambda y: np.concatenate([self.switch(y[:3]), y[3:]])
+                    else:
+                        st = lambda y: y
                     k1 = g(t0, x)
-                    k2 = g(t0 + a.dt / 2, x + a.dt / 2 * k1)
-                    k3 = g(t0 + a.dt / 2, x + a.dt / 2 * k2)
-                    k4 = g(t0 + a.dt, x + a.dt * k3)
+                    k2 = g(t0 + a.dt / 2, st(x + a.dt / 2 * k1))
+                    k3 = g(t0 + a.dt / 2, st(x + a.dt / 2 * k2))
+                    k4 = g(t0 + a.dt, st(x + a.dt * k3))
                     x = x + a.dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-                    if not a.no_switch and x[:3] @ x[:3] > 1:
-                        x[:3] = -x[:3] / (x[:3] @ x[:3])
+                    if not (a.record_before_switch and j + 1 == steps):
+                        x[:3] = self.switch(x[:3])
                     if a.every_step and j + 1 < steps:  # the samples between control updates
                         f.write(",".join(repr(float(v)) for v in [t0 + a.dt, *x]) + "\n")
 
@@ -170,6 +206,15 @@ if __name__ == "__main__":
     p = argparse.ArgumentParser()
     p.add_argument("out")
     p.add_argument("--mu-rates", action="store_true")
+    p.add_argument("--mu-rate-lmo", action="store_true")
+    p.add_argument("--mu-rate-gmo", action="store_true")
+    p.add_argument("--reading", choices=["vee", "upper", "lower", "antisymmetric"], default="vee")
+    p.add_argument("--rate-frame", action="store_true")
+    p.add_argument("--switch-in-stages", action="store_true")
+    p.add_argument("--gains-decimals", type=int)
+    p.add_argument("--segment-handoff", action="store_true")
+    p.add_argument("--mrp-subtraction", action="store_true")
+    p.add_argument("--record-before-switch", action="store_true")
     p.add_argument("--stagewise", action="store_true")
     p.add_argument("--gmo-fd", choices=["backward", "forward", "central"])
     p.add_argument("--h", type=float, default=0.1)

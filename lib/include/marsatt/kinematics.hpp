@@ -49,5 +49,8 @@ Vec3 add_mrp(const Vec3& sigma_BN, const Vec3& sigma_FB);
 /// MRP subtraction: sigma_BR from sigma_BN and sigma_RN, short set; robust when the two are
 /// shadow sets of each other.
 Vec3 sub_mrp(const Vec3& sigma_BN, const Vec3& sigma_RN);
+/// The subtraction formula as course code writes it, no guard: loses digits (and divides by
+/// ~0) when sigma_BN is near the shadow of sigma_RN. The slip sigma_BR_by_subtraction.
+Vec3 sub_mrp_unguarded(const Vec3& sigma_BN, const Vec3& sigma_RN);
 
 }  // namespace marsatt

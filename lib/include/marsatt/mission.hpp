@@ -23,6 +23,10 @@ struct MissionGeometry {
   RateMethod gmo_rate = RateMethod::closed_form;
   double gmo_rate_h_s = 1e-3;  ///< finite-difference step when gmo_rate is not closed_form
   bool gmo_dr_reversed = false;  ///< the report's dr = r_LMO - r_GMO (a slip; see gmo_dcm_RN)
+  TildeReading gmo_rate_reading = TildeReading::antisymmetric;  ///< of the finite-difference [omega~]
+  /// A slip: the GMO frame's N-frame rate mapped into B with [B Rc] as if it held Rc components,
+  /// omega_BR_B = omega_BN_B - [BN][RcN]^T N_omega_Rc/N (done by returning [RcN]^T N_omega).
+  bool gmo_rate_mapped_with_BR = false;
 
   /// Both orbits at one instant.
   struct At {

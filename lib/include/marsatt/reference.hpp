@@ -22,6 +22,19 @@ enum class RateMethod {
 std::string_view rate_method_name(RateMethod m);  ///< "closed_form", "forward", "central", "backward"
 std::optional<RateMethod> rate_method_from_name(std::string_view name);
 
+/// How the rate is read off the finite-difference [omega~] = -d[RN]/dt [RN]^T, which is
+/// antisymmetric only to the difference's truncation error.
+enum class TildeReading {
+  antisymmetric,  ///< the axial vector of its antisymmetric part (default)
+  vee,            ///< (W32, W13, W21), one element each, as [a~] is written (a slip)
+  upper,          ///< (-W23, W13, -W12), the upper off-diagonal (a slip)
+  lower,          ///< (W32, -W31, W21), the lower off-diagonal (a slip)
+};
+std::string_view tilde_reading_name(TildeReading r);  ///< "antisymmetric", "vee", "upper", "lower"
+std::optional<TildeReading> tilde_reading_from_name(std::string_view name);
+/// The vector read off a nearly skew-symmetric W by the given reading.
+Vec3 read_tilde(const Mat3& W, TildeReading reading);
+
 /// Sun pointing: b3 (solar panels) to +n2; a constant frame, a 180-degree rotation from N.
 Reference sun_reference();
 /// Nadir pointing: r1 = -i_r (sensor b1 to Mars), r2 = i_theta.
@@ -35,6 +48,7 @@ Mat3 gmo_dcm_RN(const Vec3& r_LMO_N, const Vec3& r_GMO_N, bool dr_reversed = fal
 Reference gmo_reference(const OrbitState& lmo, const OrbitState& gmo, bool dr_reversed = false);
 /// GMO pointing at time t with the chosen rate method (h: the finite-difference step, s).
 Reference gmo_reference(const CircularOrbit& lmo, const CircularOrbit& gmo, double t_s,
-                        RateMethod method = RateMethod::closed_form, double h_s = 1e-3, bool dr_reversed = false);
+                        RateMethod method = RateMethod::closed_form, double h_s = 1e-3, bool dr_reversed = false,
+                        TildeReading reading = TildeReading::antisymmetric);
 
 }  // namespace marsatt

@@ -38,6 +38,15 @@ struct SimulationConfig {
   double control_period_s = 1.0;  ///< sampled control: the zero-order-hold period
   double output_interval_s = 1.0; ///< recording cadence (a multiple of the control period when sampled)
 
+  // Slips seen in course code, for validate's diagnosis (sampled control only; default off).
+  /// sigma_B/R by the MRP subtraction formula from sigma_B/N and sigma_R/N, unguarded: it loses
+  /// digits when sigma_B/N is near the shadow of sigma_R/N (default: from [BN][RN]^T).
+  bool sigma_BR_by_subtraction = false;
+  /// The mission run as one segment per mode, each started (at its switch time t) from the state
+  /// at t - segment_handoff_s, the step lost at each mode change; 0: off, else in (0, period].
+  /// (The integrator restarts there: its statistics count from the last mode change.)
+  double segment_handoff_s = 0.0;
+
   void validate() const;  ///< throws std::invalid_argument naming the bad setting
   PdGains resolved_gains() const;
   GainReport gain_report() const;

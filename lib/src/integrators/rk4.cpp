@@ -43,11 +43,16 @@ Rk4Integrator::Rk4Integrator(const RigidBody& body, const Rk4Settings& settings)
 std::vector<std::pair<std::string, std::string>> Rk4Integrator::settings() const {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.17g", settings_.dt_s);
-  return {{"dt_s", buf}, {"switch_mrp", settings_.switch_mrp ? "true" : "false"}};
+  std::vector<std::pair<std::string, std::string>> s = {{"dt_s", buf}, {"switch_mrp", settings_.switch_mrp ? "true" : "false"}};
+  if (settings_.switch_in_stages) s.emplace_back("switch_in_stages", "true");
+  return s;
 }
 
 void Rk4Integrator::advance(double t_end) {
-  steps_to(t_end, 4, [](const auto& f, double t, const State& x, double h) { return rk4_step(f, t, x, h); });
+  if (settings_.switch_in_stages)
+    steps_to(t_end, 4, [](const auto& f, double t, const State& x, double h) { return rk4_step_switching_stages(f, t, x, h); });
+  else
+    steps_to(t_end, 4, [](const auto& f, double t, const State& x, double h) { return rk4_step(f, t, x, h); });
 }
 
 }  // namespace marsatt

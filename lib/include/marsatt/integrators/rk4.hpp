@@ -1,8 +1,23 @@
 #pragma once
 // The course's fixed-step RK4 reference integrator.
 #include "marsatt/integrators/fixed_step.hpp"
+#include "marsatt/kinematics.hpp"
 
 namespace marsatt {
+
+/// The RK4 step with the MRP switch applied to each stage state (the slip switch_in_stages).
+template <class F>
+State rk4_step_switching_stages(const F& f, double t, const State& x, double h) {
+  const auto shorter = [](State s) {
+    if (s.head<3>().squaredNorm() > 1.0) s.head<3>() = mrp_shadow(s.head<3>());
+    return s;
+  };
+  const State k1 = f(t, x);
+  const State k2 = f(t + 0.5 * h, shorter(x + 0.5 * h * k1));
+  const State k3 = f(t + 0.5 * h, shorter(x + 0.5 * h * k2));
+  const State k4 = f(t + h, shorter(x + h * k3));
+  return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
 
 /// One classical RK4 step of x_dot = f(t, x).
 template <class F>
@@ -17,6 +32,9 @@ State rk4_step(const F& f, double t, const State& x, double h) {
 struct Rk4Settings {
   double dt_s = 1.0;       ///< step [s], > 0; must divide the control period
   bool switch_mrp = true;  ///< switch sigma to its shadow set after a full step when |sigma| > 1
+  /// A slip: the switch also applied to each stage's state before its derivative (the stages'
+  /// slopes then belong to the other set, and their combination is no longer RK4).
+  bool switch_in_stages = false;
   void validate() const;   ///< throws std::invalid_argument naming the bad setting
 };
 

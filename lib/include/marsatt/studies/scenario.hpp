@@ -29,7 +29,7 @@ struct OrbitSpec {
 struct Scenario {
   double planet_radius_km = 3396.19;
   double planet_mu_km3_s2 = 42828.3;
-  std::string orbit_rates = "stated";  // stated | from_mu (sqrt(mu / r^3): a slip to diagnose)
+  std::string orbit_rates = "stated";  // stated | from_mu | from_mu_lmo | from_mu_gmo (sqrt(mu / r^3): slips)
   OrbitSpec lmo{3796.19, 0.000884797, 20.0, 30.0, 60.0};
   OrbitSpec gmo{20424.2, 0.0000709003, 0.0, 0.0, 250.0};
 
@@ -50,6 +50,11 @@ struct Scenario {
   std::string gmo_rate = "closed_form";  // closed_form | forward | central | backward
   std::string gmo_dr = "gmo_minus_lmo";  // gmo_minus_lmo | lmo_minus_gmo (the report's sign)
   double gmo_rate_h_s = 1e-3;
+  std::string gmo_rate_reading = "antisymmetric";  // antisymmetric | vee | upper | lower (the FD [omega~])
+  std::string gmo_rate_map = "BN";                 // BN | BRc (a slip: N components mapped as Rc ones)
+  std::string sigma_BR = "dcm";                    // dcm | subtraction (a slip: the unguarded formula)
+  double segment_handoff_s = 0.0;                  // > 0: each mode segment starts from that much earlier (a slip)
+  std::optional<double> gain_decimals;             // K and P rounded to this many decimals (a slip)
 
   double final_time_s = 6500.0;
   double output_interval_s = 1.0;
@@ -57,6 +62,7 @@ struct Scenario {
   std::string integrator = "rk4";  // rk4 | erk | cvode | arkode | splitting
   double dt_s = 1.0;
   bool switch_mrp = true;
+  bool switch_mrp_in_stages = false;  // rk4: the switch applied to the stage states too (a slip)
   /// adams | bdf (cvode), dopri5 | verner6 | fehlberg8 (erk, arkode), lp2 | lp4 | exact
   /// (splitting); unset: the integrator's default (adams, verner6, dopri5, lp2); rk4 has none.
   std::optional<std::string> method;

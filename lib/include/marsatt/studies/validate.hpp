@@ -1,7 +1,9 @@
 #pragma once
-// marsatt validate, the comparison and the diagnosis: someone else's RK4 trajectory against the converged solution of the same
-// sampled-control problem, a verdict (RK4's own truncation error, or a modelling difference),
-// and a diagnosis among the known slips of the course's problem.
+// marsatt validate, the comparison and the diagnosis: someone else's RK4 trajectory against the
+// converged solution of the same sampled-control problem, a verdict (RK4's own truncation error,
+// a modelling difference, or inconclusive at their printed precision), which MRP set they hold,
+// and a diagnosis: the known slips of the course's problem, one or several at once.
+// Every difference is the principal angle between two attitudes, whichever MRP set each holds.
 #include <map>
 #include <optional>
 #include <string>
@@ -12,12 +14,22 @@
 
 namespace marsatt::studies {
 
-/// The known slips of the course's problem, each a scenario option.
+/// One known slip with its fitted parameter, as it is applied to a scenario.
+struct Slip {
+  std::string variant;              ///< a name of variant_names() (or no-mrp-switch)
+  std::optional<double> parameter;  ///< h, dt or decimals where the slip has one (unrounded)
+  std::string reading;              ///< finite differences: how [omega~] is read (empty: antisymmetric)
+  bool roundoff = false;            ///< a central difference named for the size of its roundoff only
+  /// "h = 0.1 s", "h = 0.01 s, vee reading", "decimals = 5", "h ~ 1e-04 s, roundoff" (empty: none)
+  std::string detail() const;
+};
+
+/// A known slip tried alone on RK4 at their dt: its largest attitude difference from their data.
 struct Variant {
   std::string name;          ///< mu-rates, stagewise-control, gmo-backward-fd, ...
-  double max_error_rad = 0;  ///< its largest attitude difference from their data
-  std::string parameter;     ///< the fitted h or dt, when it has one ("h = 0.01 s")
-  double value = 0.0;        ///< that h or dt [s], unrounded (0: none)
+  double max_error_rad = 0;  ///< infinity when it cannot run
+  Slip fit;                  ///< the fitted slip (its parameter, reading)
+  std::vector<Slip> with;    ///< the search's: the found slips refitted with it (empty: none)
 };
 
 struct Interval {
@@ -25,6 +37,16 @@ struct Interval {
   std::string mode;
   double max_error_rad = 0.0, max_at_s = 0.0;   ///< theirs against the truth
   double max_rk4_difference_rad = 0.0;          ///< theirs against marsatt's RK4 at dt
+  double max_residual_rad = 0.0;                ///< theirs against the diagnosed slips (0: none)
+};
+
+/// Which MRP set their samples hold, against the short set |sigma| <= 1.
+struct MrpSets {
+  /// short (every sample |sigma| <= 1) | shadow-after-crossing (one sample beyond 1 at each
+  /// crossing, then the short set) | never (they stay on the set they start with)
+  std::string convention = "short";
+  std::size_t samples_off_short = 0;      ///< samples with |sigma| > 1
+  std::optional<double> first_off_short_s;
 };
 
 struct Validation {
@@ -34,24 +56,40 @@ struct Validation {
   double truncation_error_rad = 0.0;   ///< marsatt's RK4 at dt against the truth, at their samples
   double rk4_difference_rad = 0.0;     ///< theirs against marsatt's RK4 at dt
   double tolerance_rad = 0.0;          ///< below this they are RK4 at dt (roundoff, printed digits)
-  bool consistent = false;
-  std::optional<std::string> best_variant;
-  std::vector<Variant> variants;  ///< tried only when not consistent (else empty)
+  double digits_rad = 0.0;             ///< what their printed digits alone allow (part of the tolerance)
+  std::string verdict = "modelling";   ///< consistent | modelling | inconclusive
+  bool consistent = false;             ///< verdict == consistent
+  MrpSets mrp_set;
+  /// The slips found, in the order found; empty when consistent or when none explains anything.
+  std::vector<Slip> diagnosis;
+  double residual_rad = 0.0;           ///< the largest attitude difference left after them all
+  bool explained = false;              ///< residual within the tolerance
+  std::optional<std::string> best_variant;  ///< the first of the diagnosis
+  std::vector<Variant> variants;  ///< each slip alone, tried only when not consistent (else empty)
   std::vector<Interval> intervals;
   std::optional<std::size_t> first_interval;  ///< where the difference from RK4 starts
+  std::optional<std::size_t> residual_interval;  ///< where the unexplained residual is largest
+  double residual_from_s = 0.0;   ///< there, the first sample above the tolerance
   // per sample, for --out and --plot
   std::vector<double> attitude_error, rate_error, rk4_difference, truncation, best_residual;
   std::vector<std::string> modes;
+  std::vector<bool> shadow;  ///< their sample holds the shadow set (|sigma| > 1)
   std::string verdict_text() const;
+  std::string diagnosis_text() const;  ///< "likely slips: a + b (h = 1 s); together they explain ..."
 };
 
-/// Runs the truth, RK4 at dt and every variant at their sample times.
+/// Runs the truth, RK4 at dt and the variants at their sample times. dt must divide the
+/// scenario's control period (InputError otherwise).
 Validation validate(const Scenario& scenario, const Trajectory& theirs, double dt_s);
 
-/// The names of the variants, in the order they are tried.
+/// The names of the variants the search tries, in the order they are tried (no-mrp-switch is
+/// found from the MRP sets instead).
 const std::vector<std::string>& variant_names();
-/// The scenario with a variant applied (parameter: h or dt where it has one).
-Scenario with_variant(Scenario s, const std::string& name, double parameter);
+/// The scenario with a variant applied (parameter: h, dt or decimals where it has one; for the
+/// finite differences reading is how [omega~] is read, empty for antisymmetric).
+Scenario with_variant(Scenario s, const std::string& name, double parameter, const std::string& reading = "");
+/// The scenario with every slip applied, in order.
+Scenario with_slips(Scenario s, const std::vector<Slip>& slips);
 
 std::string validation_json(const Validation& v);
 std::string validation_text(const Validation& v, const Trajectory& theirs);
