@@ -5,6 +5,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <map>
 #include <memory>
 #include <string>
 #include <thread>
@@ -20,6 +21,8 @@
 #include "marsatt/studies/sweep_runner.hpp"
 #include "marsatt/studies/sweep_summary.hpp"
 #include "marsatt/studies/tasks.hpp"
+#include "marsatt/studies/trajectory.hpp"
+#include "marsatt/studies/validate.hpp"
 
 namespace py = pybind11;
 using namespace marsatt;
@@ -158,6 +161,62 @@ py::array_t<double> attitude_difference(const py::array_t<double, py::array::c_s
   return to_numpy(std::move(out), n, 0);
 }
 
+// N x 3 (or, for a DataFrame's columns, three length-N) values as Vec3 rows.
+std::vector<Vec3> rows3(const py::object& values, const char* name) {
+  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(values);
+  if (!a || a.ndim() != 2 || a.shape(1) != 3) throw InputError(std::string(name) + ": expected an N x 3 array");
+  std::vector<Vec3> out(static_cast<std::size_t>(a.shape(0)));
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = Vec3(a.at(i, 0), a.at(i, 1), a.at(i, 2));
+  return out;
+}
+
+// marsatt.validate: arrays (or a DataFrame's columns) in, the `--json` document out.
+py::object validate_arrays(const py::object& t_or_frame, const py::object& sigma_in, const py::object& omega_in,
+                           const py::object& scenario, double dt, const py::object& columns) {
+  const Scenario s = scenario.is_none() ? Scenario{} : scenario.cast<Scenario>();
+  py::object t = t_or_frame, sigma = sigma_in, omega = omega_in;
+  if (py::hasattr(t_or_frame, "columns")) {  // a pandas DataFrame: columns by marsatt's names or `columns`
+    std::map<std::string, std::string> names;
+    if (!columns.is_none())
+      for (const auto& [k, v] : columns.cast<py::dict>()) names[k.cast<std::string>()] = v.cast<std::string>();
+    const py::object frame = t_or_frame;
+    auto col = [&](const std::string& key) -> py::object {
+      const auto it = names.find(key);
+      const std::string theirs = it != names.end() ? it->second : key;
+      if (!frame.attr("columns").attr("__contains__")(theirs).cast<bool>())
+        throw InputError("no column \"" + theirs + "\"" + (it != names.end() ? " for " + key : "") +
+                         " in the DataFrame (map names with columns={\"t\": ..., \"sigma_BN_1\": ...})");
+      return frame.attr("__getitem__")(theirs).attr("to_numpy")();
+    };
+    auto stack = [&](const char* base) {
+      py::list parts;
+      for (int k = 1; k <= 3; ++k) parts.append(col(std::string(base) + "_" + std::to_string(k)));
+      return py::module_::import("numpy").attr("column_stack")(parts);
+    };
+    t = col("t");
+    if (!sigma_in.is_none() || !omega_in.is_none())
+      throw InputError("validate: with a DataFrame, name its columns with columns={...}, not sigma_BN or omega_BN_B");
+    sigma = stack("sigma_BN");
+    const std::string w1 = names.count("omega_BN_B_1") ? names["omega_BN_B_1"] : "omega_BN_B_1";
+    if (frame.attr("columns").attr("__contains__")(w1).cast<bool>()) omega = stack("omega_BN_B");
+  } else if (!columns.is_none()) {
+    throw InputError("validate: columns= is for a DataFrame");
+  } else if (sigma_in.is_none()) {
+    throw InputError("validate: sigma_BN is required (an N x 3 array)");
+  }
+  const auto ta = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(t);
+  if (!ta || ta.ndim() != 1) throw InputError("t: expected a 1-D array of times [s]");
+  const std::vector<double> tv(ta.data(), ta.data() + ta.shape(0));
+  const Trajectory theirs =
+      trajectory_from_arrays(tv, rows3(sigma, "sigma_BN"), omega.is_none() ? std::vector<Vec3>{} : rows3(omega, "omega_BN_B"), s);
+  std::string text;
+  {
+    py::gil_scoped_release release;
+    text = validation_json(validate(s, theirs, dt));
+  }
+  return py::module_::import("json").attr("loads")(text);
+}
+
 Overrides overrides(const py::object& integrator, const py::object& method, const py::object& dt,
                     const py::object& rtol, const py::object& atol, const py::object& control) {
   Overrides o;
@@ -293,6 +352,12 @@ PYBIND11_MODULE(marsatt, m) {
       py::arg("scenario") = py::none(), py::arg("integrator") = py::none(), py::arg("method") = py::none(),
       py::arg("dt") = py::none(), py::arg("rtol") = py::none(), py::arg("atol") = py::none(),
       "Tasks 1-11: the same document as `marsatt tasks --json`");
+
+  m.def("validate", &validate_arrays, py::arg("t"), py::arg("sigma_BN") = py::none(), py::arg("omega_BN_B") = py::none(),
+        py::arg("scenario") = py::none(), py::arg("dt") = 1.0, py::arg("columns") = py::none(),
+        "Check someone else's RK4 trajectory, as `marsatt validate --json`: t (N), sigma_BN (N x 3) and "
+        "omega_BN_B (N x 3, rad/s, optional) as NumPy arrays, or a pandas DataFrame as t with its columns named by "
+        "marsatt's names or columns={\"t\": \"time\", ...}; the same dict as --json");
 
   py::class_<Run>(m, "Result", "A run: NumPy arrays per sample, the modes, the mode timeline and the statistics")
       .def("__getattr__",

@@ -14,7 +14,8 @@ if [ ! -s "$dir/correct.csv" ]; then
   echo "SKIP: no independent solutions in $dir (they need NumPy: see the independent_solutions test)"
   exit 77
 fi
-for name in correct mu-rates stagewise-control gmo-backward-fd gmo-forward-fd gmo-central-fd gmo-dr-reversed no-mrp-switch rk4-step; do
+for name in correct mu-rates stagewise-control gmo-backward-fd gmo-forward-fd gmo-central-fd gmo-dr-reversed no-mrp-switch rk4-step \
+  mu-rate-lmo mu-rate-gmo rate-frame mrp-switch-in-stages gains-rounded segment-handoff mrp-subtraction; do
   [ -s "$dir/$name.csv" ] || { fail "independent $name: no solution"; continue; }
   "$bin" validate "$dir/$name.csv" --json > "$tmp/$name.json" || { fail "validate independent $name"; continue; }
   want="modelling $name"
@@ -22,6 +23,63 @@ for name in correct mu-rates stagewise-control gmo-backward-fd gmo-forward-fd gm
   got=$(json "$tmp/$name.json" 'j["verdict"], j["best_variant"]')
   [ "$got" = "$want" ] || fail "independent $name diagnosed as '$got'"
 done
+
+# each diagnosis explains their data (the residual within the tolerance), with the parameters that
+# made it (h within 1 %: the fit is a search; decimals and steps exactly), the [omega~] reading
+# of the independent solution's finite differences (W32, W13, W21: "vee") found too
+check() {  # NAME 'python condition on j' WHAT
+  [ -s "$tmp/$1.json" ] || "$bin" validate "$dir/$1.csv" --json > "$tmp/$1.json" || { fail "validate independent $1"; return; }
+  json "$tmp/$1.json" "$2" | grep -q True || fail "independent $1: $3: $(json "$tmp/$1.json" 'j["diagnosis"], j["residual_rad"], j["tolerance_rad"]')"
+}
+d='[(x["variant"], x["parameter"], x.get("reading")) for x in j["diagnosis"]]'
+near='lambda a, b: a is not None and abs(a / b - 1) < 0.01'
+for name in mu-rates stagewise-control gmo-dr-reversed rate-frame mrp-switch-in-stages mrp-subtraction mu-rate-lmo mu-rate-gmo; do
+  check "$name" "j['explained'] and $d == [('$name', None, None)]" "not explained by $name alone"
+done
+check gmo-backward-fd "j['explained'] and ($near)(j['diagnosis'][0]['parameter'], 0.1) and j['diagnosis'][0]['reading'] == 'vee'" "h = 0.1 s, vee"
+check gmo-forward-fd "j['explained'] and ($near)(j['diagnosis'][0]['parameter'], 0.01) and j['diagnosis'][0]['reading'] == 'vee'" "h = 0.01 s, vee"
+check upper-reading "j['explained'] and j['diagnosis'][0]['variant'] == 'gmo-forward-fd' and ($near)(j['diagnosis'][0]['parameter'], 0.01) and j['diagnosis'][0]['reading'] == 'upper'" "h = 0.01 s, upper"
+check gains-rounded "j['explained'] and $d == [('gains-rounded', 5, None)]" "5 decimals"
+check segment-handoff "j['explained'] and $d == [('segment-handoff', 1.0, None)]" "the step (1 s) lost at each mode change"
+check rk4-step "j['explained'] and $d == [('rk4-step', 0.5, None)]" "dt = 0.5 s"
+check no-mrp-switch "j['explained'] and $d == [('no-mrp-switch', None, None)] and j['mrp_set']['convention'] == 'never'" "found from the sets"
+# a central difference at h = 0.1 s is a modelling difference of 4e-11 rad, above the tolerance
+check gmo-central-fd "j['explained'] and ($near)(j['diagnosis'][0]['parameter'], 0.1)" "h = 0.1 s"
+# at h = 1e-4 s a central difference moves sigma by its roundoff (eps / h ~ 1e-12 rad/s), not by
+# its truncation error (h^2): named as such, with h to within a factor 3 (the size of roundoff
+# says h, its samples do not)
+check central-roundoff "j['verdict'] == 'modelling' and j['diagnosis'][0]['variant'] == 'gmo-central-fd' and j['diagnosis'][0].get('roundoff') is True and 3e-5 < j['diagnosis'][0]['parameter'] < 3e-4" "roundoff of a central difference at h = 1e-4 s"
+
+# two and three slips at once: each found with its parameter, together explaining their data
+check two-frame-fd "j['explained'] and len(j['diagnosis']) == 2 and {x['variant'] for x in j['diagnosis']} == {'rate-frame', 'gmo-forward-fd'} and ($near)([x for x in j['diagnosis'] if x['variant'] == 'gmo-forward-fd'][0]['parameter'], 1.0)" "rate-frame + gmo-forward-fd (h = 1 s)"
+check two-step-fd "j['explained'] and sorted($d) == [('gmo-backward-fd', 0.1, 'upper'), ('rk4-step', 0.5, None)]" "gmo-backward-fd (h = 0.1 s, upper) + rk4-step (dt = 0.5 s)"
+check three-frame-fd-mu "j['explained'] and {x['variant'] for x in j['diagnosis']} == {'rate-frame', 'gmo-forward-fd', 'mu-rate-lmo'}" "rate-frame + gmo-forward-fd + mu-rate-lmo"
+check three-gains-handoff-subtraction "j['explained'] and sorted($d) == [('gains-rounded', 5, None), ('mrp-subtraction', None, None), ('segment-handoff', 1.0, None)]" "gains-rounded + segment-handoff + mrp-subtraction"
+# the best variant is the first found; the residual is the largest difference left (the CSV's column)
+"$bin" validate "$dir/two-frame-fd.csv" --out "$tmp/two.csv" > /dev/null || fail "validate --out two slips"
+python3 - "$tmp/two-frame-fd.json" "$tmp/two.csv" <<'PY' || fail "two slips: residual_rad is not the largest diagnosis_residual_rad"
+import csv, json, sys
+j = json.load(open(sys.argv[1]))
+rows = list(csv.DictReader(open(sys.argv[2])))
+assert j["best_variant"] == j["diagnosis"][0]["variant"]
+assert max(float(r["diagnosis_residual_rad"]) for r in rows) == j["residual_rad"], j["residual_rad"]
+assert j["residual_rad"] <= j["tolerance_rad"]
+PY
+
+# the MRP set written one sample after each crossing: consistent, and the set named
+check shadow-after-crossing "j['verdict'] == 'consistent' and j['mrp_set']['convention'] == 'shadow-after-crossing' and j['mrp_set']['samples_off_short'] > 0" "consistent, the convention found"
+
+# the correct solution in the formats people write: each read, each consistent; five
+# significant digits (dlmwrite's default) cannot tell RK4 at 1 s from the exact solution
+formats="savetxt-header savetxt-default tab writematrix semicolon excel"
+# pandas' formats when the solutions could make them (scripts/dev installs pandas)
+if /usr/bin/python3 -c "import pandas" 2> /dev/null || python3 -c "import pandas" 2> /dev/null; then
+  formats="$formats pandas pandas-index"
+fi
+for f in $formats; do
+  check "format-$f" "j['verdict'] == 'consistent'" "not read as the correct solution"
+done
+check format-dlmwrite "j['verdict'] == 'inconclusive' and j['digits_rad'] >= j['truncation_error_rad']" "5 digits: not inconclusive"
 
 # samples between the control updates: their RK4 at dt = 0.25 s, written after every step
 "$bin" validate "$dir/quarter.csv" --dt 0.25 --json > "$tmp/i-quarter.json" || fail "validate off-grid samples"

@@ -86,7 +86,66 @@ awk -F, 'BEGIN { OFS = "," } NR > 1 && $2 == "gmo" { $5 = -$5 } { print }' "$tmp
 json "$tmp/flipped.json" 'j["intervals"][1]["max_rk4_difference_rad"] == 0 and j["intervals"][2]["max_rk4_difference_rad"] > 0.1' |
   grep -q True || fail "flipped: the difference is not confined to the GMO interval"
 
-# 5. bad input: one line, exit 2, no output file
+# 5. the printed precision: a single-axis spin (sigma_BN_1 = sigma_BN_2 = 0, printed "0") is
+# judged by the digits of sigma_BN_3 alone; 0.01 added to sigma_BN_3 (0.04 rad) is a modelling
+# difference, not "consistent" under a 21 rad tolerance; four significant digits cannot resolve
+# RK4's truncation error (4e-11 rad here): inconclusive
+printf '[control]\nlaw = "none"\n[spacecraft]\nsigma_BN0 = [0.0, 0.0, 0.1]\nomega_BN_B0_deg_s = [0.0, 0.0, 1.0]\n[simulation]\nfinal_time_s = 600.0\n' > "$tmp/spin.toml"
+"$bin" run "$tmp/spin.toml" --out "$tmp/spin.csv" --quiet || fail "run spin"
+"$bin" validate "$tmp/spin.csv" "$tmp/spin.toml" --json > "$tmp/spin.json" || fail "validate spin"
+[ "$(json "$tmp/spin.json" 'j["verdict"]')" = consistent ] || fail "spin: own run not consistent"
+python3 - "$tmp/spin.csv" "$tmp/spin_off.csv" "$tmp/spin4.csv" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+with open(sys.argv[2], "w") as off, open(sys.argv[3], "w") as four:
+    for f in (off, four):
+        f.write("t,sigma_BN_1,sigma_BN_2,sigma_BN_3\n")
+    for r in rows:
+        s = [float(r[f"sigma_BN_{i}"]) for i in (1, 2, 3)]
+        off.write("%s,%s,%s,%r\n" % (r["t"], r["sigma_BN_1"], r["sigma_BN_2"], s[2] + 0.01))
+        four.write("%s,%.4g,%.4g,%.4g\n" % (r["t"], *s))
+PY
+"$bin" validate "$tmp/spin_off.csv" "$tmp/spin.toml" --json > "$tmp/spin_off.json" || fail "validate spin_off"
+json "$tmp/spin_off.json" 'j["verdict"] == "modelling" and j["tolerance_rad"] < 1e-10' | grep -q True ||
+  fail "spin 0.04 rad off: $(json "$tmp/spin_off.json" 'j["verdict"], j["tolerance_rad"]')"
+"$bin" validate "$tmp/spin4.csv" "$tmp/spin.toml" > "$tmp/spin4.txt" || fail "validate spin4"
+grep -q "verdict: inconclusive at this precision" "$tmp/spin4.txt" || fail "4 digits: $(grep verdict "$tmp/spin4.txt")"
+
+# 6. stagewise control's own data at every 0.5 s: the variant reproduces it (the torque is not
+# held between the samples)
+printf '[control]\ntiming = "stagewise"\n[simulation]\noutput_interval_s = 0.5\nfinal_time_s = 1000.0\n' > "$tmp/sw.toml"
+printf '[simulation]\nfinal_time_s = 1000.0\n' > "$tmp/short.toml"
+"$bin" run "$tmp/sw.toml" --out "$tmp/sw.csv" --quiet || fail "run stagewise every 0.5 s"
+"$bin" validate "$tmp/sw.csv" "$tmp/short.toml" --json > "$tmp/sw.json" || fail "validate stagewise every 0.5 s"
+json "$tmp/sw.json" 'j["diagnosis"][0]["variant"] == "stagewise-control" and j["residual_rad"] == 0' | grep -q True ||
+  fail "stagewise at 0.5 s: $(json "$tmp/sw.json" 'j["diagnosis"], j["residual_rad"]')"
+
+# 7. the files people write: no header (positions by default and with --columns), a duplicated
+# column, a sample in the shadow set (accepted: an attitude; the set is a finding)
+cut -d, -f1,3-5 "$tmp/mine.csv" | tail -n +2 > "$tmp/bare.csv"
+"$bin" validate "$tmp/bare.csv" --json > "$tmp/bare.json" || fail "validate without a header"
+[ "$(json "$tmp/bare.json" 'j["verdict"]')" = consistent ] || fail "no header: not read in marsatt's order"
+awk -F, 'BEGIN { OFS = "," } { print $4, $3, $2, $1 }' "$tmp/bare.csv" > "$tmp/reversed.csv"
+"$bin" validate "$tmp/reversed.csv" --columns t=4,sigma_BN_1=3,sigma_BN_2=2,sigma_BN_3=1 --json > "$tmp/rev.json" ||
+  fail "validate --columns by position"
+[ "$(json "$tmp/rev.json" 'j["verdict"]')" = consistent ] || fail "--columns positions: not consistent"
+python3 - "$tmp/mine.csv" "$tmp/shadow.csv" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+with open(sys.argv[2], "w") as f:
+    f.write("t,sigma_BN_1,sigma_BN_2,sigma_BN_3\n")
+    for k, r in enumerate(rows):
+        s = [float(r[f"sigma_BN_{i}"]) for i in (1, 2, 3)]
+        if k == 100:  # the same attitude in the other set
+            n = sum(x * x for x in s)
+            s = [-x / n for x in s]
+        f.write("%s,%r,%r,%r\n" % (r["t"], *s))
+PY
+"$bin" validate "$tmp/shadow.csv" --json > "$tmp/shadow.json" || fail "validate a shadow-set sample"
+json "$tmp/shadow.json" 'j["verdict"] == "consistent" and j["mrp_set"] == {"convention": "shadow-after-crossing", "samples_off_short": 1, "first_off_short_s": 100}' |
+  grep -q True || fail "shadow sample: $(json "$tmp/shadow.json" 'j["verdict"], j["mrp_set"]')"
+
+# 8. bad input: one line, exit 2, no output file
 expect_rc=2  # bad input
 head -3 "$tmp/mine.csv" > "$tmp/ok_head.csv"
 printf '' > "$tmp/empty.csv"
@@ -99,7 +158,7 @@ printf 't,sigma_BN_1,sigma_BN_2,sigma_BN_3\n' > "$tmp/header_only.csv"
 printf 't,sigma_BN_1,sigma_BN_2,sigma_BN_3\n0,0.3,x,0.5\n' > "$tmp/text.csv"
 expect_error "empty file" "empty file" validate "$tmp/empty.csv" --out "$tmp/out.csv"
 expect_error "header only" "no samples after the header" validate "$tmp/header_only.csv" --out "$tmp/out.csv"
-expect_error "missing column" 'no column "sigma_BN_2" (the header has: t, mode, sigma_BN_1, sigma_BN_3' validate "$tmp/no_sigma3.csv" --out "$tmp/out.csv"
+expect_error "missing column" 'no column "sigma_BN_2" (the comma-separated header has: t, mode, sigma_BN_1, sigma_BN_3' validate "$tmp/no_sigma3.csv" --out "$tmp/out.csv"
 expect_error "time outside the run" ":3: t = 7000 s is outside the run (0 to 6500 s)" validate "$tmp/late.csv" --out "$tmp/out.csv"
 expect_error "time backwards" ":4: t = 1 s does not come after the previous sample's 2 s" validate "$tmp/backwards.csv" --out "$tmp/out.csv"
 expect_error "non-finite" ":3: sigma_BN_1 = nan is not finite" validate "$tmp/nan.csv" --out "$tmp/out.csv"
@@ -108,6 +167,12 @@ expect_error "missing file" "cannot read the trajectory file" validate "$tmp/nop
 expect_error "bad --columns" '--columns: "s1" is not NAME=THEIRS' validate "$tmp/mine.csv" --columns s1 --out "$tmp/out.csv"
 expect_error "unknown --columns name" '--columns: "sigma" is not one of' validate "$tmp/mine.csv" --columns sigma=s --out "$tmp/out.csv"
 expect_error "bad rate unit" "rate-unit" validate "$tmp/mine.csv" --rate-unit rpm --out "$tmp/out.csv"
+printf 't,sigma_BN_1,sigma_BN_2,sigma_BN_1\n0,0.3,-0.4,0.5\n' > "$tmp/dup.csv"
+expect_error "duplicated column" ':1: the column "sigma_BN_1" appears twice in the header (columns 2 and 4)' validate "$tmp/dup.csv" --out "$tmp/out.csv"
+expect_error "names without a header" "no header line, so --columns must give positions" validate "$tmp/bare.csv" --columns t=time --out "$tmp/out.csv"
+printf 't\tsigma_BN_1\tsigma_BN_2\tsigma_BN_3\n0\t0.3\t-0.4\t0.5\n1\t0.3\t-0.4\n' > "$tmp/short_row.tsv"
+expect_error "short row" ":3: the row has 3 fields, the header 4 (the file looks tab-separated)" validate "$tmp/short_row.tsv" --out "$tmp/out.csv"
+expect_error "dt not dividing the period" "--dt: their RK4 step (0.3 s) must divide the control period (1 s)" validate "$tmp/mine.csv" --dt 0.3 --out "$tmp/out.csv"
 
 if [ "$fails" -ne 0 ]; then echo "$fails validate check(s) failed"; exit 1; fi
 echo "all validate checks passed"

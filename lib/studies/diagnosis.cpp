@@ -325,8 +325,13 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
       left = std::min(left, without);
     }
   }
-  // A central difference at a small h leaves roundoff (eps / h) that no rerun reproduces sample
-  // by sample, but whose size it does: an unexplained difference at that size is named so.
+  // A central difference at h <= 1e-3 s moves sigma by its roundoff (eps / h; its truncation
+  // error, h^2, is far below): named so, its reading meaningless there.
+  std::vector<Slip> rerun = found;
+  for (Slip& s : found)
+    if (s.variant == "gmo-central-fd" && s.parameter && *s.parameter <= 1e-3) s.roundoff = true, s.reading.clear();
+  // Roundoff that no rerun reproduces sample by sample still has a size that one does: an
+  // unexplained difference at that size is named for it (and not rerun).
   const bool has_fd = std::any_of(found.begin(), found.end(), [](const Slip& s) { return is_fd(s.variant); });
   if (left > v.tolerance_rad && left <= 1e-8 && !has_fd) {
     const Run plain = run_at(with_slips(base, found), theirs.t);
@@ -351,9 +356,6 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
   v.explained = !found.empty() && left <= v.tolerance_rad;
   if (!found.empty()) {
     v.best_variant = found.front().variant;
-    std::vector<Slip> rerun;
-    for (const Slip& s : found)
-      if (!s.roundoff) rerun.push_back(s);
     v.best_residual = attitude_errors(theirs.sigma_BN, run_at(with_slips(base, rerun), theirs.t).x);
   }
 }

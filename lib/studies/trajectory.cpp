@@ -15,18 +15,55 @@ namespace {
 const char* const kColumns[] = {"t", "sigma_BN_1", "sigma_BN_2", "sigma_BN_3", "omega_BN_B_1", "omega_BN_B_2", "omega_BN_B_3"};
 
 std::string trim(const std::string& s) {
-  const auto a = s.find_first_not_of(" \t\r\"");
+  const auto a = s.find_first_not_of(" \t\r\"'");
   if (a == std::string::npos) return "";
-  const auto b = s.find_last_not_of(" \t\r\"");
+  const auto b = s.find_last_not_of(" \t\r\"'");
   return s.substr(a, b - a + 1);
 }
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> f;
-  std::stringstream ss(line);
-  for (std::string cell; std::getline(ss, cell, ',');) f.push_back(trim(cell));
-  if (!line.empty() && line.back() == ',') f.emplace_back();
-  return f;
+// The delimiter of a file: ',', ';', '\t', or ' ' for runs of spaces and tabs.
+struct Delimiter {
+  char c = ',';
+  std::string name() const {
+    return c == ',' ? "comma-separated" : c == ';' ? "semicolon-separated" : c == '\t' ? "tab-separated" : "whitespace-separated";
+  }
+  std::vector<std::string> split(const std::string& line) const {
+    std::vector<std::string> f;
+    if (c == ' ') {
+      std::stringstream ss(line);
+      for (std::string cell; ss >> cell;) f.push_back(trim(cell));
+      return f;
+    }
+    std::string cell;
+    for (char ch : line) {
+      if (ch == c) f.push_back(trim(cell)), cell.clear();
+      else cell += ch;
+    }
+    f.push_back(trim(cell));
+    return f;
+  }
+};
+
+std::size_t count(const std::string& s, char c) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), c)); }
+
+// From the first line that is not a comment and the one after it: the first of ',', tab, ';'
+// that both hold equally often, else whitespace.
+Delimiter detect(const std::string& first, const std::string* second) {
+  for (char c : {',', '\t', ';'})
+    if (count(first, c) > 0 && (second == nullptr || count(*second, c) == count(first, c))) return {c};
+  return {' '};
+}
+
+bool is_number(const std::string& text) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  (void)std::strtod(text.c_str(), &end);
+  return end != nullptr && *end == '\0';
+}
+
+bool is_comment(const std::string& line) {
+  const std::string t = trim(line);
+  return !t.empty() && (t[0] == '#' || t[0] == '%');
 }
 
 // The value of the last printed digit of a number as written ("0.123456789012" -> 1e-12).
@@ -39,6 +76,10 @@ double last_digit(const std::string& text) {
   return std::pow(10.0, exponent - decimals);
 }
 
+bool all_digits(const std::string& s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
 }  // namespace
 
 std::map<std::string, std::string> parse_column_map(const std::string& spec) {
@@ -48,10 +89,13 @@ std::map<std::string, std::string> parse_column_map(const std::string& spec) {
     const auto eq = item.find('=');
     const std::string key = trim(item.substr(0, eq));
     if (eq == std::string::npos || trim(item.substr(eq + 1)).empty())
-      throw InputError("--columns: \"" + item + "\" is not NAME=THEIRS (for example t=time,sigma_BN_1=s1)");
+      throw InputError("--columns: \"" + item + "\" is not NAME=THEIRS (for example t=time,sigma_BN_1=s1, or t=1,sigma_BN_1=2 by position)");
     if (std::find(std::begin(kColumns), std::end(kColumns), key) == std::end(kColumns))
       throw InputError("--columns: \"" + key + "\" is not one of t, sigma_BN_1..3, omega_BN_B_1..3");
-    m[key] = trim(item.substr(eq + 1));
+    const std::string theirs = trim(item.substr(eq + 1));
+    if (all_digits(theirs) && std::stol(theirs) < 1) throw InputError("--columns: " + key + "=" + theirs + ": positions count from 1");
+    if (m.count(key)) throw InputError("--columns: \"" + key + "\" is given twice");
+    m[key] = theirs;
   }
   return m;
 }
@@ -59,67 +103,168 @@ std::map<std::string, std::string> parse_column_map(const std::string& spec) {
 Trajectory read_trajectory(const std::string& path, const ReadOptions& o, const Scenario& scenario) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot read the trajectory file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  std::string text = buffer.str();
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);  // a UTF-8 byte-order mark (Excel's "CSV UTF-8")
+  std::vector<std::string> lines;
+  {
+    std::stringstream ss(text);
+    for (std::string line; std::getline(ss, line);) {
+      if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF
+      lines.push_back(line);
+    }
+  }
   Trajectory tr;
   tr.source = path;
-  std::string line;
-  long n = 0;
-  std::vector<std::string> header;
-  while (header.empty() && std::getline(in, line)) {
-    ++n;
-    if (!trim(line).empty() && trim(line)[0] != '#') header = split(line);
+  // The first line that is neither blank nor a comment: a header, or the first sample.
+  std::size_t first = 0;
+  while (first < lines.size() && (trim(lines[first]).empty() || is_comment(lines[first]))) ++first;
+  if (first == lines.size()) throw InputError(path + ": empty file (expected a header line and samples)");
+  std::size_t next = first + 1;
+  while (next < lines.size() && (trim(lines[next]).empty() || is_comment(lines[next]))) ++next;
+  const Delimiter delim = detect(lines[first], next < lines.size() ? &lines[next] : nullptr);
+  std::vector<std::string> header = delim.split(lines[first]);
+  long header_line = static_cast<long>(first) + 1;
+  std::size_t data = first + 1;
+  bool named = true;
+  if (std::all_of(header.begin(), header.end(), is_number)) {
+    // No header line: numpy.savetxt(header=...) writes it as the comment line before; MATLAB's
+    // writematrix and dlmwrite write none (columns in marsatt's order then).
+    data = first;
+    named = false;
+    for (std::size_t k = first; k-- > 0;) {
+      if (trim(lines[k]).empty()) continue;
+      if (!is_comment(lines[k])) break;
+      std::string c = trim(lines[k]);
+      c = trim(c.substr(c.find_first_not_of("#% ")  == std::string::npos ? c.size() : c.find_first_not_of("#% ")));
+      const std::vector<std::string> names = delim.split(c);
+      if (names.size() == header.size() && std::none_of(names.begin(), names.end(), is_number) &&
+          std::none_of(names.begin(), names.end(), [](const std::string& x) { return x.empty(); })) {
+        header = names;
+        header_line = static_cast<long>(k) + 1;
+        named = true;
+      }
+      break;
+    }
+    if (!named) {
+      const std::size_t n = header.size();
+      header.clear();
+      for (std::size_t k = 1; k <= n; ++k) header.push_back("column " + std::to_string(k));
+    }
   }
-  if (header.empty()) throw InputError(path + ": empty file (expected a header line and samples)");
-  auto column = [&](const char* name, bool required) -> int {
+  for (std::size_t i = 0; i < header.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (named && header[i] == header[j])
+        throw InputError(fmt::format("{}:{}: the column \"{}\" appears twice in the header (columns {} and {})", path,
+                                     header_line, header[i], j + 1, i + 1));
+  auto column = [&](int k, bool required) -> int {
+    const char* name = kColumns[k];
     const auto m = o.columns.find(name);
+    if (m != o.columns.end() && all_digits(m->second)) {  // a 1-based position
+      const auto pos = std::stoul(m->second);
+      if (pos > header.size())
+        throw InputError(fmt::format("{}: --columns {}={}: the file has {} columns ({})", path, name, m->second,
+                                     header.size(), delim.name()));
+      return static_cast<int>(pos - 1);
+    }
+    if (!named) {
+      if (m != o.columns.end())
+        throw InputError(fmt::format("{}: the file has no header line, so --columns must give positions ({}=1, ...)",
+                                     path, kColumns[0]));
+      // marsatt's order: t, sigma_BN_1..3, omega_BN_B_1..3
+      if (static_cast<std::size_t>(k) < header.size() && (k < 4 || header.size() >= 7)) return k;
+      if (required)
+        throw InputError(fmt::format("{}:{}: a file without a header needs at least t and sigma_BN_1..3 (4 columns), "
+                                     "found {} ({})",
+                                     path, data + 1, header.size(), delim.name()));
+      return -1;
+    }
     const std::string want = m != o.columns.end() ? m->second : name;
     for (std::size_t i = 0; i < header.size(); ++i)
       if (header[i] == want) return static_cast<int>(i);
     if (required)
-      throw InputError(fmt::format("{}:{}: no column \"{}\"{} (the header has: {}; map names with --columns)", path, n,
-                                   want, m != o.columns.end() ? std::string(" for ") + name : "",
-                                   fmt::join(header, ", ")));
+      throw InputError(fmt::format("{}:{}: no column \"{}\"{} (the {} header has: {}; map names with --columns)", path,
+                                   header_line, want, m != o.columns.end() ? std::string(" for ") + name : "",
+                                   delim.name(), fmt::join(header, ", ")));
     return -1;
   };
   int ci[7];
-  for (int k = 0; k < 4; ++k) ci[k] = column(kColumns[k], true);
-  for (int k = 4; k < 7; ++k) ci[k] = column(kColumns[k], false);
+  for (int k = 0; k < 4; ++k) ci[k] = column(k, true);
+  for (int k = 4; k < 7; ++k) ci[k] = column(k, false);
   const bool any_rate = ci[4] >= 0 || ci[5] >= 0 || ci[6] >= 0;
   if (any_rate)
-    for (int k = 4; k < 7; ++k) (void)column(kColumns[k], true);  // all three or none
+    for (int k = 4; k < 7; ++k) (void)column(k, true);  // all three or none
   const SimulationConfig cfg = scenario.simulation();
   const double scale = o.rate_deg_s ? kPi / 180.0 : 1.0;
-  std::vector<double> digits;  // the last printed digit of each sigma value
-  while (std::getline(in, line)) {
-    ++n;
-    if (trim(line).empty() || trim(line)[0] == '#') continue;
-    const std::vector<std::string> f = split(line);
+  std::vector<double> digits[3];  // the last printed digit of each sigma value that carries digits
+  for (std::size_t li = data; li < lines.size(); ++li) {
+    const long n = static_cast<long>(li) + 1;
+    const std::string& line = lines[li];
+    if (trim(line).empty() || is_comment(line)) continue;
+    const std::vector<std::string> f = delim.split(line);
     double v[7] = {};
     for (int k = 0; k < (any_rate ? 7 : 4); ++k) {
       const auto c = static_cast<std::size_t>(ci[k]);
-      if (c >= f.size()) throw InputError(fmt::format("{}:{}: the row has {} fields, the header {}", path, n, f.size(), header.size()));
+      if (c >= f.size())
+        throw InputError(fmt::format("{}:{}: the row has {} field{}, the header {} (the file looks {})", path, n, f.size(),
+                                     f.size() == 1 ? "" : "s", header.size(), delim.name()));
       char* end = nullptr;
       v[k] = std::strtod(f[c].c_str(), &end);
       if (f[c].empty() || end == nullptr || *end != '\0')
-        throw InputError(fmt::format("{}:{}: {} = \"{}\" is not a number", path, n, header[c], f[c]));
+        throw InputError(fmt::format("{}:{}: {} = \"{}\" is not a number{}", path, n, header[c], f[c],
+                                     f[c].find(',') != std::string::npos ? " (a decimal comma? write numbers with a point)" : ""));
       if (!std::isfinite(v[k])) throw InputError(fmt::format("{}:{}: {} = {} is not finite", path, n, header[c], f[c]));
-      if (k >= 1 && k <= 3) digits.push_back(last_digit(f[c]));
+      // an exact zero printed as "0" or "0.0" says nothing about the precision
+      if (k >= 1 && k <= 3 && v[k] != 0.0) digits[k - 1].push_back(last_digit(f[c]));
     }
     const double t = v[0];
     if (t < -1e-9 || t > cfg.final_time_s * (1.0 + 1e-12) + 1e-9)
       throw InputError(fmt::format("{}:{}: t = {} s is outside the run (0 to {} s)", path, n, t, cfg.final_time_s));
     if (!tr.t.empty() && !(t > tr.t.back()))
       throw InputError(fmt::format("{}:{}: t = {} s does not come after the previous sample's {} s", path, n, t, tr.t.back()));
-    const Vec3 sigma(v[1], v[2], v[3]);  // either set: an attitude (validate finds which set they hold)
     tr.t.push_back(std::max(t, 0.0));
-    tr.sigma_BN.push_back(sigma);
+    tr.sigma_BN.emplace_back(v[1], v[2], v[3]);  // either set: an attitude (validate finds which set they hold)
     if (any_rate) tr.omega_BN_B.push_back(Vec3(v[4], v[5], v[6]) * scale);
     tr.line.push_back(n);
   }
   if (tr.t.empty()) throw InputError(path + ": no samples after the header");
-  // The typical printed precision: the median, since 0.5 printed as the shortest round trip is
-  // exact, not +-0.05 (fixed-decimal output gives every value the same last digit).
-  std::nth_element(digits.begin(), digits.begin() + static_cast<long>(digits.size() / 2), digits.end());
-  tr.quantum = digits[digits.size() / 2];
+  // The printed precision: per column the median last digit (0.5 printed as the shortest round
+  // trip is exact, not +-0.05; fixed-decimal output gives every value the same), the coarsest
+  // column's.
+  tr.quantum = 0.0;
+  for (auto& d : digits) {
+    if (d.empty()) continue;
+    std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
+    tr.quantum = std::max(tr.quantum, d[d.size() / 2]);
+  }
+  return tr;
+}
+
+Trajectory trajectory_from_arrays(const std::vector<double>& t, const std::vector<Vec3>& sigma_BN,
+                                  const std::vector<Vec3>& omega_BN_B, const Scenario& scenario, const std::string& source) {
+  if (t.empty()) throw InputError("t: no samples");
+  if (sigma_BN.size() != t.size())
+    throw InputError(fmt::format("sigma_BN: {} rows for {} times", sigma_BN.size(), t.size()));
+  if (!omega_BN_B.empty() && omega_BN_B.size() != t.size())
+    throw InputError(fmt::format("omega_BN_B: {} rows for {} times", omega_BN_B.size(), t.size()));
+  const double tf = scenario.simulation().final_time_s;
+  Trajectory tr;
+  tr.source = source;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (!std::isfinite(t[i])) throw InputError(fmt::format("t[{}] = {} is not finite", i, t[i]));
+    if (!sigma_BN[i].allFinite()) throw InputError(fmt::format("sigma_BN[{}] is not finite", i));
+    if (!omega_BN_B.empty() && !omega_BN_B[i].allFinite()) throw InputError(fmt::format("omega_BN_B[{}] is not finite", i));
+    if (t[i] < -1e-9 || t[i] > tf * (1.0 + 1e-12) + 1e-9)
+      throw InputError(fmt::format("t[{}] = {} s is outside the run (0 to {} s)", i, t[i], tf));
+    if (i > 0 && !(t[i] > t[i - 1]))
+      throw InputError(fmt::format("t[{}] = {} s does not come after t[{}] = {} s", i, t[i], i - 1, t[i - 1]));
+    tr.t.push_back(std::max(t[i], 0.0));
+    tr.sigma_BN.push_back(sigma_BN[i]);
+    if (!omega_BN_B.empty()) tr.omega_BN_B.push_back(omega_BN_B[i]);
+    tr.line.push_back(static_cast<long>(i));
+  }
+  tr.quantum = 0.0;
   return tr;
 }
 

@@ -99,7 +99,8 @@ using namespace detail;
 
 namespace {
 
-// Which MRP set their samples hold: runs of consecutive samples with |sigma| > 1. None: the
+// Which MRP set their samples hold: runs of consecutive samples with |sigma| > 1 (beyond their
+// printed precision). None: the
 // short set. Each run a single sample: the set switched one sample after each crossing. A run
 // of two or more: they stay on the set they are on (never switch).
 MrpSets mrp_sets(const Trajectory& theirs, std::vector<bool>& shadow) {
@@ -107,7 +108,8 @@ MrpSets mrp_sets(const Trajectory& theirs, std::vector<bool>& shadow) {
   shadow.assign(theirs.t.size(), false);
   std::size_t run = 0, longest = 0;
   for (std::size_t i = 0; i < theirs.t.size(); ++i) {
-    shadow[i] = theirs.sigma_BN[i].squaredNorm() > 1.0;
+    // beyond 1 by more than their printed digits can move |sigma| (sqrt(3) q)
+    shadow[i] = theirs.sigma_BN[i].norm() > 1.0 + std::sqrt(3.0) * theirs.quantum;
     if (shadow[i]) {
       if (m.samples_off_short++ == 0) m.first_off_short_s = theirs.t[i];
       longest = std::max(longest, ++run);

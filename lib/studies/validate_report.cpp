@@ -22,7 +22,7 @@ std::string Validation::verdict_text() const {
     return fmt::format("consistent with RK4 at dt = {} s (error {} rad, truncation {})", dt_s, g(max_attitude_error_rad),
                        g(truncation_error_rad));
   if (verdict == "inconclusive")
-    return fmt::format("inconclusive at this precision: their printed digits allow {} rad, as much as RK4's truncation "
+    return fmt::format("inconclusive at this precision: their printed digits allow {} rad, not less than RK4's truncation "
                        "error ({} rad), so RK4 at dt = {} s cannot be told from the exact solution (print 17 significant "
                        "digits)",
                        g(digits_rad), g(truncation_error_rad), dt_s);
@@ -120,7 +120,7 @@ std::string validation_text(const Validation& v, const Trajectory& theirs) {
     o += "\n";
   }
   if (v.mrp_set.samples_off_short == 0)
-    o += "  MRP set: short (every sample |sigma_BN| <= 1)\n";
+    o += "  MRP set: short (every sample |sigma_BN| <= 1, to their printed digits)\n";
   else
     o += fmt::format("  MRP set: {} ({} sample{} with |sigma_BN| > 1, the first at {} s)\n", v.mrp_set.convention,
                      v.mrp_set.samples_off_short, v.mrp_set.samples_off_short == 1 ? "" : "s", *v.mrp_set.first_off_short_s);

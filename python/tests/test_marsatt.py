@@ -300,3 +300,63 @@ def test_sweep_table_columns_are_the_csv_columns(tmp_path):
     assert len(t) == len(rows) == 8
     for name in t.dtype.names:
         assert [float(r[name]) for r in rows] == list(t[name]), name
+
+
+def validate_cli_json(tmp_path, r, name, scenario_file=None):
+    """The run written as a CSV (shortest round-trip doubles: exact) and validated by the CLI."""
+    path = tmp_path / f"{name}.csv"
+    with open(path, "w") as f:
+        f.write("t,sigma_BN_1,sigma_BN_2,sigma_BN_3,omega_BN_B_1,omega_BN_B_2,omega_BN_B_3\n")
+        for i in range(len(r.t)):
+            f.write(",".join(repr(float(x)) for x in (r.t[i], *r.sigma_BN[i], *r.omega_BN_B[i])) + "\n")
+    return json.loads(cli("validate", str(path), *([str(scenario_file)] if scenario_file else []), "--json").stdout)
+
+
+def without_digits(j):
+    # digits_rad: the CLI reads printed digits (shortest round trip, ~1e-17), the arrays are exact
+    return {k: v for k, v in j.items() if k != "digits_rad"}
+
+
+def test_validate_arrays_is_the_cli_document(tmp_path):
+    # a slip: the GMO rate by a forward difference at h = 0.1 s, over the first 3500 s
+    text = '[control]\ngmo_rate = "forward"\ngmo_rate_h_s = 0.1\n[simulation]\nfinal_time_s = 3500.0\n'
+    (tmp_path / "fd.toml").write_text(text)
+    r = marsatt.run(marsatt.parse_scenario(text))
+    plain = tmp_path / "plain.toml"
+    plain.write_text("[simulation]\nfinal_time_s = 3500.0\n")
+    s = marsatt.load_scenario(str(plain))
+    got = marsatt.validate(r.t, r.sigma_BN, r.omega_BN_B, scenario=s)
+    want = validate_cli_json(tmp_path, r, "fd", plain)
+    assert without_digits(got) == without_digits(want)
+    assert got["verdict"] == "modelling" and got["best_variant"] == "gmo-forward-fd" and got["explained"]
+    assert got["diagnosis"][0]["parameter"] == pytest.approx(0.1, rel=1e-2)
+    assert got["digits_rad"] == 0.0  # exact values carry no printed digits
+    # without rates: no rate error
+    assert marsatt.validate(r.t, r.sigma_BN, scenario=s)["max_rate_error_rad_s"] is None
+
+
+def test_validate_takes_a_dataframe_and_its_column_names(tmp_path):
+    pd = pytest.importorskip("pandas")
+    r = marsatt.run()
+    frame = pd.DataFrame({"time": r.t, "s1": r.sigma_BN[:, 0], "s2": r.sigma_BN[:, 1], "s3": r.sigma_BN[:, 2]})
+    got = marsatt.validate(frame, columns={"t": "time", "sigma_BN_1": "s1", "sigma_BN_2": "s2", "sigma_BN_3": "s3"})
+    assert got == marsatt.validate(r.t, r.sigma_BN)
+    assert got["verdict"] == "consistent"
+    named = pd.DataFrame({"t": r.t, **{f"sigma_BN_{i + 1}": r.sigma_BN[:, i] for i in range(3)},
+                          **{f"omega_BN_B_{i + 1}": r.omega_BN_B[:, i] for i in range(3)}})
+    assert marsatt.validate(named) == marsatt.validate(r.t, r.sigma_BN, r.omega_BN_B)
+    with pytest.raises(ValueError, match='no column "t" in the DataFrame'):
+        marsatt.validate(frame)
+
+
+def test_validate_bad_arrays_raise_value_error():
+    t = np.arange(10.0)
+    sigma = np.tile([0.3, -0.4, 0.5], (10, 1))
+    with pytest.raises(ValueError, match="sigma_BN: 9 rows for 10 times"):
+        marsatt.validate(t, sigma[:9])
+    with pytest.raises(ValueError, match="expected an N x 3 array"):
+        marsatt.validate(t, sigma[:, :2])
+    with pytest.raises(ValueError, match=r"t\[3\] = 2 s does not come after t\[2\] = 2 s"):
+        marsatt.validate(np.array([0, 1, 2, 2, 4, 5, 6, 7, 8, 9.0]), sigma)
+    with pytest.raises(ValueError, match="--dt: their RK4 step"):
+        marsatt.validate(t, sigma, dt=0.3)

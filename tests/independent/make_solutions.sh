@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The independent solutions validate is tested against, made once per suite run (a CTest fixture):
 # tests/independent/capstone_rk4.py, written from the spec and not from marsatt, correct and with
-# each known slip of the course's problem, through the GMO interval (4100 s); and one at
-# dt = 0.25 s written after every step (samples between the control updates).
+# each known slip of the course's problem and with two and three at once, through the GMO interval
+# (4100 s); one at dt = 0.25 s written after every step (samples between the control updates);
+# and the correct one written in the file formats people use.
 #   make_solutions.sh OUT_DIR PYTHON      exit 77 (CTest: skipped) when PYTHON has no NumPy
 set -euo pipefail
 out=$1
@@ -28,11 +29,52 @@ stagewise-control --final 4100 --stagewise
 gmo-backward-fd --final 4100 --gmo-fd backward --h 0.1
 gmo-forward-fd --final 4100 --gmo-fd forward --h 0.01
 gmo-central-fd --final 4100 --gmo-fd central --h 0.1
+central-roundoff --final 4100 --gmo-fd central --h 1e-4
 gmo-dr-reversed --final 4100 --dr-reversed
 no-mrp-switch --final 4100 --no-switch
 rk4-step --final 4100 --dt 0.5
 quarter --final 1000 --dt 0.25 --every-step
+mu-rate-lmo --final 4100 --mu-rate-lmo
+mu-rate-gmo --final 4100 --mu-rate-gmo
+rate-frame --final 4100 --rate-frame
+mrp-switch-in-stages --final 4100 --switch-in-stages
+gains-rounded --final 4100 --gains-decimals 5
+segment-handoff --final 4100 --segment-handoff
+mrp-subtraction --final 4100 --mrp-subtraction
+upper-reading --final 4100 --gmo-fd forward --h 0.01 --reading upper
+shadow-after-crossing --final 4100 --record-before-switch
+two-frame-fd --final 4100 --rate-frame --gmo-fd forward --h 1.0
+two-step-fd --final 4100 --dt 0.5 --gmo-fd backward --h 0.1 --reading upper
+three-frame-fd-mu --final 4100 --rate-frame --gmo-fd forward --h 1.0 --mu-rate-lmo
+three-gains-handoff-subtraction --final 4100 --gains-decimals 5 --segment-handoff --mrp-subtraction
 LIST
 for p in "${pids[@]}"; do wait "$p"; done
+# the correct solution as the files people write: numpy.savetxt with a "# " header, its default
+# (spaces, no header), tab-separated, MATLAB's writematrix (no header, 15 digits) and dlmwrite
+# (5 digits), semicolons, Excel's "CSV UTF-8" (a byte-order mark, CRLF)
+"$python" - "$tmp" <<'PY'
+import sys
+import numpy as np
+out = sys.argv[1]
+d = np.loadtxt(out + "/correct.csv", delimiter=",", skiprows=1)
+hdr = "t,sigma_BN_1,sigma_BN_2,sigma_BN_3,omega_BN_B_1,omega_BN_B_2,omega_BN_B_3"
+np.savetxt(out + "/format-savetxt-header.csv", d, delimiter=",", header=hdr)
+np.savetxt(out + "/format-savetxt-default.csv", d)
+np.savetxt(out + "/format-tab.csv", d, delimiter="\t", header=hdr.replace(",", "\t"), comments="")
+np.savetxt(out + "/format-writematrix.csv", d, delimiter=",", fmt="%.15g")
+np.savetxt(out + "/format-dlmwrite.csv", d, delimiter=",", fmt="%.5g")
+np.savetxt(out + "/format-semicolon.csv", d, delimiter=";", header=hdr.replace(",", ";"), comments="")
+with open(out + "/format-excel.csv", "w", encoding="utf-8-sig", newline="\r\n") as f:
+    f.write(hdr + "\n")
+    for r in d:
+        f.write(",".join(repr(float(x)) for x in r) + "\n")
+try:  # pandas' to_csv, with its index as the first (unnamed) column and without
+    import pandas as pd
+    frame = pd.DataFrame(d, columns=hdr.split(","))
+    frame.to_csv(out + "/format-pandas-index.csv")
+    frame.to_csv(out + "/format-pandas.csv", index=False)
+except ImportError:
+    print("make_solutions: no pandas (apt-get install python3-pandas): its formats are not made")
+PY
 mv "$tmp"/*.csv "$out"/
 echo "made $(ls "$out"/*.csv | wc -l) independent solutions in $out"

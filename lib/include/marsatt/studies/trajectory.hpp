@@ -20,15 +20,25 @@ struct Trajectory {
 };
 
 struct ReadOptions {
-  std::map<std::string, std::string> columns;  ///< marsatt's name -> theirs (t, sigma_BN_1, ..., omega_BN_B_3)
+  /// marsatt's name -> theirs (t, sigma_BN_1, ..., omega_BN_B_3): a header name, or a 1-based
+  /// position ("2"). Without a header line the default is marsatt's order t, sigma 1-3, omega 1-3.
+  std::map<std::string, std::string> columns;
   bool rate_deg_s = false;                     ///< their rates in deg/s
 };
 
 /// Parses "--columns t=time,sigma_BN_1=s1,...": InputError naming the bad entry.
 std::map<std::string, std::string> parse_column_map(const std::string& spec);
 
-/// Reads and checks their CSV against the scenario (times inside the run, increasing, finite;
-/// sigma in the short set when the scenario switches). InputError "file:line: what".
+/// Reads and checks their file against the scenario (times inside the run, increasing, finite):
+/// comma, semicolon, tab or whitespace delimiters (detected), a header line or none, a header
+/// as numpy.savetxt's "# " comment line, '#' or '%' comments, a UTF-8 byte-order mark, CRLF.
+/// sigma_BN may hold either MRP set. InputError "file:line: what".
 Trajectory read_trajectory(const std::string& path, const ReadOptions& options, const Scenario& scenario);
+
+/// Their trajectory from arrays (the Python module's): the same checks, "name[i]" in messages,
+/// every value exact (no printed digits: quantum 0). omega_BN_B empty or one per sample [rad/s].
+Trajectory trajectory_from_arrays(const std::vector<double>& t, const std::vector<Vec3>& sigma_BN,
+                                  const std::vector<Vec3>& omega_BN_B, const Scenario& scenario,
+                                  const std::string& source = "<arrays>");
 
 }  // namespace marsatt::studies
