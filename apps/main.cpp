@@ -329,12 +329,12 @@ int main(int argc, char** argv) {
   // silent death by SIGPIPE.
   std::signal(SIGPIPE, SIG_IGN);
   ValidateOptions va_o;
-  auto* va = app.add_subcommand("validate", "Check someone else's RK4 trajectory: a verdict, and the likely slip");
-  va->add_option("theirs", va_o.theirs, "their CSV: a time column, sigma_BN (and omega_BN_B) per sample")->required();
+  auto* va = app.add_subcommand("validate", "Check someone else's RK4 trajectory: a verdict, their MRP set, and the likely slips");
+  va->add_option("theirs", va_o.theirs, "their file: a time column, sigma_BN (and omega_BN_B) per sample; comma, semicolon, tab or space separated, with a header line (or numpy's '# ' one) or none")->required();
   va->add_option("scenario", va_o.scenario, "the scenario they solved (default: the capstone mission)");
-  va->add_option("--dt", va_o.dt, "the RK4 step they used [s] (default 1)")->check(above_zero());
+  va->add_option("--dt", va_o.dt, "the RK4 step they used [s] (default 1); must divide the control period")->check(above_zero());
   va->add_option("--columns", va_o.columns,
-                 "their column names: t=NAME,sigma_BN_1=NAME,... (default: marsatt's own names)");
+                 "their column names or 1-based positions: t=NAME,sigma_BN_1=NAME,... or t=1,sigma_BN_1=2,... (default: marsatt's own names; without a header, marsatt's order)");
   va->add_option("--rate-unit", va_o.rate_unit, "rad/s (default) | deg/s")->check(CLI::IsMember({"rad/s", "deg/s"}));
   va->add_flag("--json", va_o.json, "print the result as one JSON object");
   va->add_option("--out", va_o.out, "write the per-sample comparison as CSV");

@@ -37,9 +37,6 @@ endif()
 add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:marsatt_cli>
          ${CMAKE_CURRENT_SOURCE_DIR}/data ${marsatt_sweep_mpi})
 # AddressSanitizer reserves terabytes of address space: the test's ulimit -v check skips there.
-if(MARSATT_SANITIZE OR MARSATT_FUZZ)
-  set_tests_properties(cli_sweep PROPERTIES ENVIRONMENT "MARSATT_SANITIZED=1")
-endif()
 
 # End-to-end tests of `marsatt validate` (verdicts, bad input).
 add_test(NAME cli_validate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_test.sh $<TARGET_FILE:marsatt_cli>)
@@ -49,11 +46,22 @@ set(marsatt_independent ${CMAKE_CURRENT_BINARY_DIR}/independent)
 add_test(NAME independent_solutions COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/independent/make_solutions.sh
          ${marsatt_independent} ${MARSATT_PYTHON_NUMPY})
 set_tests_properties(independent_solutions PROPERTIES FIXTURES_SETUP independent SKIP_RETURN_CODE 77)
-add_test(NAME cli_validate_independent COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_independent_test.sh
-         $<TARGET_FILE:marsatt_cli> ${marsatt_independent})
-set_tests_properties(cli_validate_independent PROPERTIES FIXTURES_REQUIRED independent SKIP_RETURN_CODE 77)
+# in three parts, so that each runs on its own core and a mutation's killer runs only its part
+foreach(part slips combos formats)
+  add_test(NAME cli_validate_independent_${part} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_independent_test.sh
+           $<TARGET_FILE:marsatt_cli> ${marsatt_independent} ${part})
+  set_tests_properties(cli_validate_independent_${part} PROPERTIES FIXTURES_REQUIRED independent SKIP_RETURN_CODE 77)
+endforeach()
+
+# Under the sanitizers (10 to 20 times slower) the sweep and validate tests take a subset that
+# runs each code path once; the plain build runs them whole.
+if(MARSATT_SANITIZE OR MARSATT_FUZZ)
+  set_tests_properties(cli_sweep cli_validate cli_validate_independent_slips cli_validate_independent_combos
+                       PROPERTIES ENVIRONMENT "MARSATT_SANITIZED=1")
+endif()
 
 # The longest tests first (CTest starts the dearest first when it has no timings of its own yet,
 # as on a clean clone): the short ones then fill the other cores instead of waiting behind them.
-set_tests_properties(cli_validate cli_validate_independent cli cli_sweep PROPERTIES COST 1000)
+set_tests_properties(cli_validate cli_validate_independent_slips cli_validate_independent_combos cli cli_sweep
+                     PROPERTIES COST 1000)
 set_tests_properties(independent_solutions PROPERTIES COST 2000)

@@ -2,10 +2,14 @@
 # `marsatt validate` on independent RK4 solutions of the course's problem (made once per suite run
 # by tests/independent/make_solutions.sh): the correct one is RK4 at dt, each known slip is
 # diagnosed as that slip, and samples between the control updates are read.
-#   validate_independent_test.sh MARSATT SOLUTIONS_DIR     exit 77 (skipped) without the solutions
+#   validate_independent_test.sh MARSATT SOLUTIONS_DIR [PART]   exit 77 (skipped) without the solutions
+# PART: slips (each alone), combos (two and three at once), formats (the files people write, the
+# MRP sets, off-grid samples), or all (default); CTest runs the three as three tests.
 set -uo pipefail
 bin=$1
 dir=$2
+part=${3:-all}
+want() { [ "$part" = all ] || [ "$part" = "$1" ]; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 # shellcheck source=tests/lib.sh
@@ -14,8 +18,24 @@ if [ ! -s "$dir/correct.csv" ]; then
   echo "SKIP: no independent solutions in $dir (they need NumPy: see the independent_solutions test)"
   exit 77
 fi
+# each diagnosis explains their data (the residual within the tolerance), with the parameters that
+# made it (h within 1 %: the fit is a search; decimals and steps exactly), the [omega~] reading
+# of the independent solution's finite differences (W32, W13, W21: "vee") found too
+# Under the sanitizers (MARSATT_SANITIZED) a subset that runs each path of the search once: a
+# finite difference with its reading, roundoff, a slip without a parameter, a hand-off; two slips.
+subset="correct gmo-backward-fd central-roundoff rate-frame segment-handoff two-frame-fd"
+check() {  # NAME 'python condition on j' WHAT
+  if [ -n "${MARSATT_SANITIZED:-}" ] && [[ " $subset " != *" $1 "* ]]; then return; fi
+  [ -s "$tmp/$1.json" ] || "$bin" validate "$dir/$1.csv" --json > "$tmp/$1.json" || { fail "validate independent $1"; return; }
+  json "$tmp/$1.json" "$2" | grep -q True || fail "independent $1: $3: $(json "$tmp/$1.json" 'j["diagnosis"], j["residual_rad"], j["tolerance_rad"]')"
+}
+d='[(x["variant"], x["parameter"], x.get("reading")) for x in j["diagnosis"]]'
+near='lambda a, b: a is not None and abs(a / b - 1) < 0.01'
+
+if want slips; then
 for name in correct mu-rates stagewise-control gmo-backward-fd gmo-forward-fd gmo-central-fd gmo-dr-reversed no-mrp-switch rk4-step \
   mu-rate-lmo mu-rate-gmo rate-frame mrp-switch-in-stages gains-rounded segment-handoff mrp-subtraction; do
+  if [ -n "${MARSATT_SANITIZED:-}" ] && [[ " $subset " != *" $name "* ]]; then continue; fi
   [ -s "$dir/$name.csv" ] || { fail "independent $name: no solution"; continue; }
   "$bin" validate "$dir/$name.csv" --json > "$tmp/$name.json" || { fail "validate independent $name"; continue; }
   want="modelling $name"
@@ -24,15 +44,6 @@ for name in correct mu-rates stagewise-control gmo-backward-fd gmo-forward-fd gm
   [ "$got" = "$want" ] || fail "independent $name diagnosed as '$got'"
 done
 
-# each diagnosis explains their data (the residual within the tolerance), with the parameters that
-# made it (h within 1 %: the fit is a search; decimals and steps exactly), the [omega~] reading
-# of the independent solution's finite differences (W32, W13, W21: "vee") found too
-check() {  # NAME 'python condition on j' WHAT
-  [ -s "$tmp/$1.json" ] || "$bin" validate "$dir/$1.csv" --json > "$tmp/$1.json" || { fail "validate independent $1"; return; }
-  json "$tmp/$1.json" "$2" | grep -q True || fail "independent $1: $3: $(json "$tmp/$1.json" 'j["diagnosis"], j["residual_rad"], j["tolerance_rad"]')"
-}
-d='[(x["variant"], x["parameter"], x.get("reading")) for x in j["diagnosis"]]'
-near='lambda a, b: a is not None and abs(a / b - 1) < 0.01'
 for name in mu-rates stagewise-control gmo-dr-reversed rate-frame mrp-switch-in-stages mrp-subtraction mu-rate-lmo mu-rate-gmo; do
   check "$name" "j['explained'] and $d == [('$name', None, None)]" "not explained by $name alone"
 done
@@ -50,6 +61,9 @@ check gmo-central-fd "j['explained'] and ($near)(j['diagnosis'][0]['parameter'],
 # says h, its samples do not)
 check central-roundoff "j['verdict'] == 'modelling' and j['diagnosis'][0]['variant'] == 'gmo-central-fd' and j['diagnosis'][0].get('roundoff') is True and 3e-5 < j['diagnosis'][0]['parameter'] < 3e-4" "roundoff of a central difference at h = 1e-4 s"
 
+fi
+
+if want combos; then
 # two and three slips at once: each found with its parameter, together explaining their data
 check two-frame-fd "j['explained'] and len(j['diagnosis']) == 2 and {x['variant'] for x in j['diagnosis']} == {'rate-frame', 'gmo-forward-fd'} and ($near)([x for x in j['diagnosis'] if x['variant'] == 'gmo-forward-fd'][0]['parameter'], 1.0)" "rate-frame + gmo-forward-fd (h = 1 s)"
 check two-step-fd "j['explained'] and sorted($d) == [('gmo-backward-fd', 0.1, 'upper'), ('rk4-step', 0.5, None)]" "gmo-backward-fd (h = 0.1 s, upper) + rk4-step (dt = 0.5 s)"
@@ -66,16 +80,17 @@ assert max(float(r["diagnosis_residual_rad"]) for r in rows) == j["residual_rad"
 assert j["residual_rad"] <= j["tolerance_rad"]
 PY
 
+fi
+
+if want formats; then
 # the MRP set written one sample after each crossing: consistent, and the set named
 check shadow-after-crossing "j['verdict'] == 'consistent' and j['mrp_set']['convention'] == 'shadow-after-crossing' and j['mrp_set']['samples_off_short'] > 0" "consistent, the convention found"
 
 # the correct solution in the formats people write: each read, each consistent; five
 # significant digits (dlmwrite's default) cannot tell RK4 at 1 s from the exact solution
 formats="savetxt-header savetxt-default tab writematrix semicolon excel"
-# pandas' formats when the solutions could make them (scripts/dev installs pandas)
-if /usr/bin/python3 -c "import pandas" 2> /dev/null || python3 -c "import pandas" 2> /dev/null; then
-  formats="$formats pandas pandas-index"
-fi
+# pandas' formats when the solutions' Python had pandas (scripts/dev installs it)
+if [ -s "$dir/format-pandas.csv" ]; then formats="$formats pandas pandas-index"; else echo "note: no pandas formats"; fi
 for f in $formats; do
   check "format-$f" "j['verdict'] == 'consistent'" "not read as the correct solution"
 done
@@ -86,5 +101,7 @@ check format-dlmwrite "j['verdict'] == 'inconclusive' and j['digits_rad'] >= j['
 [ "$(json "$tmp/i-quarter.json" 'j["verdict"]') $(($(wc -l < "$dir/quarter.csv") - 1))" = "consistent 4001" ] ||
   fail "samples every 0.25 s: $(json "$tmp/i-quarter.json" 'j["verdict"], j["rk4_difference_rad"]')"
 
-if [ "$fails" -ne 0 ]; then echo "$fails independent validate check(s) failed"; exit 1; fi
-echo "all independent validate checks passed"
+fi
+
+if [ "$fails" -ne 0 ]; then echo "$fails independent validate check(s) failed ($part)"; exit 1; fi
+echo "all independent validate checks passed ($part)"

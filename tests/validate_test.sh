@@ -33,8 +33,11 @@ PY
 [ "$(json "$tmp/mine12.json" 'j["verdict"]')" = consistent ] || fail "12-decimal own RK4 not consistent"
 json "$tmp/mine12.json" 'j["max_rate_error_rad_s"] < 1e-9' | grep -q True || fail "deg/s rates not converted"
 
-# 2. each variant's own output is diagnosed as that variant
+# 2. each variant's own output is diagnosed as that variant (under the sanitizers: one of each
+# kind of fit, a finite difference, a step, decimals, a hand-off, stagewise, the MRP sets)
+sanitized_subset="mu-rates gmo-backward-fd rk4-step gains-rounded segment-handoff stagewise-control no-mrp-switch"
 while read -r name toml; do
+  if [ -n "${MARSATT_SANITIZED:-}" ] && [[ " $sanitized_subset " != *" $name "* ]]; then continue; fi
   printf '%b\n' "$toml" > "$tmp/$name.toml"
   "$bin" run "$tmp/$name.toml" --out "$tmp/$name.csv" --quiet || { fail "run $name"; continue; }
   "$bin" validate "$tmp/$name.csv" --json > "$tmp/$name.json" || { fail "validate $name"; continue; }

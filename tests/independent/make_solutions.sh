@@ -58,7 +58,10 @@ import numpy as np
 out = sys.argv[1]
 d = np.loadtxt(out + "/correct.csv", delimiter=",", skiprows=1)
 hdr = "t,sigma_BN_1,sigma_BN_2,sigma_BN_3,omega_BN_B_1,omega_BN_B_2,omega_BN_B_3"
-np.savetxt(out + "/format-savetxt-header.csv", d, delimiter=",", header=hdr)
+# (the rates first: a reader that ignores the header would take them for sigma)
+names = hdr.split(",")
+order = [0, 4, 5, 6, 1, 2, 3]
+np.savetxt(out + "/format-savetxt-header.csv", d[:, order], delimiter=",", header=",".join(names[k] for k in order))
 np.savetxt(out + "/format-savetxt-default.csv", d)
 np.savetxt(out + "/format-tab.csv", d, delimiter="\t", header=hdr.replace(",", "\t"), comments="")
 np.savetxt(out + "/format-writematrix.csv", d, delimiter=",", fmt="%.15g")

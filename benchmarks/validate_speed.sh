@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Wall time of `marsatt validate` on the 6500 s mission: a consistent trajectory (no search), one
+# slip, two and three at once (the combined search), each the median of ROUNDS runs, the same
+# files timed in one run side by side. The trajectories come from the independent solution
+# (tests/independent/capstone_rk4.py, made here with NumPy). Prints the table and saves it, with
+# the machine and build type.
+#   benchmarks/validate_speed.sh [BUILD_DIR (build)] [OUT (docs/results/validate_speed.txt)] [ROUNDS (5)]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build}
+out=${2:-docs/results/validate_speed.txt}
+rounds=${3:-5}
+bin=$build/apps/marsatt
+[ -x "$bin" ] || { echo "benchmarks/validate_speed.sh: $bin is not built (scripts/dev build)" >&2; exit 2; }
+python=/usr/bin/python3
+"$python" -c "import numpy" 2> /dev/null || { echo "benchmarks/validate_speed.sh: $python has no NumPy" >&2; exit 2; }
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cases=("consistent|"
+       "one slip: gmo-backward-fd (h = 0.1 s)|--gmo-fd backward --h 0.1"
+       "two: rate-frame + gmo-forward-fd (h = 1 s)|--rate-frame --gmo-fd forward --h 1.0"
+       "two: gmo-backward-fd (h = 0.1 s, upper) + rk4-step (dt = 0.5 s)|--dt 0.5 --gmo-fd backward --h 0.1 --reading upper"
+       "three: rate-frame + gmo-forward-fd (h = 1 s) + mu-rate-lmo|--rate-frame --gmo-fd forward --h 1.0 --mu-rate-lmo"
+       "three: gains-rounded (5) + segment-handoff + mrp-subtraction|--gains-decimals 5 --segment-handoff --mrp-subtraction")
+echo "validate_speed: making ${#cases[@]} independent 6500 s solutions" >&2
+pids=()
+for k in "${!cases[@]}"; do
+  # shellcheck disable=SC2086
+  "$python" tests/independent/capstone_rk4.py "$tmp/$k.csv" ${cases[$k]#*|} & pids+=($!)
+done
+for p in "${pids[@]}"; do wait "$p"; done
+{
+  echo "# marsatt validate wall time: benchmarks/validate_speed.sh ($(date -u +%Y-%m-%d)), median of $rounds runs each"
+  echo "# machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) cores, $(uname -r)"
+  echo "# build: $(grep -m1 CMAKE_BUILD_TYPE: "$build/CMakeCache.txt" | cut -d= -f2); 6501 samples, 6500 s mission"
+  printf '%-66s %9s %8s  %s\n' "trajectory" "wall [s]" "x cons." "diagnosis"
+  base=""
+  for k in "${!cases[@]}"; do
+    times=()
+    for ((r = 0; r < rounds; ++r)); do
+      s=$(date +%s.%N)
+      "$bin" validate "$tmp/$k.csv" --json > "$tmp/$k.json"
+      e=$(date +%s.%N)
+      times+=("$(awk -v a="$s" -v b="$e" 'BEGIN { print b - a }')")
+    done
+    med=$(printf '%s\n' "${times[@]}" | sort -g | sed -n "$(((rounds + 1) / 2))p")
+    [ -z "$base" ] && base=$med
+    found=$("$python" -c "import json,sys; j=json.load(open(sys.argv[1])); print(' + '.join(x['variant'] + (' (' + x['detail'] + ')' if x['detail'] else '') for x in j['diagnosis']) or j['verdict'], '; explained' if j['explained'] else '')" "$tmp/$k.json")
+    printf '%-66s %9.3f %8.1f  %s\n' "${cases[$k]%%|*}" "$med" "$(awk -v a="$med" -v b="$base" 'BEGIN { print a / b }')" "$found"
+  done
+} > "$tmp/table"
+cat "$tmp/table"
+mkdir -p "$(dirname "$out")"
+mv "$tmp/table" "$out"
