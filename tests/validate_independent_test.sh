@@ -23,10 +23,22 @@ fi
 # of the independent solution's finite differences (W32, W13, W21: "vee") found too
 # Under the sanitizers (MARSATT_SANITIZED) a subset that runs each path of the search once: a
 # finite difference with its reading, roundoff, a slip without a parameter, a hand-off; two slips.
+# finite difference with its reading, roundoff, a slip without a parameter, a hand-off; two slips;
+# over the first 3300 s (sun, nadir and the start of the GMO interval).
 subset="correct gmo-backward-fd central-roundoff rate-frame segment-handoff two-frame-fd"
+printf '\n' > "$tmp/span.toml"
+[ -n "${MARSATT_SANITIZED:-}" ] && printf '[simulation]\nfinal_time_s = 3300.0\n' > "$tmp/span.toml"
+validate_json() {  # NAME OUT.json: their file (cut at 3300 s under the sanitizers) validated
+  local f="$dir/$1.csv"
+  if [ -n "${MARSATT_SANITIZED:-}" ]; then
+    awk -F, 'NR == 1 || $1 <= 3300' "$f" > "$tmp/$1.short.csv"
+    f="$tmp/$1.short.csv"
+  fi
+  "$bin" validate "$f" "$tmp/span.toml" --json > "$2"
+}
 check() {  # NAME 'python condition on j' WHAT
   if [ -n "${MARSATT_SANITIZED:-}" ] && [[ " $subset " != *" $1 "* ]]; then return; fi
-  [ -s "$tmp/$1.json" ] || "$bin" validate "$dir/$1.csv" --json > "$tmp/$1.json" || { fail "validate independent $1"; return; }
+  [ -s "$tmp/$1.json" ] || validate_json "$1" "$tmp/$1.json" || { fail "validate independent $1"; return; }
   json "$tmp/$1.json" "$2" | grep -q True || fail "independent $1: $3: $(json "$tmp/$1.json" 'j["diagnosis"], j["residual_rad"], j["tolerance_rad"]')"
 }
 d='[(x["variant"], x["parameter"], x.get("reading")) for x in j["diagnosis"]]'
@@ -37,7 +49,7 @@ for name in correct mu-rates stagewise-control gmo-backward-fd gmo-forward-fd gm
   mu-rate-lmo mu-rate-gmo rate-frame mrp-switch-in-stages gains-rounded segment-handoff mrp-subtraction; do
   if [ -n "${MARSATT_SANITIZED:-}" ] && [[ " $subset " != *" $name "* ]]; then continue; fi
   [ -s "$dir/$name.csv" ] || { fail "independent $name: no solution"; continue; }
-  "$bin" validate "$dir/$name.csv" --json > "$tmp/$name.json" || { fail "validate independent $name"; continue; }
+  validate_json "$name" "$tmp/$name.json" || { fail "validate independent $name"; continue; }
   want="modelling $name"
   [ "$name" = correct ] && want="consistent None"
   got=$(json "$tmp/$name.json" 'j["verdict"], j["best_variant"]')
@@ -70,7 +82,8 @@ check two-step-fd "j['explained'] and sorted($d) == [('gmo-backward-fd', 0.1, 'u
 check three-frame-fd-mu "j['explained'] and {x['variant'] for x in j['diagnosis']} == {'rate-frame', 'gmo-forward-fd', 'mu-rate-lmo'}" "rate-frame + gmo-forward-fd + mu-rate-lmo"
 check three-gains-handoff-subtraction "j['explained'] and sorted($d) == [('gains-rounded', 5, None), ('mrp-subtraction', None, None), ('segment-handoff', 1.0, None)]" "gains-rounded + segment-handoff + mrp-subtraction"
 # the best variant is the first found; the residual is the largest difference left (the CSV's column)
-"$bin" validate "$dir/two-frame-fd.csv" --out "$tmp/two.csv" > /dev/null || fail "validate --out two slips"
+"$bin" validate "$([ -n "${MARSATT_SANITIZED:-}" ] && echo "$tmp/two-frame-fd.short.csv" || echo "$dir/two-frame-fd.csv")" \
+  "$tmp/span.toml" --out "$tmp/two.csv" > /dev/null || fail "validate --out two slips"
 python3 - "$tmp/two-frame-fd.json" "$tmp/two.csv" <<'PY' || fail "two slips: residual_rad is not the largest diagnosis_residual_rad"
 import csv, json, sys
 j = json.load(open(sys.argv[1]))

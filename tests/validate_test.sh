@@ -34,13 +34,17 @@ PY
 json "$tmp/mine12.json" 'j["max_rate_error_rad_s"] < 1e-9' | grep -q True || fail "deg/s rates not converted"
 
 # 2. each variant's own output is diagnosed as that variant (under the sanitizers: one of each
-# kind of fit, a finite difference, a step, decimals, a hand-off, stagewise, the MRP sets)
+# kind of fit, a finite difference, a step, decimals, a hand-off, stagewise, the MRP sets, over
+# the first 3300 s: sun, nadir and the start of the GMO interval)
 sanitized_subset="mu-rates gmo-backward-fd rk4-step gains-rounded segment-handoff stagewise-control no-mrp-switch"
+span="" samples=6501
+if [ -n "${MARSATT_SANITIZED:-}" ]; then span='\n[simulation]\nfinal_time_s = 3300.0' samples=3301; fi
+printf "%b\n" "$span" > "$tmp/span.toml"
 while read -r name toml; do
   if [ -n "${MARSATT_SANITIZED:-}" ] && [[ " $sanitized_subset " != *" $name "* ]]; then continue; fi
-  printf '%b\n' "$toml" > "$tmp/$name.toml"
+  printf '%b\n' "$toml$span" > "$tmp/$name.toml"
   "$bin" run "$tmp/$name.toml" --out "$tmp/$name.csv" --quiet || { fail "run $name"; continue; }
-  "$bin" validate "$tmp/$name.csv" --json > "$tmp/$name.json" || { fail "validate $name"; continue; }
+  "$bin" validate "$tmp/$name.csv" "$tmp/span.toml" --json > "$tmp/$name.json" || { fail "validate $name"; continue; }
   got=$(json "$tmp/$name.json" 'j["verdict"], j["best_variant"]')
   [ "$got" = "modelling $name" ] || fail "$name diagnosed as '$got'"
 done <<'LIST'
@@ -73,13 +77,13 @@ PY
 grep -q '"gmo-backward-fd": "h = 0.01 s"' "$tmp/gmo-backward-fd.json" || fail "backward-fd: fitted h is not 0.01 s"
 grep -q '"rk4-step": "dt = 0.25 s"' "$tmp/rk4-step.json" || fail "rk4-step: fitted dt is not 0.25 s"
 # the text report names the slip, and the plot and the per-sample CSV are written
-"$bin" validate "$tmp/mu-rates.csv" --out "$tmp/cmp.csv" --plot "$tmp/cmp.png" > "$tmp/text" || fail "validate --out --plot"
+"$bin" validate "$tmp/mu-rates.csv" "$tmp/span.toml" --out "$tmp/cmp.csv" --plot "$tmp/cmp.png" > "$tmp/text" || fail "validate --out --plot"
 grep -q "likely slip: mu-rates" "$tmp/text" || fail "text report: no slip named"
 grep -q "verdict: a modelling difference: .* rad from RK4 at dt = 1 s, .*x the tolerance" "$tmp/text" || fail "text report: no verdict"
 [ -s "$tmp/cmp.png" ] || fail "no plot"
 [ "$(head -1 "$tmp/cmp.csv")" = "t,mode,mrp_set,attitude_error_rad,rate_error_rad_s,rk4_difference_rad,rk4_truncation_rad,diagnosis_residual_rad" ] ||
   fail "per-sample CSV header"
-[ "$(($(wc -l < "$tmp/cmp.csv") - 1))" -eq 6501 ] || fail "per-sample CSV rows"
+[ "$(($(wc -l < "$tmp/cmp.csv") - 1))" -eq "$samples" ] || fail "per-sample CSV rows"
 
 # 4. a sign flipped in one mode (sigma_BN_3 in the GMO interval): a modelling difference there
 awk -F, 'BEGIN { OFS = "," } NR > 1 && $2 == "gmo" { $5 = -$5 } { print }' "$tmp/mine.csv" > "$tmp/flipped.csv"

@@ -315,8 +315,10 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
         }
   }
   // Each slip must be needed: without it (the others as fitted) what is left at least doubles.
+  // (no-mrp-switch stands: it was found from the sets, where the attitudes may agree.)
   for (std::size_t k = found.size(); k-- > 0;) {
     if (found.size() == 1) break;
+    if (found[k].variant == "no-mrp-switch") continue;
     std::vector<Slip> others = found;
     others.erase(others.begin() + static_cast<long>(k));
     const double without = search.residual(others);
