@@ -141,7 +141,7 @@ struct Search {
   // Fits `name` on top of `others`, its parameter searched in full: a finite difference's h over
   // eight decades (with the reading given), a step, a hand-off, decimals.
   Variant fit(const std::string& name, const std::vector<Slip>& others, const std::string& reading = "") const {
-    Best best{*this, others, Variant{name, kInf, Slip{name, std::nullopt, reading, false}, {}}};
+    Best best{*this, others, Variant{name, kInf, Slip{name, std::nullopt, reading, false}}};
     if (is_fd(name)) {
       auto at = [&](double x) { return best.consider(Slip{name, std::pow(10.0, x), reading, false}); };
       // h from 1e-6 to 100 s by decades, then golden-section on log10 h within a decade of the best
@@ -177,7 +177,7 @@ struct Search {
 
   // Refits a found slip near its parameter, the others fixed (cheaper than fit).
   Variant refit(const Slip& slip, const std::vector<Slip>& others, int iterations = 14) const {
-    Best best{*this, others, Variant{slip.variant, kInf, slip, {}}};
+    Best best{*this, others, Variant{slip.variant, kInf, slip}};
     best.consider(slip);
     if (!slip.parameter) return best.out;
     const double p = *slip.parameter;
@@ -229,13 +229,18 @@ struct Search {
     }
   }
 
-  // Refits every found slip with a parameter, the others fixed, one pass.
-  void refit_all(std::vector<Slip>& found, int iterations = 14) const {
+  // Refits every found slip with a parameter, the others fixed, one pass; a finite difference
+  // with each reading of [omega~].
+  void refit_together(std::vector<Slip>& found) const {
     for (std::size_t k = 0; k < found.size(); ++k) {
       if (!found[k].parameter || found[k].roundoff) continue;
+      if (is_fd(found[k].variant)) {
+        refit_reading(found, k);
+        continue;
+      }
       std::vector<Slip> others = found;
       others.erase(others.begin() + static_cast<long>(k));
-      found[k] = refit(found[k], others, iterations).fit;
+      found[k] = refit(found[k], others).fit;
     }
   }
 
@@ -267,28 +272,14 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
   if (v.mrp_set.convention == "never" && scenario.switch_mrp) found.push_back(Slip{"no-mrp-switch", std::nullopt, "", false});
   double left = found.empty() ? v.rk4_difference_rad : search.residual(found);
   for (int round = 0; round < 5 && left > v.tolerance_rad; ++round) {
-    // Each slip not yet found, on top of those found, on its own thread (pure runs). One that
-    // helps at all gets the found slips' parameters refitted with it (a slip fitted alone
-    // takes up some of another's effect).
+    // Each slip not yet found, on top of those found, on its own thread (pure runs).
     std::vector<std::future<Variant>> jobs;
     for (const std::string& name : variant_names()) {
       const bool clash = std::any_of(found.begin(), found.end(), [&](const Slip& s) {
         return s.variant == name || (group_of(name) != 0 && group_of(name) == group_of(s.variant));
       });
       if (clash) continue;
-      jobs.push_back(std::async(std::launch::async, [&search, &found, name, left] {
-        Variant x = search.fit(name, found);
-        if (x.max_error_rad < left &&
-            std::any_of(found.begin(), found.end(), [](const Slip& s) { return s.parameter.has_value(); })) {
-          std::vector<Slip> all = found;
-          all.push_back(x.fit);
-          search.refit_all(all, 10);
-          x.max_error_rad = search.residual(all);
-          x.fit = all.back();
-          x.with = all;
-        }
-        return x;
-      }));
+      jobs.push_back(std::async(std::launch::async, [&search, &found, name] { return search.fit(name, found); }));
     }
     std::vector<Variant> scores;
     for (auto& j : jobs) scores.push_back(j.get());
@@ -299,20 +290,12 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
     // A slip is kept when it cuts what is left by a tenth or more; whether each is needed is
     // checked at the end.
     if (!(best.max_error_rad <= 0.9 * left)) break;
-    if (!best.with.empty()) found = best.with;
-    else found.push_back(best.fit);
-    // A finite difference just found: its reading of [omega~]; then the parameters together.
-    if (is_fd(best.name)) search.refit_reading(found, found.size() - 1);
-    search.refit_all(found);
+    found.push_back(best.fit);
+    // The parameters refitted together: each slip's with the others fixed, a finite
+    // difference's with its reading of [omega~] (one fitted while another slip was unknown
+    // has taken up some of its effect).
+    search.refit_together(found);
     left = search.residual(found);
-    // Still unexplained: a reading chosen while another slip was unknown may have been bent by
-    // it; each finite difference's reading again, now with the new slip.
-    if (left > v.tolerance_rad && !is_fd(best.name))
-      for (std::size_t k = 0; k < found.size(); ++k)
-        if (is_fd(found[k].variant)) {
-          search.refit_reading(found, k);
-          left = search.residual(found);
-        }
   }
   // Each slip must be needed: without it (the others as fitted) what is left at least doubles.
   // (no-mrp-switch stands: it was found from the sets, where the attitudes may agree.)

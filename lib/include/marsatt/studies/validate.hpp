@@ -29,7 +29,6 @@ struct Variant {
   std::string name;          ///< mu-rates, stagewise-control, gmo-backward-fd, ...
   double max_error_rad = 0;  ///< infinity when it cannot run
   Slip fit;                  ///< the fitted slip (its parameter, reading)
-  std::vector<Slip> with;    ///< the search's: the found slips refitted with it (empty: none)
 };
 
 struct Interval {
