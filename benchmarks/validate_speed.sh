@@ -45,7 +45,7 @@ for p in "${pids[@]}"; do wait "$p"; done
     done
     med=$(printf '%s\n' "${times[@]}" | sort -g | sed -n "$(((rounds + 1) / 2))p")
     [ -z "$base" ] && base=$med
-    found=$("$python" -c "import json,sys; j=json.load(open(sys.argv[1])); print(' + '.join(x['variant'] + (' (' + x['detail'] + ')' if x['detail'] else '') for x in j['diagnosis']) or j['verdict'], '; explained' if j['explained'] else '')" "$tmp/$k.json")
+    found=$("$python" -c "import json,sys; j=json.load(open(sys.argv[1])); print((' + '.join(x['variant'] + (' (' + x['detail'] + ')' if x['detail'] else '') for x in j['diagnosis']) or j['verdict']) + ('; explained' if j['explained'] else ''))" "$tmp/$k.json")
     printf '%-66s %9.3f %8.1f  %s\n' "${cases[$k]%%|*}" "$med" "$(awk -v a="$med" -v b="$base" 'BEGIN { print a / b }')" "$found"
   done
 } > "$tmp/table"
