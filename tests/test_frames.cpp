@@ -119,3 +119,38 @@ TEST_CASE("nadir rate agrees with a central difference of [RnN]", "[frames]") {
     CHECK(max_abs_diff(omega_N, geo.reference(Mode::nadir, geo.at(t)).omega_RN_N) < 1e-10);
   }
 }
+
+TEST_CASE("the readings of a finite-difference [omega~] are the elements they name", "[frames]") {
+  // [a~] = [[0, -a3, a2], [a3, 0, -a1], [-a2, a1, 0]]; W = [a~] + S with a symmetric S, as a
+  // difference's truncation error leaves it (1-based W_ij below)
+  const Vec3 a(0.3, -0.7, 1.1);
+  Mat3 S;
+  S << 0.01, 0.02, 0.03, 0.02, 0.05, 0.07, 0.03, 0.07, 0.11;
+  const Mat3 W = tilde(a) + S;
+  CHECK(read_tilde(W, TildeReading::antisymmetric).isApprox(a, 1e-15));  // S drops out
+  CHECK(read_tilde(W, TildeReading::vee) == Vec3(W(2, 1), W(0, 2), W(1, 0)));     // W32, W13, W21
+  CHECK(read_tilde(W, TildeReading::upper) == Vec3(-W(1, 2), W(0, 2), -W(0, 1)));  // -W23, W13, -W12
+  CHECK(read_tilde(W, TildeReading::lower) == Vec3(W(2, 1), -W(2, 0), W(1, 0)));   // W32, -W31, W21
+  // each reading is off by the symmetric part's elements it picks up
+  CHECK((read_tilde(W, TildeReading::vee) - a).isApprox(Vec3(S(2, 1), S(0, 2), S(1, 0)), 1e-13));
+  // and on an exactly skew matrix all four agree
+  for (TildeReading r : {TildeReading::vee, TildeReading::upper, TildeReading::lower})
+    CHECK(read_tilde(tilde(a), r) == a);
+  for (TildeReading r : {TildeReading::antisymmetric, TildeReading::vee, TildeReading::upper, TildeReading::lower})
+    CHECK(tilde_reading_from_name(tilde_reading_name(r)) == r);
+}
+
+TEST_CASE("the rate-frame slip maps the GMO frame's rate with [B Rc]: omega_BR = omega_BN - [BN][RcN]^T N_omega", "[frames]") {
+  MissionGeometry slip = geo;
+  slip.gmo_rate_mapped_with_BR = true;
+  const MissionGeometry::At at = geo.at(3500.0);
+  const Reference right = geo.reference(Mode::gmo, at), wrong = slip.reference(Mode::gmo, at);
+  const Mat3 dcm_BN = mrp_to_dcm(Vec3(0.1, 0.2, -0.3));
+  const Vec3 omega_BN_B(0.01, -0.02, 0.005);
+  const TrackingError e = tracking_error(Vec3(0.1, 0.2, -0.3), omega_BN_B, wrong);
+  const Mat3 dcm_BR = dcm_BN * right.dcm_RN.transpose();
+  CHECK(max_abs_diff(e.omega_BR_B, omega_BN_B - dcm_BR * right.omega_RN_N) < 1e-17);
+  CHECK(wrong.dcm_RN == right.dcm_RN);
+  // the nadir and sun frames are untouched
+  CHECK(slip.reference(Mode::nadir, at).omega_RN_N == geo.reference(Mode::nadir, at).omega_RN_N);
+}

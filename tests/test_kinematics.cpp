@@ -121,3 +121,26 @@ TEST_CASE("3-1-3 Euler DCM", "[kinematics]") {
                       axis_angle_dcm(Vec3::UnitZ(), a);
   CHECK(max_abs_diff(euler313_to_dcm(a, b, c), expect) < 1e-15);
 }
+
+TEST_CASE("the unguarded MRP subtraction is the formula, and loses digits near the shadow", "[kinematics]") {
+  std::mt19937_64 rng(12);
+  for (int i = 0; i < 200; ++i) {  // away from the shadow: the same attitude as the guarded one
+    const Vec3 s_BN = random_mrp(rng, 0.5), s_RN = random_mrp(rng, 0.5);
+    CHECK(same_attitude_diff(sub_mrp_unguarded(s_BN, s_RN), sub_mrp(s_BN, s_RN)) < 1e-14);
+  }
+  // the formula written out: ((1 - |r|^2) b - (1 - |b|^2) r + 2 b x r) / (1 + |r|^2 |b|^2 + 2 r . b)
+  const Vec3 b(0.1, -0.2, 0.3), r(0.4, 0.1, -0.2);
+  const Vec3 want = ((1 - r.squaredNorm()) * b - (1 - b.squaredNorm()) * r + 2 * b.cross(r)) /
+                    (1 + r.squaredNorm() * b.squaredNorm() + 2 * r.dot(b));
+  CHECK(sub_mrp_unguarded(b, r) == want);
+  // sigma_BN ~3e-7 from the shadow of a |sigma_RN| = 1 frame (converged sun pointing): the
+  // denominator is ~1e-13 and the unguarded result is off by far more than the guarded one
+  const Vec3 s_RN = Vec3(0.0, 1.0, 1.0).normalized();
+  const Vec3 near = mrp_shadow(s_RN) + Vec3(2.5e-7, -1e-7, 0.0);
+  const double exact = mrp_principal_angle(dcm_to_mrp(mrp_to_dcm(near) * mrp_to_dcm(s_RN).transpose()));
+  const double guarded = mrp_principal_angle(sub_mrp(near, s_RN));
+  const double unguarded = mrp_principal_angle(mrp_short(sub_mrp_unguarded(near, s_RN)));
+  INFO("exact " << exact << " guarded " << guarded << " unguarded " << unguarded);
+  CHECK(std::abs(guarded - exact) < 1e-12);
+  CHECK(std::abs(unguarded - exact) > 100.0 * std::max(std::abs(guarded - exact), 1e-16));
+}
