@@ -80,6 +80,14 @@ TEST_CASE("bad scenario input: one line naming the key and the line", "[scenario
       {"[integrator]\nkind = \"cvode\"\nmax_order = 20\n", "x.toml:3: integrator.max_order: cvode max_order must be in 1..12"},
       {"[integrator]\nkind = \"cvode\"\nrtol = 1e-20\n", "x.toml:3: integrator.rtol: cvode rtol must be >= 1e-14"},
       {"[integrator]\ndt_s = 1e-300\n", "x.toml:2: integrator.dt_s: more than 1e9 rk4 steps"},
+      // the slips' keys (validate's diagnosis)
+      {"[control]\ngain_decimals = 2.5\n", "x.toml:2: control.gain_decimals: must be a whole number from 0 to 15, got 2.5"},
+      {"[control]\ngain_decimals = 0\n", "x.toml:2: control.gain_decimals: rounds a gain to 0"},
+      {"[control]\nsegment_handoff_s = 2.0\n", "x.toml:2: control.segment_handoff_s: the segment hand-off must be 0 (off) or in (0, control period]"},
+      {"[control]\nsegment_handoff_s = -1.0\n", "x.toml:2: control.segment_handoff_s: must be >= 0"},
+      {"[control]\nsigma_BR = \"subtraction\"\ntiming = \"stagewise\"\n", "control.sigma_BR: the segment hand-off and sigma_BR by subtraction are slips of sampled control"},
+      {"[control]\ngmo_rate_reading = \"diagonal\"\n", "control.gmo_rate_reading: \"diagonal\" is not one of antisymmetric, vee, upper, lower"},
+      {"[integrator]\nkind = \"erk\"\nswitch_mrp_in_stages = true\n", "integrator.switch_mrp_in_stages: is a slip of rk4's stages (kind = \"erk\")"},
       {"simulation = 3\n", "x.toml:1: simulation: expected a table"},
       {"[simulation\n", "x.toml:1:"},
   };
