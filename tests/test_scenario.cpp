@@ -134,6 +134,11 @@ TEST_CASE("characters beyond ASCII: in strings and comments they load, elsewhere
     CHECK_THROWS_WITH(parse_scenario(std::string("[integrator]\nnote = ") + value + "\n", "bad.toml"),
                       fmt::format("bad.toml:{}: a character beyond ASCII after a backslash in a multi-line string", line));
   }
+  // toml++ sees none of them: each byte beyond ASCII reaches it as '?' (every valid string is
+  // ASCII), so an invalid value shows '?' where they were (exploratory fuzz finding
+  // tests/data/fuzz/non-ascii-in-a-bare-value.toml: a bare value read by toml++ through a quote)
+  CHECK_THROWS_WITH(parse_scenario("[control]\nlaw = \"pd\u00e9\"\n", "bad.toml"),
+                    Catch::Contains("\"pd??\" is not one of pd, none, constant"));
   // once a character of their own follows, it loads as before
   CHECK_THROWS_WITH(parse_scenario("[integrator]\nnote = \"\"\"\\\n  caf\u00e9 \\\\\u00e9\"\"\"\nkind = \"rk4\"\n", "s.toml"),
                     Catch::Contains("integrator.note") && !Catch::Contains("beyond ASCII"));

@@ -380,8 +380,16 @@ void check_non_ascii_placement(const std::string& text, const std::string& name)
 
 toml::table parse_toml(const std::string& text, const std::string& name) {
   check_non_ascii_placement(text, name);
+  // The check above reads the text as TOML does, but toml++ reads further in places (a bare
+  // value runs to the next terminator, quotes and all: CI's and an exploratory fuzz run found
+  // two). So toml++ never sees a byte beyond ASCII: each becomes '?'. Every string of a scenario
+  // or a sweep spec is one of a fixed set of ASCII choices or an ASCII key, so no valid file
+  // changes; an invalid one is reported with '?' in place of those characters.
+  std::string ascii = text.rfind("\xEF\xBB\xBF", 0) == 0 ? text.substr(3) : text;  // a UTF-8 byte-order mark
+  for (char& c : ascii)
+    if (static_cast<unsigned char>(c) >= 0x80) c = '?';
   try {
-    return toml::parse(text, name);
+    return toml::parse(ascii, name);
   } catch (const toml::parse_error& e) {
     throw InputError(fmt::format("{}:{}: {}", name, e.source().begin.line, e.description()));
   }
