@@ -39,7 +39,9 @@ add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $
 # AddressSanitizer reserves terabytes of address space: the test's ulimit -v check skips there.
 
 # End-to-end tests of `marsatt validate` (verdicts, bad input).
-add_test(NAME cli_validate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_test.sh $<TARGET_FILE:marsatt_cli>)
+foreach(part verdicts variants files)
+  add_test(NAME cli_validate_${part} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_test.sh $<TARGET_FILE:marsatt_cli> ${part})
+endforeach()
 # ... and on independent solutions (Python with NumPy, the interpreter the top level chose: see
 # MARSATT_PYTHON_NUMPY), made once per suite run by a fixture; both skip (77) without NumPy.
 set(marsatt_independent ${CMAKE_CURRENT_BINARY_DIR}/independent)
@@ -56,12 +58,12 @@ endforeach()
 # Under the sanitizers (10 to 20 times slower) the sweep and validate tests take a subset that
 # runs each code path once; the plain build runs them whole.
 if(MARSATT_SANITIZE OR MARSATT_FUZZ)
-  set_tests_properties(cli_sweep cli_validate cli_validate_independent_slips cli_validate_independent_combos
+  set_tests_properties(cli_sweep cli_validate_variants cli_validate_independent_slips cli_validate_independent_combos
                        PROPERTIES ENVIRONMENT "MARSATT_SANITIZED=1")
 endif()
 
 # The longest tests first (CTest starts the dearest first when it has no timings of its own yet,
 # as on a clean clone): the short ones then fill the other cores instead of waiting behind them.
-set_tests_properties(cli_validate cli_validate_independent_slips cli_validate_independent_combos cli cli_sweep
-                     PROPERTIES COST 1000)
+set_tests_properties(cli_validate_variants cli_validate_verdicts cli_validate_independent_slips
+                     cli_validate_independent_combos cli cli_sweep PROPERTIES COST 1000)
 set_tests_properties(independent_solutions PROPERTIES COST 2000)

@@ -2,9 +2,13 @@
 # End-to-end tests of `marsatt validate`: marsatt's own RK4 is consistent, a sign flipped in one
 # mode is a modelling difference in that mode's interval, and every bad input gets one line and
 # no output file. (The independent solutions and their slips: validate_independent_test.sh.)
-#   validate_test.sh MARSATT
+#   validate_test.sh MARSATT [PART]
+# PART: verdicts (1, 4-6), variants (2-3), files (7-8), or all (default); CTest runs the three
+# as three tests, so that they share the cores and a mutation's killer runs only its part.
 set -uo pipefail
 bin=$1
+part=${2:-all}
+want() { [ "$part" = all ] || [ "$part" = "$1" ]; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 # shellcheck source=tests/lib.sh
@@ -13,6 +17,7 @@ source "$(dirname "$0")/lib.sh"
 # 1. marsatt's own RK4, written at full precision and at 12 decimals (as course code prints)
 "$bin" run --out "$tmp/mine.csv" --quiet || fail "run"
 "$bin" validate "$tmp/mine.csv" --json > "$tmp/mine.json" || fail "validate mine"
+if want verdicts; then
 [ "$(json "$tmp/mine.json" 'j["verdict"], j["best_variant"]')" = "consistent None" ] || fail "own RK4 not consistent: $(cat "$tmp/mine.json")"
 # consistent: there is no difference for a slip to explain, and none is tried
 [ "$(json "$tmp/mine.json" 'len(j["variants"]), len(j["variant_parameters"])')" = "0 0" ] || fail "variants tried on a consistent run"
@@ -33,6 +38,9 @@ PY
 [ "$(json "$tmp/mine12.json" 'j["verdict"]')" = consistent ] || fail "12-decimal own RK4 not consistent"
 json "$tmp/mine12.json" 'j["max_rate_error_rad_s"] < 1e-9' | grep -q True || fail "deg/s rates not converted"
 
+fi
+
+if want variants; then
 # 2. each variant's own output is diagnosed as that variant (under the sanitizers: one of each
 # kind of fit, a finite difference, a step, decimals, a hand-off, stagewise, the MRP sets, over
 # the first 3300 s: sun, nadir and the start of the GMO interval)
@@ -85,6 +93,9 @@ grep -q "verdict: a modelling difference: .* rad from RK4 at dt = 1 s, .*x the t
   fail "per-sample CSV header"
 [ "$(($(wc -l < "$tmp/cmp.csv") - 1))" -eq "$samples" ] || fail "per-sample CSV rows"
 
+fi
+
+if want verdicts; then
 # 4. a sign flipped in one mode (sigma_BN_3 in the GMO interval): a modelling difference there
 awk -F, 'BEGIN { OFS = "," } NR > 1 && $2 == "gmo" { $5 = -$5 } { print }' "$tmp/mine.csv" > "$tmp/flipped.csv"
 "$bin" validate "$tmp/flipped.csv" --json > "$tmp/flipped.json" || fail "validate flipped"
@@ -127,6 +138,9 @@ printf '[simulation]\nfinal_time_s = 1000.0\n' > "$tmp/short.toml"
 json "$tmp/sw.json" 'j["diagnosis"][0]["variant"] == "stagewise-control" and j["residual_rad"] == 0' | grep -q True ||
   fail "stagewise at 0.5 s: $(json "$tmp/sw.json" 'j["diagnosis"], j["residual_rad"]')"
 
+fi
+
+if want files; then
 # 7. the files people write: no header (positions by default and with --columns), a duplicated
 # column, a sample in the shadow set (accepted: an attitude; the set is a finding)
 cut -d, -f1,3-5 "$tmp/mine.csv" | tail -n +2 > "$tmp/bare.csv"
@@ -181,5 +195,7 @@ printf 't\tsigma_BN_1\tsigma_BN_2\tsigma_BN_3\n0\t0.3\t-0.4\t0.5\n1\t0.3\t-0.4\n
 expect_error "short row" ":3: the row has 3 fields, the header 4 (the file looks tab-separated)" validate "$tmp/short_row.tsv" --out "$tmp/out.csv"
 expect_error "dt not dividing the period" "--dt: their RK4 step (0.3 s) must divide the control period (1 s)" validate "$tmp/mine.csv" --dt 0.3 --out "$tmp/out.csv"
 
-if [ "$fails" -ne 0 ]; then echo "$fails validate check(s) failed"; exit 1; fi
-echo "all validate checks passed"
+fi
+
+if [ "$fails" -ne 0 ]; then echo "$fails validate check(s) failed ($part)"; exit 1; fi
+echo "all validate checks passed ($part)"
