@@ -1,12 +1,17 @@
 # Shared by the shell tests (sourced): counting failures, and the expected-error check.
-#   fail "what went wrong"                 counts one failure and prints it
+#   fail "what went wrong"                 counts one failure and prints it (and exits 1 at once when
+#                                          MARSATT_FAIL_FAST is set: scripts/mutants needs one failure)
 #   expect_error "what" "pattern" ARGS...  runs "$bin" ARGS: it must exit non-zero without a crash
 #                                          (exactly $expect_rc when set), print one line on stderr
 #                                          holding the grep pattern, and leave no $tmp/out.csv*
 #   json FILE EXPR                         prints the Python expression EXPR over the parsed JSON j
 #                                          (any python3: the standard library's json)
 fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+fail() {
+  echo "FAIL: $*"
+  fails=$((fails + 1))
+  if [ -n "${MARSATT_FAIL_FAST:-}" ]; then exit 1; fi
+}
 expect_error() {
   local what=$1 pattern=$2
   shift 2

@@ -9,6 +9,25 @@
 
 namespace marsatt {
 
+namespace {
+
+// The RK4 step with the MRP switch applied to each stage state (the slip switch_in_stages): the
+// stages' slopes then belong to the other set, and their combination is no longer RK4.
+template <class F>
+State rk4_step_switching_stages(const F& f, double t, const State& x, double h) {
+  const auto shorter = [](State s) {
+    if (s.head<3>().squaredNorm() > 1.0) s.head<3>() = mrp_shadow(s.head<3>());
+    return s;
+  };
+  const State k1 = f(t, x);
+  const State k2 = f(t + 0.5 * h, shorter(x + 0.5 * h * k1));
+  const State k3 = f(t + 0.5 * h, shorter(x + 0.5 * h * k2));
+  const State k4 = f(t + h, shorter(x + h * k3));
+  return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
+}  // namespace
+
 void Rk4Settings::validate() const {
   if (!(std::isfinite(dt_s) && dt_s > 0.0))
     throw InvalidSetting("rk4.dt_s", "rk4 step dt must be a finite number > 0, got " + std::to_string(dt_s));

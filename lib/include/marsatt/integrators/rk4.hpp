@@ -1,23 +1,8 @@
 #pragma once
 // The course's fixed-step RK4 reference integrator.
 #include "marsatt/integrators/fixed_step.hpp"
-#include "marsatt/kinematics.hpp"
 
 namespace marsatt {
-
-/// The RK4 step with the MRP switch applied to each stage state (the slip switch_in_stages).
-template <class F>
-State rk4_step_switching_stages(const F& f, double t, const State& x, double h) {
-  const auto shorter = [](State s) {
-    if (s.head<3>().squaredNorm() > 1.0) s.head<3>() = mrp_shadow(s.head<3>());
-    return s;
-  };
-  const State k1 = f(t, x);
-  const State k2 = f(t + 0.5 * h, shorter(x + 0.5 * h * k1));
-  const State k3 = f(t + 0.5 * h, shorter(x + 0.5 * h * k2));
-  const State k4 = f(t + h, shorter(x + h * k3));
-  return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-}
 
 /// One classical RK4 step of x_dot = f(t, x).
 template <class F>
