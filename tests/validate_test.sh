@@ -84,6 +84,15 @@ assert 3e-4 < d < 7e-4, d
 PY
 grep -q '"gmo-backward-fd": "h = 0.01 s"' "$tmp/gmo-backward-fd.json" || fail "backward-fd: fitted h is not 0.01 s"
 grep -q '"rk4-step": "dt = 0.25 s"' "$tmp/rk4-step.json" || fail "rk4-step: fitted dt is not 0.25 s"
+# RK4 at 0.1 s with the torque held 1 s: every divisor of the period is a candidate (0.1, not 0.125)
+if [ -z "${MARSATT_SANITIZED:-}" ]; then
+  printf '[integrator]\ndt_s = 0.1\n[simulation]\nfinal_time_s = 2000.0\n' > "$tmp/tenth.toml"
+  printf '[simulation]\nfinal_time_s = 2000.0\n' > "$tmp/span2000.toml"
+  "$bin" run "$tmp/tenth.toml" --out "$tmp/tenth.csv" --quiet || fail "run dt = 0.1 s"
+  "$bin" validate "$tmp/tenth.csv" "$tmp/span2000.toml" --json > "$tmp/tenth.json" || fail "validate dt = 0.1 s"
+  json "$tmp/tenth.json" 'j["explained"] and [(x["variant"], x["parameter"]) for x in j["diagnosis"]] == [("rk4-step", 0.1)]' |
+    grep -q True || fail "rk4-step at 0.1 s: $(json "$tmp/tenth.json" 'j["diagnosis"]')"
+fi
 # the text report names the slip, and the plot and the per-sample CSV are written
 "$bin" validate "$tmp/mu-rates.csv" "$tmp/span.toml" --out "$tmp/cmp.csv" --plot "$tmp/cmp.png" > "$tmp/text" || fail "validate --out --plot"
 grep -q "likely slip: mu-rates" "$tmp/text" || fail "text report: no slip named"
