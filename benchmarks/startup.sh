@@ -7,6 +7,8 @@
 # figures of docs/performance.md: BEFORE = marsatt built at 5b3ca5e, before the start-up work).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# shellcheck source=benchmarks/machine.sh
+source benchmarks/machine.sh
 build=${1:-build}
 out=${2:-docs/results/startup.txt}
 rounds=${3:-31}
@@ -30,8 +32,8 @@ tmp=$(mktemp)
 trap 'rm -f "$tmp" "$tmp.csv"' EXIT
 {
   echo "# start-up: benchmarks/startup.sh ($(date -u +%Y-%m-%d))"
-  echo "# machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) cores, $(uname -r)"
-  echo "# build: $(grep -m1 CMAKE_BUILD_TYPE: "$build/CMakeCache.txt" | cut -d= -f2), shared libraries of marsatt: $(ldd "$build/apps/marsatt" | grep -c '=>')"
+  machine_line
+  echo "# build: $(build_type "$build"), shared libraries of marsatt: $(ldd "$build/apps/marsatt" | grep -c '=>')"
   "$timer" --rounds "$rounds" --csv "$tmp.csv" "${commands[@]}"
 } > "$tmp"
 cat "$tmp"

@@ -7,6 +7,8 @@
 #   benchmarks/validate_speed.sh [BUILD_DIR (build)] [OUT (docs/results/validate_speed.txt)] [ROUNDS (5)]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# shellcheck source=benchmarks/machine.sh
+source benchmarks/machine.sh
 build=${1:-build}
 out=${2:-docs/results/validate_speed.txt}
 rounds=${3:-5}
@@ -31,8 +33,8 @@ done
 for p in "${pids[@]}"; do wait "$p"; done
 {
   echo "# marsatt validate wall time: benchmarks/validate_speed.sh ($(date -u +%Y-%m-%d)), median of $rounds runs each"
-  echo "# machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) cores, $(uname -r)"
-  echo "# build: $(grep -m1 CMAKE_BUILD_TYPE: "$build/CMakeCache.txt" | cut -d= -f2); 6501 samples, 6500 s mission"
+  machine_line
+  echo "# build: $(build_type "$build"); 6501 samples, 6500 s mission"
   printf '%-66s %9s %8s  %s\n' "trajectory" "wall [s]" "x cons." "diagnosis"
   base=""
   for k in "${!cases[@]}"; do

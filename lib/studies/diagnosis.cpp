@@ -97,6 +97,12 @@ std::vector<double> round_values(double x) {
   return out;
 }
 
+// The slips but the k-th.
+std::vector<Slip> without(std::vector<Slip> slips, std::size_t k) {
+  slips.erase(slips.begin() + static_cast<long>(k));
+  return slips;
+}
+
 struct Search {
   const Validation& v;
   const Scenario& scenario;
@@ -139,11 +145,11 @@ struct Search {
   };
 
   // Fits `name` on top of `others`, its parameter searched in full: a finite difference's h over
-  // eight decades (with the reading given), a step, a hand-off, decimals.
-  Variant fit(const std::string& name, const std::vector<Slip>& others, const std::string& reading = "") const {
-    Best best{*this, others, Variant{name, kInf, Slip{name, std::nullopt, reading, false}}};
+  // eight decades (read by the antisymmetric part), a step, a hand-off, decimals.
+  Variant fit(const std::string& name, const std::vector<Slip>& others) const {
+    Best best{*this, others, Variant{name, kInf, Slip{name, std::nullopt, "", false}}};
     if (is_fd(name)) {
-      auto at = [&](double x) { return best.consider(Slip{name, std::pow(10.0, x), reading, false}); };
+      auto at = [&](double x) { return best.consider(Slip{name, std::pow(10.0, x), "", false}); };
       // h from 1e-6 to 100 s by decades, then golden-section on log10 h within a decade of the best
       double best_x = -6.0, best_r = at(-6.0);
       for (double x = -5.0; x <= 2.0 + 1e-9; x += 1.0) {
@@ -238,16 +244,13 @@ struct Search {
         refit_reading(found, k);
         continue;
       }
-      std::vector<Slip> others = found;
-      others.erase(others.begin() + static_cast<long>(k));
-      found[k] = refit(found[k], others).fit;
+      found[k] = refit(found[k], without(found, k)).fit;
     }
   }
 
   // The reading of a found finite difference's [omega~]: each refitted, the best kept.
   void refit_reading(std::vector<Slip>& found, std::size_t k) const {
-    std::vector<Slip> others = found;
-    others.erase(others.begin() + static_cast<long>(k));
+    const std::vector<Slip> others = without(found, k);
     std::vector<std::future<Variant>> jobs;  // the four readings side by side
     for (const char* reading : {"antisymmetric", "vee", "upper", "lower"}) {
       Slip s = found[k];
@@ -302,12 +305,11 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
   for (std::size_t k = found.size(); k-- > 0;) {
     if (found.size() == 1) break;
     if (found[k].variant == "no-mrp-switch") continue;
-    std::vector<Slip> others = found;
-    others.erase(others.begin() + static_cast<long>(k));
-    const double without = search.residual(others);
-    if (without < 2.0 * std::max(left, v.tolerance_rad)) {
-      found = others;
-      left = std::min(left, without);
+    std::vector<Slip> others = without(found, k);
+    const double left_without = search.residual(others);
+    if (left_without < 2.0 * std::max(left, v.tolerance_rad)) {
+      found = std::move(others);
+      left = std::min(left, left_without);
     }
   }
   // A central difference at h <= 1e-3 s moves sigma by its roundoff (eps / h; its truncation
@@ -318,8 +320,11 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
   // Roundoff that no rerun reproduces sample by sample still has a size that one does: an
   // unexplained difference at that size is named for it (and not rerun).
   const bool has_fd = std::any_of(found.begin(), found.end(), [](const Slip& s) { return is_fd(s.variant); });
-  if (left > v.tolerance_rad && left <= 1e-8 && !has_fd) {
-    const Run plain = run_at(with_slips(base, found), theirs.t);
+  const bool size_only = left > v.tolerance_rad && left <= 1e-8 && !has_fd;
+  // RK4 with the fitted slips (for the per-sample residual, and what roundoff is measured from)
+  const Run fitted = size_only || !found.empty() ? run_at(with_slips(base, rerun), theirs.t) : Run{};
+  if (size_only) {
+    const Run& plain = fitted;
     double best_gap = kInf, best_h = 0.0;
     for (double h : {1e-3, 1e-4, 1e-5, 1e-6, 1e-7}) {
       std::vector<Slip> with = found;
@@ -341,7 +346,7 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
   v.explained = !found.empty() && left <= v.tolerance_rad;
   if (!found.empty()) {
     v.best_variant = found.front().variant;
-    v.best_residual = attitude_errors(theirs.sigma_BN, run_at(with_slips(base, rerun), theirs.t).x);
+    v.best_residual = attitude_errors(theirs.sigma_BN, fitted.x);
   }
 }
 

@@ -76,6 +76,17 @@ double last_digit(const std::string& text) {
   return std::pow(10.0, exponent - decimals);
 }
 
+// A sample's time, checked (inside the run, after the previous one) and appended: the file's and
+// the arrays' one check. name: how the time is named ("file:7: t", "t[6]"); previous: how the
+// previous time is ("the previous sample's ", "t[5] = ").
+void add_time(Trajectory& tr, double t, double tf, const std::string& name, const std::string& previous) {
+  if (t < -1e-9 || t > tf * (1.0 + 1e-12) + 1e-9)
+    throw InputError(fmt::format("{} = {} s is outside the run (0 to {} s)", name, t, tf));
+  if (!tr.t.empty() && !(t > tr.t.back()))
+    throw InputError(fmt::format("{} = {} s does not come after {}{} s", name, t, previous, tr.t.back()));
+  tr.t.push_back(std::max(t, 0.0));
+}
+
 bool all_digits(const std::string& s) {
   return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
 }
@@ -218,12 +229,7 @@ Trajectory read_trajectory(const std::string& path, const ReadOptions& o, const 
       // an exact zero printed as "0" or "0.0" says nothing about the precision
       if (k >= 1 && k <= 3 && v[k] != 0.0) digits[k - 1].push_back(last_digit(f[c]));
     }
-    const double t = v[0];
-    if (t < -1e-9 || t > cfg.final_time_s * (1.0 + 1e-12) + 1e-9)
-      throw InputError(fmt::format("{}:{}: t = {} s is outside the run (0 to {} s)", path, n, t, cfg.final_time_s));
-    if (!tr.t.empty() && !(t > tr.t.back()))
-      throw InputError(fmt::format("{}:{}: t = {} s does not come after the previous sample's {} s", path, n, t, tr.t.back()));
-    tr.t.push_back(std::max(t, 0.0));
+    add_time(tr, v[0], cfg.final_time_s, fmt::format("{}:{}: t", path, n), "the previous sample's ");
     tr.sigma_BN.emplace_back(v[1], v[2], v[3]);  // either set: an attitude (validate finds which set they hold)
     if (any_rate) tr.omega_BN_B.push_back(Vec3(v[4], v[5], v[6]) * scale);
     tr.line.push_back(n);
@@ -255,11 +261,7 @@ Trajectory trajectory_from_arrays(const std::vector<double>& t, const std::vecto
     if (!std::isfinite(t[i])) throw InputError(fmt::format("t[{}] = {} is not finite", i, t[i]));
     if (!sigma_BN[i].allFinite()) throw InputError(fmt::format("sigma_BN[{}] is not finite", i));
     if (!omega_BN_B.empty() && !omega_BN_B[i].allFinite()) throw InputError(fmt::format("omega_BN_B[{}] is not finite", i));
-    if (t[i] < -1e-9 || t[i] > tf * (1.0 + 1e-12) + 1e-9)
-      throw InputError(fmt::format("t[{}] = {} s is outside the run (0 to {} s)", i, t[i], tf));
-    if (i > 0 && !(t[i] > t[i - 1]))
-      throw InputError(fmt::format("t[{}] = {} s does not come after t[{}] = {} s", i, t[i], i - 1, t[i - 1]));
-    tr.t.push_back(std::max(t[i], 0.0));
+    add_time(tr, t[i], tf, fmt::format("t[{}]", i), fmt::format("t[{}] = ", i == 0 ? 0 : i - 1));
     tr.sigma_BN.push_back(sigma_BN[i]);
     if (!omega_BN_B.empty()) tr.omega_BN_B.push_back(omega_BN_B[i]);
     tr.line.push_back(static_cast<long>(i));
