@@ -5,7 +5,7 @@
 namespace marsatt {
 
 TrackingError tracking_error_from_dcm(const Mat3& dcm_BN, const Vec3& omega_BN_B, const Reference& ref) {
-  return {dcm_to_mrp(dcm_BN * ref.dcm_RN.transpose()), omega_BN_B - dcm_BN * ref.omega_RN_N};
+  return eq::tracking_error_from_dcm<double>(dcm_BN, omega_BN_B, ref);
 }
 
 TrackingError tracking_error(const Vec3& sigma_BN, const Vec3& omega_BN_B, const Reference& ref) {

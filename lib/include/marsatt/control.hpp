@@ -31,7 +31,7 @@ GainReport analyse_gains(const Mat3& inertia_B, const PdGains& gains);
 
 /// u = -K sigma_BR - P omega_BR_B.
 inline Vec3 pd_torque(const PdGains& g, const TrackingError& e) {
-  return -g.K * e.sigma_BR - g.P * e.omega_BR_B;
+  return eq::pd_torque<double>(g.K, g.P, e);
 }
 
 }  // namespace marsatt

@@ -1,6 +1,6 @@
 #pragma once
 // The rigid-body + MRP equations of motion, written once for every integrator.
-#include "marsatt/types.hpp"
+#include "marsatt/equations.hpp"
 
 namespace marsatt {
 
@@ -14,20 +14,11 @@ class RigidBody {
   /// x_dot for x = [sigma_BN; omega_BN_B] and a body torque u_B [N m]:
   ///   sigma_dot = 1/4 B(sigma) omega,   [I] omega_dot = -omega x [I] omega + u.
   State derivative(const State& x, const Vec3& u_B) const {
-    const Vec3 s = x.head<3>();
-    const Vec3 w = x.tail<3>();
-    State xdot;
-    xdot.head<3>() = 0.25 * ((1.0 - s.squaredNorm()) * w + 2.0 * s.cross(w) + 2.0 * s.dot(w) * s);
-    if (diagonal_) {
-      // Principal axes: the products with the zero off-diagonal entries dropped. The same
-      // entries of [I] and [I]^-1 as the full products, so the same bits (up to the sign of 0).
-      const Vec3 Iw = inertia_.diagonal().cwiseProduct(w);
-      xdot.tail<3>() = inertia_inv_.diagonal().cwiseProduct(u_B - w.cross(Iw));
-    } else {
-      xdot.tail<3>() = inertia_inv_ * (u_B - w.cross(inertia_ * w));
-    }
-    return xdot;
+    return eq::rigid_body_rate<double>(inertia_, inertia_inv_, diagonal_, x, u_B);
   }
+  const Mat3& inertia_inv() const { return inertia_inv_; }
+  /// Whether [I] and [I]^-1 are diagonal (the body axes are principal axes).
+  bool diagonal() const { return diagonal_; }
 
   /// d(x_dot)/dx with u held (for implicit integrators).
   Mat6 jacobian(const State& x) const;

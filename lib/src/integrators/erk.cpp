@@ -8,45 +8,10 @@
 
 #include "butcher_ids.hpp"
 #include "marsatt/errors.hpp"
+#include "erk_step.hpp"
 #include "fixed_step_impl.hpp"
 
 namespace marsatt {
-
-namespace {
-
-
-// One explicit RK step of x_dot = f(t, x) with a table of S stages already scaled by the
-// step (hA, hb, hc). Each stage k_j, once made, is added at once into the stage values of
-// every later stage that uses it (y_i += h a_ij k_j, y_i starting at x): the stage values are
-// independent sums, so their additions overlap, and the chain from k_j to the next stage's
-// RHS is one multiply-add, as in RK4. The loops have compile-time bounds (unrolled); zero
-// coefficients and unneeded stages are skipped.
-template <int S, class F>
-State erk_step(const ButcherTable& scaled, const F& f, double t, const State& x) {
-  std::array<State, S> y;  // y[i] = x + sum_{j<i} h a_ij k_j, complete when stage i starts
-  for (State& yi : y) yi = x;
-  State out = x;
-  for (int j = 0; j < S; ++j) {
-    if (!scaled.needed[j]) continue;
-    const State k = f(t + scaled.c[j], y[j]);
-    for (int i = j + 1; i < S; ++i)
-      if (scaled.needed[i] && scaled.A[i][j] != 0.0) y[i] += scaled.A[i][j] * k;
-    if (scaled.b[j] != 0.0) out += scaled.b[j] * k;
-  }
-  return out;
-}
-
-ButcherTable scaled_by(const ButcherTable& t, double h) {
-  ButcherTable s = t;
-  for (int i = 0; i < t.stages; ++i) {
-    s.b[i] *= h;
-    s.c[i] *= h;
-    for (int j = 0; j < t.stages; ++j) s.A[i][j] *= h;
-  }
-  return s;
-}
-
-}  // namespace
 
 std::string_view erk_method_name(ErkMethod m) {
   switch (m) {

@@ -31,8 +31,8 @@ void FixedStepIntegrator::loop(double t_end, long long evals_per_step, const F& 
     t_ = plan.end_of(k, t0, dt, t_end);
     ++stats_.steps;
     stats_.rhs_evals += evals_per_step;
-    if (switch_mrp_ && x_.head<3>().squaredNorm() > 1.0) {
-      x_.head<3>() = mrp_shadow(x_.head<3>());
+    if (switch_mrp_ && eq::beyond_short_set<double>(x_.head<3>())) {  // the switch, as in equations.hpp
+      x_.head<3>() = eq::mrp_shadow<double>(x_.head<3>());
       ++stats_.mrp_switches;
     }
     if (law_ != nullptr) law_->update(t_, x_);

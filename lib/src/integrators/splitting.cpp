@@ -9,56 +9,18 @@
 #include "marsatt/integrators/fixed_step.hpp"
 #include "marsatt/euler_poinsot.hpp"
 #include "marsatt/kinematics.hpp"
+#include "splitting_steps.hpp"
 
 namespace marsatt {
 
 namespace {
 
-// MRP -> quaternion (beta0 scalar first): no square root.
-Vec4 quat_of_mrp(const Vec3& s) {
-  const double s2 = s.squaredNorm(), d = 1.0 / (1.0 + s2);
-  return Vec4((1.0 - s2) * d, 2.0 * s[0] * d, 2.0 * s[1] * d, 2.0 * s[2] * d);
-}
+using split::compose;
 
-// The short MRP set of a quaternion: no square root.
-Vec3 short_mrp_of_quat(const Vec4& q) {
-  const double sign = q[0] < 0.0 ? -1.0 : 1.0;
-  return (sign / (1.0 + sign * q[0])) * q.tail<3>();
-}
-
-// beta(FN) of [FN] = [FB][BN] from a = beta(FB), b = beta(BN) (Schaub & Junkins' product).
-Vec4 compose(const Vec4& a, const Vec4& b) {
-  Vec4 r;
-  r[0] = a[0] * b[0] - a.tail<3>().dot(b.tail<3>());
-  r.tail<3>() = a[0] * b.tail<3>() + b[0] * a.tail<3>() - a.tail<3>().cross(b.tail<3>());
-  return r;
-}
-
-// The exact flow of H_i = Pi_i^2 / (2 I_i) for time h: the body frame turns about principal
-// axis i by phi = h Pi_i / I_i, so Pi <- M_i(phi) Pi and [PN] <- M_i(phi) [PN] (M_i the
-// elementary rotation DCM), the quaternion by beta_i(phi) = (cos phi/2, sin phi/2 e_i).
-void rotate(int i, double h, const Vec3& moments, Vec3& Pi, Vec4& q) {
-  const double half = 0.5 * h * Pi[i] / moments[i];
-  const double sh = std::sin(half), ch = std::cos(half);
-  const double s = 2.0 * sh * ch, c = 1.0 - 2.0 * sh * sh;  // sin, cos of the full angle
-  const int j = (i + 1) % 3, k = (i + 2) % 3;
-  const double pj = Pi[j], pk = Pi[k];
-  Pi[j] = c * pj + s * pk;
-  Pi[k] = -s * pj + c * pk;
-  const double q0 = q[0], qi = q[1 + i], qj = q[1 + j], qk = q[1 + k];
-  q[0] = ch * q0 - sh * qi;
-  q[1 + i] = ch * qi + sh * q0;
-  q[1 + j] = ch * qj + sh * qk;
-  q[1 + k] = ch * qk - sh * qj;
-}
-
-// The symmetric Strang step of the free body: A_a(h/2) A_b(h/2) A_c(h) A_b(h/2) A_a(h/2).
+Vec4 quat_of_mrp(const Vec3& s) { return split::quat_of_mrp<double>(s); }
+Vec3 short_mrp_of_quat(const Vec4& q) { return split::short_mrp_of_quat<double>(q); }
 void strang(const std::array<int, 3>& ax, double h, const Vec3& moments, Vec3& Pi, Vec4& q) {
-  rotate(ax[0], 0.5 * h, moments, Pi, q);
-  rotate(ax[1], 0.5 * h, moments, Pi, q);
-  rotate(ax[2], h, moments, Pi, q);
-  rotate(ax[1], 0.5 * h, moments, Pi, q);
-  rotate(ax[0], 0.5 * h, moments, Pi, q);
+  split::strang<double>(ax, h, moments, Pi, q);
 }
 
 }  // namespace
@@ -211,7 +173,7 @@ void SplittingIntegrator::advance(double t_end) {
     strang(axes_, hh, moments_, Pi, q);
     Pi += 0.5 * hh * u_P;
   };
-  const double cbrt2 = std::cbrt(2.0), g1 = 1.0 / (2.0 - cbrt2), g2 = -cbrt2 / (2.0 - cbrt2);  // Yoshida
+  const auto [g1, g2] = split::triple_jump();  // Yoshida
   const double t0 = t_;
   const StepPlan plan = StepPlan::of(t_end - t0, dt);  // by index: no sliver steps
   for (long long k = 0; k < plan.steps(); ++k) {

@@ -4,13 +4,13 @@
 
 namespace marsatt {
 
-/// One classical RK4 step of x_dot = f(t, x).
-template <class F>
-State rk4_step(const F& f, double t, const State& x, double h) {
-  const State k1 = f(t, x);
-  const State k2 = f(t + 0.5 * h, x + 0.5 * h * k1);
-  const State k3 = f(t + 0.5 * h, x + 0.5 * h * k2);
-  const State k4 = f(t + h, x + h * k3);
+/// One classical RK4 step of x_dot = f(t, x), for a state X of any number type.
+template <class F, class X>
+X rk4_step(const F& f, double t, const X& x, double h) {
+  const X k1 = f(t, x);
+  const X k2 = f(t + 0.5 * h, X(x + 0.5 * h * k1));
+  const X k3 = f(t + 0.5 * h, X(x + 0.5 * h * k2));
+  const X k4 = f(t + h, X(x + h * k3));
   return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
 }
 

@@ -1,0 +1,207 @@
+#pragma once
+// A forward-mode dual number with N derivative directions, for exact derivatives through the
+// equations of equations.hpp: the value is computed with the same operations in the same order as
+// with double (so its bits are double's), the derivatives by the chain rule alongside.
+//
+// Why not Eigen's AutoDiffScalar<Matrix<double, N, 1>>: benchmarks/dual_speed measures both on the
+// mission's control period (rk4), and this plain struct runs it faster (no expression templates
+// around a fixed-size vector, derivative loops the compiler unrolls); see docs/sensitivity.md.
+#include <array>
+#include <cmath>
+
+#include <Eigen/Core>
+
+namespace marsatt {
+
+template <int N>
+struct Dual {
+  double v = 0.0;              ///< the value
+  std::array<double, N> d{};  ///< d v / d p_i
+
+  Dual() = default;
+  Dual(double value) : v(value) {}  // NOLINT: a constant converts implicitly, as in Eigen's T(0)
+  /// The input p_i itself: value x, derivative e_i.
+  static Dual variable(double x, int i) {
+    Dual r(x);
+    r.d[static_cast<std::size_t>(i)] = 1.0;
+    return r;
+  }
+
+  Dual& operator+=(const Dual& b) {
+    v += b.v;
+    for (int i = 0; i < N; ++i) d[i] += b.d[i];
+    return *this;
+  }
+  Dual& operator-=(const Dual& b) {
+    v -= b.v;
+    for (int i = 0; i < N; ++i) d[i] -= b.d[i];
+    return *this;
+  }
+  Dual& operator*=(const Dual& b) { return *this = *this * b; }
+  Dual& operator/=(const Dual& b) { return *this = *this / b; }
+  Dual& operator+=(double b) {
+    v += b;
+    return *this;
+  }
+  Dual& operator*=(double b) {
+    v *= b;
+    for (int i = 0; i < N; ++i) d[i] *= b;
+    return *this;
+  }
+
+  friend Dual operator-(const Dual& a) {
+    Dual r;
+    r.v = -a.v;
+    for (int i = 0; i < N; ++i) r.d[i] = -a.d[i];
+    return r;
+  }
+  friend Dual operator+(const Dual& a, const Dual& b) {
+    Dual r;
+    r.v = a.v + b.v;
+    for (int i = 0; i < N; ++i) r.d[i] = a.d[i] + b.d[i];
+    return r;
+  }
+  friend Dual operator-(const Dual& a, const Dual& b) {
+    Dual r;
+    r.v = a.v - b.v;
+    for (int i = 0; i < N; ++i) r.d[i] = a.d[i] - b.d[i];
+    return r;
+  }
+  friend Dual operator*(const Dual& a, const Dual& b) {
+    Dual r;
+    r.v = a.v * b.v;
+    for (int i = 0; i < N; ++i) r.d[i] = a.d[i] * b.v + a.v * b.d[i];
+    return r;
+  }
+  friend Dual operator/(const Dual& a, const Dual& b) {
+    Dual r;
+    r.v = a.v / b.v;
+    const double inv = 1.0 / b.v;
+    for (int i = 0; i < N; ++i) r.d[i] = (a.d[i] - r.v * b.d[i]) * inv;
+    return r;
+  }
+  friend Dual operator+(const Dual& a, double b) {
+    Dual r = a;
+    r.v = a.v + b;
+    return r;
+  }
+  friend Dual operator+(double a, const Dual& b) {
+    Dual r = b;
+    r.v = a + b.v;
+    return r;
+  }
+  friend Dual operator-(const Dual& a, double b) {
+    Dual r = a;
+    r.v = a.v - b;
+    return r;
+  }
+  friend Dual operator-(double a, const Dual& b) {
+    Dual r;
+    r.v = a - b.v;
+    for (int i = 0; i < N; ++i) r.d[i] = -b.d[i];
+    return r;
+  }
+  friend Dual operator*(const Dual& a, double b) {
+    Dual r;
+    r.v = a.v * b;
+    for (int i = 0; i < N; ++i) r.d[i] = a.d[i] * b;
+    return r;
+  }
+  friend Dual operator*(double a, const Dual& b) {
+    Dual r;
+    r.v = a * b.v;
+    for (int i = 0; i < N; ++i) r.d[i] = a * b.d[i];
+    return r;
+  }
+  friend Dual operator/(const Dual& a, double b) {
+    Dual r;
+    r.v = a.v / b;
+    const double inv = 1.0 / b;
+    for (int i = 0; i < N; ++i) r.d[i] = a.d[i] * inv;
+    return r;
+  }
+  friend Dual operator/(double a, const Dual& b) {
+    Dual r;
+    r.v = a / b.v;
+    const double k = -r.v / b.v;
+    for (int i = 0; i < N; ++i) r.d[i] = k * b.d[i];
+    return r;
+  }
+
+  // Comparisons look at the value: a branch or select on them takes the value's side.
+  friend bool operator<(const Dual& a, const Dual& b) { return a.v < b.v; }
+  friend bool operator>(const Dual& a, const Dual& b) { return a.v > b.v; }
+  friend bool operator<=(const Dual& a, const Dual& b) { return a.v <= b.v; }
+  friend bool operator>=(const Dual& a, const Dual& b) { return a.v >= b.v; }
+  friend bool operator==(const Dual& a, const Dual& b) { return a.v == b.v; }
+  friend bool operator!=(const Dual& a, const Dual& b) { return a.v != b.v; }
+  friend bool operator<(const Dual& a, double b) { return a.v < b; }
+  friend bool operator>(const Dual& a, double b) { return a.v > b; }
+  friend bool operator<=(const Dual& a, double b) { return a.v <= b; }
+  friend bool operator>=(const Dual& a, double b) { return a.v >= b; }
+  friend bool operator==(const Dual& a, double b) { return a.v == b; }
+  friend bool operator!=(const Dual& a, double b) { return a.v != b; }
+
+  // The functions the equations use, each with its derivative f'(v).
+  friend Dual chain(const Dual& a, double value, double slope) {
+    Dual r;
+    r.v = value;
+    for (int i = 0; i < N; ++i) r.d[i] = slope * a.d[i];
+    return r;
+  }
+  friend Dual sqrt(const Dual& a) {
+    const double s = std::sqrt(a.v);
+    return chain(a, s, 0.5 / s);
+  }
+  friend Dual sin(const Dual& a) { return chain(a, std::sin(a.v), std::cos(a.v)); }
+  friend Dual cos(const Dual& a) { return chain(a, std::cos(a.v), -std::sin(a.v)); }
+  friend Dual atan(const Dual& a) { return chain(a, std::atan(a.v), 1.0 / (1.0 + a.v * a.v)); }
+  friend Dual abs(const Dual& a) { return a.v < 0.0 ? -a : a; }
+  friend bool isfinite(const Dual& a) {
+    bool ok = std::isfinite(a.v);
+    for (int i = 0; i < N; ++i) ok = ok && std::isfinite(a.d[i]);
+    return ok;
+  }
+};
+
+/// The value of a double or a dual.
+inline double value_of(double x) { return x; }
+template <int N>
+double value_of(const Dual<N>& x) {
+  return x.v;
+}
+
+}  // namespace marsatt
+
+namespace Eigen {
+template <int N>
+struct NumTraits<marsatt::Dual<N>> : GenericNumTraits<double> {
+  using Real = marsatt::Dual<N>;
+  using NonInteger = marsatt::Dual<N>;
+  using Nested = marsatt::Dual<N>;
+  using Literal = marsatt::Dual<N>;
+  enum {
+    IsComplex = 0,
+    IsInteger = 0,
+    IsSigned = 1,
+    RequireInitialization = 1,
+    ReadCost = 1,
+    AddCost = N + 1,
+    MulCost = 2 * N + 1,
+  };
+  static Real epsilon() { return Real(std::numeric_limits<double>::epsilon()); }
+  static Real dummy_precision() { return Real(1e-12); }
+  static Real highest() { return Real(std::numeric_limits<double>::max()); }
+  static Real lowest() { return Real(std::numeric_limits<double>::lowest()); }
+  static int digits10() { return std::numeric_limits<double>::digits10; }
+};
+// A double constant times a dual vector, without promoting the constant.
+template <int N, typename Op>
+struct ScalarBinaryOpTraits<marsatt::Dual<N>, double, Op> {
+  using ReturnType = marsatt::Dual<N>;
+};
+template <int N, typename Op>
+struct ScalarBinaryOpTraits<double, marsatt::Dual<N>, Op> {
+  using ReturnType = marsatt::Dual<N>;
+};
+}  // namespace Eigen
