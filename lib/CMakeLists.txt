@@ -7,6 +7,7 @@ add_library(marsatt
   src/control.cpp
   src/mission.cpp
   src/simulation.cpp
+  src/sensitivity.cpp
   src/euler_poinsot.cpp
   src/random.cpp
   # the integrator family: one folder, one factory

@@ -18,11 +18,7 @@ void require(bool ok, const char* setting, const std::string& what) {
   if (!ok) throw InvalidSetting(setting, what);
 }
 
-// How many whole periods of `step` fit in `span`, or -1 when span is not a multiple of it.
-long long multiple_of(double span, double step) {
-  const double n = std::round(span / step);
-  return std::abs(n * step - span) <= 1e-9 * std::max(1.0, span) ? static_cast<long long>(n) : -1;
-}
+long long multiple_of(double span, double step) { return whole_multiple(span, step); }
 
 // PD control with the rules' mode, the shared piece of sampled and continuous control.
 struct Controller {
@@ -142,6 +138,11 @@ const Sample& sample_at(const std::vector<Sample>& samples, double t) {
 }
 
 }  // namespace
+
+long long whole_multiple(double span, double step) {
+  const double n = std::round(span / step);
+  return std::abs(n * step - span) <= 1e-9 * std::max(1.0, span) ? static_cast<long long>(n) : -1;
+}
 
 void SimulationConfig::validate() const {
   require(inertia_B.allFinite(), "inertia_B", "inertia must be finite");

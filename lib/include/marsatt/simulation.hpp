@@ -76,6 +76,10 @@ struct Recording : SimulationResult {
   const Sample& at(double t) const;
 };
 
+/// How many whole periods of `step` fit in `span` (to 1e-9 of it), or -1 when span is not a
+/// multiple of it: the control periods between recorded samples.
+long long whole_multiple(double span, double step);
+
 /// Called now and then with the simulated time, for progress reports of long runs.
 using ProgressFn = std::function<void(double t_s)>;
 

@@ -56,6 +56,10 @@ class SplittingIntegrator final : public Integrator {
 
   /// The axis order as principal-axis indices (0, 1, 2 of the principal frame), outermost first.
   const std::array<int, 3>& axes() const { return axes_; }
+  /// The principal frame the steps run in: [BP] (axes as columns, det +1) and the moments.
+  const Mat3& dcm_BP() const { return dcm_BP_; }
+  const Vec3& moments() const { return moments_; }
+  bool principal_is_body() const { return principal_is_body_; }
 
  private:
   void free_flow(double h, bool torque_free, Vec4& q_BN, Vec3& omega_BN_B);  // exact: the free flow for h

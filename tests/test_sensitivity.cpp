@@ -1,0 +1,163 @@
+// Exact discrete sensitivities: the loop at T = double is simulate() to the bit, the dual's values
+// are double's, and every derivative agrees with Richardson-extrapolated central differences of
+// simulate() runs whose inputs are perturbed here, by the definitions written out in this file.
+#include <cstring>
+
+#include "helpers.hpp"
+#include "marsatt/dual.hpp"
+#include "marsatt/integrators.hpp"
+#include "marsatt/kinematics.hpp"
+#include "marsatt/sensitivity.hpp"
+
+using namespace marsatt;
+
+namespace {
+
+IntegratorConfig integrator(IntegratorKind kind, const std::string& method = "") {
+  IntegratorConfig ic;
+  ic.kind = kind;
+  if (kind == IntegratorKind::erk) ic.erk.method = *erk_method_from_name(method);
+  if (kind == IntegratorKind::splitting) ic.splitting.method = *splitting_method_from_name(method);
+  return ic;
+}
+
+std::vector<IntegratorConfig> differentiable() {
+  return {integrator(IntegratorKind::rk4),           integrator(IntegratorKind::erk, "dopri5"),
+          integrator(IntegratorKind::erk, "verner6"), integrator(IntegratorKind::erk, "fehlberg8"),
+          integrator(IntegratorKind::splitting, "lp2"), integrator(IntegratorKind::splitting, "lp4")};
+}
+
+std::vector<Checkpoint> simulated(const SimulationConfig& cfg, const IntegratorConfig& ic) {
+  const RigidBody body(cfg.inertia_B);
+  auto integ = make_integrator(ic, body);
+  CheckpointRecorder rec;
+  simulate(cfg, *integ, &rec);
+  return rec.checkpoints;
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// A body with principal axes away from the body axes (the full products, the eigen-frame).
+SimulationConfig tilted_body() {
+  SimulationConfig cfg;
+  const Mat3 C = Eigen::AngleAxisd(0.3, Vec3(1.0, -2.0, 0.5).normalized()).toRotationMatrix();
+  cfg.inertia_B = C * capstone_inertia() * C.transpose();
+  cfg.inertia_B = (0.5 * (cfg.inertia_B + cfg.inertia_B.transpose())).eval();
+  cfg.gains = PdGains{0.0055555555555555558, 0.16666666666666666};
+  cfg.final_time_s = 1500.0;
+  return cfg;
+}
+
+// The run with the inputs p applied, by the definitions of sensitivity.hpp written out here.
+SimulationConfig perturbed(const SimulationConfig& base, int input, double p) {
+  SimulationConfig cfg = base;
+  Eigen::Matrix<double, kSensitivityInputs, 1> d = Eigen::Matrix<double, kSensitivityInputs, 1>::Zero();
+  d[input] = p;
+  const auto turn = [](const Vec3& theta) {
+    const double a = theta.norm();
+    return a == 0.0 ? Mat3(Mat3::Identity()) : Mat3(Eigen::AngleAxisd(a, theta / a).toRotationMatrix());
+  };
+  const Vec3 sigma0 = mrp_start_set(base.x0.head<3>(), base.x0.tail<3>());
+  if (input < 3) cfg.x0.head<3>() = dcm_to_mrp(turn(d.segment<3>(0)) * mrp_to_dcm(sigma0));
+  cfg.x0.tail<3>() += d.segment<3>(3);
+  const Mat3 I0 = base.inertia_B;
+  if (input >= 6 && input < 9) {
+    if (I0.isDiagonal(0.0)) {
+      cfg.inertia_B = I0.diagonal().cwiseProduct(Vec3::Ones() + d.segment<3>(6)).asDiagonal();
+    } else {
+      const Eigen::SelfAdjointEigenSolver<Mat3> eig(I0);
+      cfg.inertia_B = eig.eigenvectors() * eig.eigenvalues().cwiseProduct(Vec3::Ones() + d.segment<3>(6)).asDiagonal() *
+                      eig.eigenvectors().transpose();
+      cfg.inertia_B = (0.5 * (cfg.inertia_B + cfg.inertia_B.transpose())).eval();
+    }
+  }
+  const Mat3 C = turn(d.segment<3>(9));
+  cfg.inertia_B = (C * cfg.inertia_B * C.transpose()).eval();
+  const PdGains g = base.resolved_gains();  // designed for the nominal inertia, then scaled
+  cfg.gains = PdGains{g.K * (1.0 + d[12]), g.P * (1.0 + d[13])};
+  return cfg;
+}
+
+// Central differences at h and h/2 and their Richardson extrapolation (error O(h^4)), with the
+// extrapolation's own error estimated by |R - D(h/2)| (D's error is O(h^2), R's far below it).
+struct Difference {
+  std::vector<OutputVector> richardson, error;
+};
+Difference central_difference(const SimulationConfig& base, const IntegratorConfig& ic, int input, double h) {
+  auto at = [&](double p) { return simulated(perturbed(base, input, p), ic); };
+  const auto p1 = at(h), m1 = at(-h), p2 = at(0.5 * h), m2 = at(-0.5 * h);
+  Difference d;
+  for (std::size_t c = 0; c < p1.size(); ++c) {
+    const OutputVector D1 = (p1[c].value - m1[c].value) / (2.0 * h);
+    const OutputVector D2 = (p2[c].value - m2[c].value) / h;
+    d.richardson.push_back((4.0 * D2 - D1) / 3.0);
+    d.error.push_back((d.richardson.back() - D2).cwiseAbs());
+  }
+  return d;
+}
+
+// Each input's difference step: about 1e-4 of its scale (angles in rad, rates in rad/s, relative).
+double step_of(int input) { return input >= 3 && input < 6 ? 1e-6 : 1e-4; }
+
+}  // namespace
+
+// The dual's values are double's to rounding, not to the bit: Eigen sums a double 3-vector's dot
+// product or a product's rows by its SSE2 packets, (t0 + t1) + t2 (t0 + (t1 + t2) for a product's
+// third row), and a custom type's by its unroller, t0 + (t1 + t2). The mission's closed loop damps
+// the difference: 1e-10 of the outputs' scale bounds it (measured: below 1e-13).
+TEST_CASE("the double loop is simulate() to the bit at every checkpoint, and the dual's values are its values",
+          "[sensitivity]") {
+  for (const SimulationConfig& cfg : {SimulationConfig{}, tilted_body()}) {
+    for (const IntegratorConfig& ic : differentiable()) {
+      INFO(ic.label());
+      const std::vector<Checkpoint> loop = checkpoint_values(cfg, ic), sim = simulated(cfg, ic);
+      const SensitivityResult dual = sensitivity(cfg, ic);
+      REQUIRE(loop.size() == sim.size());
+      REQUIRE(dual.checkpoints.size() == sim.size());
+      if (cfg.final_time_s == 6500.0) CHECK(sim.size() == 5);  // the mission's five intervals (capstone.md)
+      for (std::size_t c = 0; c < sim.size(); ++c) {
+        CHECK(loop[c].t == sim[c].t);
+        CHECK(loop[c].mode == sim[c].mode);
+        for (int i = 0; i < kSensitivityOutputs; ++i) {
+          CHECK(same_bits(loop[c].value[i], sim[c].value[i]));
+          CHECK(std::abs(dual.checkpoints[c].value[i] - sim[c].value[i]) <= 1e-10 * (1.0 + std::abs(sim[c].value[i])));
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("every derivative equals Richardson-extrapolated central differences of simulate()", "[sensitivity]") {
+  SimulationConfig mission;
+  for (const SimulationConfig& cfg : {mission, tilted_body()}) {
+    for (const IntegratorConfig& ic : {integrator(IntegratorKind::rk4), integrator(IntegratorKind::erk, "verner6"),
+                                       integrator(IntegratorKind::splitting, "lp2")}) {
+      const SensitivityResult s = sensitivity(cfg, ic);
+      for (int j = 0; j < kSensitivityInputs; ++j) {
+        const Difference fd = central_difference(cfg, ic, j, step_of(j));
+        for (std::size_t c = 0; c < s.checkpoints.size(); ++c) {
+          for (int i = 0; i < kSensitivityOutputs; ++i) {
+            const double exact = s.checkpoints[c].jacobian(i, j), r = fd.richardson[c][i];
+            // the extrapolation's error, and rounding: ~1e-13 of the output over the step
+            const double tol = 4.0 * fd.error[c][i] + 1e-12 * (1.0 + std::abs(s.checkpoints[c].value[i])) / step_of(j);
+            if (!(std::abs(exact - r) <= tol))
+              FAIL_CHECK(ic.label() << " t=" << s.checkpoints[c].t << " d " << sensitivity_outputs()[i].name << " / d "
+                                    << sensitivity_inputs()[j].name << ": exact " << exact << ", differences " << r
+                                    << " +- " << tol);
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("sensitivities refuse what they cannot differentiate, naming it", "[sensitivity]") {
+  SimulationConfig cfg;
+  CHECK_THROWS_WITH(sensitivity(cfg, integrator(IntegratorKind::cvode)), Catch::Contains("cvode is not one of them"));
+  CHECK_THROWS_WITH(sensitivity(cfg, integrator(IntegratorKind::splitting, "exact")), Catch::Contains("lp2 or lp4"));
+  cfg.timing = ControlTiming::continuous;
+  CHECK_THROWS_WITH(sensitivity(cfg, integrator(IntegratorKind::rk4)), Catch::Contains("sampled control"));
+  cfg = SimulationConfig{};
+  cfg.sigma_BR_by_subtraction = true;
+  CHECK_THROWS_WITH(sensitivity(cfg, integrator(IntegratorKind::rk4)), Catch::Contains("slips"));
+}
