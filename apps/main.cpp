@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "cluster.hpp"
+#include "marsatt/studies/lincov.hpp"
 #include "marsatt/studies/overrides.hpp"
 #include "marsatt/studies/scenario.hpp"
 #include "marsatt/studies/scenario_toml.hpp"
@@ -170,8 +171,58 @@ struct SweepOptions {
   std::string spec, out, png, truth;
   std::optional<double> truth_dt, truth_rtol;
   int threads = 0;
-  bool quiet = false, example = false;
+  bool quiet = false, example = false, lincov = false, json = false;
 };
+
+int cmd_sensitivity(const Scenario& s, const std::string& label, const std::string& out_csv, bool json) {
+  const IntegratorConfig ic = s.integrator_config();
+  std::optional<AtomicFile> csv;
+  if (!out_csv.empty()) csv.emplace(out_csv);  // a bad path fails before the run
+  const SensitivityResult r = scenario_sensitivity(s);
+  if (csv) {
+    csv->write(sensitivity_csv(r));
+    csv->commit();
+  }
+  const std::string text = json ? sensitivity_json(r, label, ic.label()).dump(1) + "\n" : sensitivity_text(r, label, ic.label());
+  std::fputs(text.c_str(), summary_stream());
+  return 0;
+}
+
+// The LinCov of each grid point beside the Monte Carlo of its cases, with the time of each.
+int cmd_lincov(const SweepSpec& spec, const SweepOptions& o, int threads) {
+  std::string text;
+  nlohmann::ordered_json points = nlohmann::ordered_json::array();
+  double t_lincov = 0.0, t_mc = 0.0;
+  for (std::size_t p = 0; p < spec.points.size(); ++p) {
+    const auto a = std::chrono::steady_clock::now();
+    const LinCov l = lincov(spec, p);
+    const auto b = std::chrono::steady_clock::now();
+    if (!o.quiet) std::fprintf(stderr, "\r  lincov: the Monte Carlo of grid point %zu / %zu", p + 1, spec.points.size());
+    const std::vector<MonteCarloCheckpoint> mc = monte_carlo(spec, p, threads);
+    const auto c = std::chrono::steady_clock::now();
+    t_lincov += std::chrono::duration<double>(b - a).count();
+    t_mc += std::chrono::duration<double>(c - b).count();
+    if (o.json) points.push_back(lincov_json(spec, l, &mc));
+    else text += (p == 0 ? "" : "\n") + lincov_text(spec, l, &mc);
+  }
+  if (!o.quiet) std::fprintf(stderr, "\r%70s\r", "");
+  if (o.json) {
+    nlohmann::ordered_json j;
+    j["spec"] = o.spec;
+    j["points"] = points;
+    j["lincov_wall_s"] = t_lincov;
+    j["monte_carlo_wall_s"] = t_mc;
+    j["monte_carlo_threads"] = threads;
+    text = j.dump(1) + "\n";
+  } else {
+    text = fmt::format("marsatt sweep --lincov: {}: {} grid point{} x {} cases\n", o.spec, spec.points.size(),
+                       spec.points.size() == 1 ? "" : "s", spec.cases) + text;
+    text += fmt::format("LinCov {:.3f} s on 1 thread; Monte Carlo {:.3f} s on {} thread{} ({:.0f}x the LinCov)\n", t_lincov,
+                        t_mc, threads, threads == 1 ? "" : "s", t_mc / t_lincov);
+  }
+  std::fputs(text.c_str(), summary_stream());
+  return 0;
+}
 
 // One sweep on this process's share of the cases: rank r of R runs cases r, r + R, ... on its
 // threads; rank 0 gathers them all and writes the same file as a single process would.
@@ -183,6 +234,10 @@ int cmd_sweep(const Cluster& cluster, const SweepOptions& o) {
   if (o.spec.empty()) throw InputError("sweep: give a spec file (marsatt sweep --example prints one)");
   const bool root = cluster.rank() == 0;
   const auto start = std::chrono::steady_clock::now();
+  if (o.json && !o.lincov) throw InputError("sweep: --json applies with --lincov only");
+  if (o.lincov && (cluster.active() || !o.out.empty() || !o.png.empty() || !o.truth.empty()))
+    throw InputError(std::string("sweep: --lincov runs on one process and takes no ") +
+                     (cluster.active() ? "MPI ranks" : !o.out.empty() ? "--out" : !o.png.empty() ? "--plot" : "--truth"));
   const SweepSpec spec = load_sweep(o.spec);
   check_sweep_fits(spec);  // before any case runs, not after all have
   std::optional<TruthSpec> truth;
@@ -198,6 +253,7 @@ int cmd_sweep(const Cluster& cluster, const SweepOptions& o) {
 
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
   const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, hw / static_cast<unsigned>(cluster.local_size())));
+  if (o.lincov) return cmd_lincov(spec, o, threads);
   std::vector<long long> mine;
   for (long long i = cluster.rank(); i < spec.total_cases(); i += cluster.size()) mine.push_back(i);
   const bool show = root && !o.quiet;
@@ -353,6 +409,20 @@ int main(int argc, char** argv) {
       ->check(at_least_zero());
   sw->add_option("--plot", sw_o.png, "draw the error distribution per grid point (PNG, gnuplot)");
   sw->add_flag("--quiet", sw_o.quiet, "print no summary or progress");
+  sw->add_flag("--lincov", sw_o.lincov,
+               "the linear covariance of each grid point (exact sensitivities x the normal dispersions) beside the Monte "
+               "Carlo of its cases, with each input's share of each output's variance");
+  sw->add_flag("--json", sw_o.json, "with --lincov: print it as one JSON object");
+
+  std::string sens_file, sens_csv;
+  bool sens_json = false;
+  Overrides sens_o;
+  auto* sens = app.add_subcommand("sensitivity", "Exact derivatives of a run's interval ends with respect to its initial "
+                                                 "state, inertia, misalignment and gains (rk4, erk, splitting lp2/lp4)");
+  sens->add_option("scenario", sens_file, "scenario TOML file (default: the built-in mission)");
+  sens->add_flag("--json", sens_json, "print the Jacobians as one JSON object");
+  sens->add_option("--out", sens_csv, "write one CSV row per checkpoint and output: t,mode,output,value,d_<input>...");
+  add_overrides(sens, sens_o);
 
   // A first word that is no command: name it and the closest command (CLI11 would only say
   // "A subcommand is required").
@@ -409,6 +479,9 @@ int main(int argc, char** argv) {
       return run_compare(s, first, second, cmp_file.empty() ? "built-in capstone Mars mission" : cmp_file, cmp_csv);
     } else if (*sw) {
       return cmd_sweep(cluster, sw_o);
+    } else if (*sens) {
+      const Scenario s = scenario_with(sens_file, sens_o);
+      return cmd_sensitivity(s, sens_file.empty() ? "built-in capstone Mars mission" : sens_file, sens_csv, sens_json);
     } else if (*va) {
       return cmd_validate(va_o);
     }

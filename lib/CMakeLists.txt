@@ -28,6 +28,9 @@ set_target_properties(marsatt PROPERTIES EXPORT_NAME marsatt)
 # library is plain C++ and Eigen.
 # Linked statically: a program that uses marsatt loads no SUNDIALS shared library at start-up.
 target_link_libraries(marsatt PRIVATE SUNDIALS::cvode_static SUNDIALS::arkode_static SUNDIALS::nvecserial_static)
+# The sensitivities' dual runs are cloned for AVX2 and AVX-512 (src/sensitivity.cpp): no
+# contraction into FMAs, so that every clone gives the baseline's bits.
+set_source_files_properties(src/sensitivity.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 
 # The studies library (marsatt::studies): scenario files, the capstone's tasks, compare, sweep
 # and validate, above the core. It parses text and reads and writes the files it is handed; it
@@ -41,6 +44,7 @@ add_library(marsatt_studies
   studies/sweep_spec.cpp
   studies/sweep_runner.cpp
   studies/sweep_summary.cpp
+  studies/lincov.cpp
   studies/trajectory.cpp
   studies/validate.cpp
   studies/diagnosis.cpp

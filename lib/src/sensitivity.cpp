@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <tuple>
+#include <type_traits>
 #include <stdexcept>
 #include <string>
 
@@ -235,6 +236,30 @@ std::vector<CheckpointT<T>> run(const SimulationConfig& cfg, const Params<T>& p,
   return out;
 }
 
+// The dual runs, cloned for the widest vector unit the machine has (GCC's target_clones picks
+// one at load time): the 14 derivatives of each operation are loops the compiler vectorises,
+// 2 doubles wide on baseline x86-64, 4 with AVX2 and 8 with AVX-512. flatten inlines the whole
+// run into each clone; -ffp-contract=off (lib/CMakeLists.txt) keeps every clone's results the
+// same bits as the baseline's.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#define MARSATT_WIDEST_VECTORS __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"), flatten))
+#else
+#define MARSATT_WIDEST_VECTORS
+#endif
+MARSATT_WIDEST_VECTORS std::vector<CheckpointT<D>> run_dual(const SimulationConfig& cfg, const Params<D>& p,
+                                                            RkStepper<D>& s) {
+  return run<D>(cfg, p, s);
+}
+MARSATT_WIDEST_VECTORS std::vector<CheckpointT<D>> run_dual(const SimulationConfig& cfg, const Params<D>& p,
+                                                            SplitStepper<D>& s) {
+  return run<D>(cfg, p, s);
+}
+template <class T, class Stepper>
+std::vector<CheckpointT<T>> run_any(const SimulationConfig& cfg, const Params<T>& p, Stepper& s) {
+  if constexpr (std::is_same_v<T, D>) return run_dual(cfg, p, s);
+  else return run<T>(cfg, p, s);
+}
+
 // The body and principal frame in T from the nominal ones (double), and the steppers.
 template <class T, class Make>
 std::vector<CheckpointT<T>> run_with(const SimulationConfig& cfg, const IntegratorConfig& ic, const Params<T>& p,
@@ -243,10 +268,10 @@ std::vector<CheckpointT<T>> run_with(const SimulationConfig& cfg, const Integrat
     const SplittingIntegrator nominal(RigidBody(cfg.inertia_B), ic.splitting);
     const auto [dcm_BP, moments, through_BP] = principal_frame(nominal);
     SplitStepper<T> s(ic, dcm_BP, moments, nominal.axes(), through_BP);
-    return run<T>(cfg, p, s);
+    return run_any<T>(cfg, p, s);
   }
   RkStepper<T> s(ic, p.body);
-  return run<T>(cfg, p, s);
+  return run_any<T>(cfg, p, s);
 }
 
 // The nominal run's parameters as double, exactly as simulate() makes them.

@@ -13,28 +13,40 @@
 
 namespace marsatt {
 
+namespace detail {
+// The derivatives as one GCC vector of N doubles padded to a multiple of 8: each operation is a
+// few whole-vector instructions at the widest width the code is compiled for (2, 4 or 8 doubles),
+// where a loop of 14 was left scalar by the vectoriser. The padding lanes stay 0.
+template <int N>
+struct Lanes {
+  static constexpr int padded = (N + 7) / 8 * 8;
+  typedef double type __attribute__((vector_size(padded * sizeof(double)), aligned(sizeof(double))));
+};
+}  // namespace detail
+
 template <int N>
 struct Dual {
-  double v = 0.0;              ///< the value
-  std::array<double, N> d{};  ///< d v / d p_i
+  using Derivatives = typename detail::Lanes<N>::type;
+  double v = 0.0;      ///< the value
+  Derivatives d{};     ///< d v / d p_i in lanes 0 .. N-1
 
   Dual() = default;
   Dual(double value) : v(value) {}  // NOLINT: a constant converts implicitly, as in Eigen's T(0)
   /// The input p_i itself: value x, derivative e_i.
   static Dual variable(double x, int i) {
     Dual r(x);
-    r.d[static_cast<std::size_t>(i)] = 1.0;
+    r.d[i] = 1.0;
     return r;
   }
 
   Dual& operator+=(const Dual& b) {
     v += b.v;
-    for (int i = 0; i < N; ++i) d[i] += b.d[i];
+    d += b.d;
     return *this;
   }
   Dual& operator-=(const Dual& b) {
     v -= b.v;
-    for (int i = 0; i < N; ++i) d[i] -= b.d[i];
+    d -= b.d;
     return *this;
   }
   Dual& operator*=(const Dual& b) { return *this = *this * b; }
@@ -45,39 +57,39 @@ struct Dual {
   }
   Dual& operator*=(double b) {
     v *= b;
-    for (int i = 0; i < N; ++i) d[i] *= b;
+    d *= b;
     return *this;
   }
 
   friend Dual operator-(const Dual& a) {
     Dual r;
     r.v = -a.v;
-    for (int i = 0; i < N; ++i) r.d[i] = -a.d[i];
+    r.d = -a.d;
     return r;
   }
   friend Dual operator+(const Dual& a, const Dual& b) {
     Dual r;
     r.v = a.v + b.v;
-    for (int i = 0; i < N; ++i) r.d[i] = a.d[i] + b.d[i];
+    r.d = a.d + b.d;
     return r;
   }
   friend Dual operator-(const Dual& a, const Dual& b) {
     Dual r;
     r.v = a.v - b.v;
-    for (int i = 0; i < N; ++i) r.d[i] = a.d[i] - b.d[i];
+    r.d = a.d - b.d;
     return r;
   }
   friend Dual operator*(const Dual& a, const Dual& b) {
     Dual r;
     r.v = a.v * b.v;
-    for (int i = 0; i < N; ++i) r.d[i] = a.d[i] * b.v + a.v * b.d[i];
+    r.d = a.d * b.v + a.v * b.d;
     return r;
   }
   friend Dual operator/(const Dual& a, const Dual& b) {
     Dual r;
     r.v = a.v / b.v;
     const double inv = 1.0 / b.v;
-    for (int i = 0; i < N; ++i) r.d[i] = (a.d[i] - r.v * b.d[i]) * inv;
+    r.d = (a.d - r.v * b.d) * inv;
     return r;
   }
   friend Dual operator+(const Dual& a, double b) {
@@ -98,33 +110,33 @@ struct Dual {
   friend Dual operator-(double a, const Dual& b) {
     Dual r;
     r.v = a - b.v;
-    for (int i = 0; i < N; ++i) r.d[i] = -b.d[i];
+    r.d = -b.d;
     return r;
   }
   friend Dual operator*(const Dual& a, double b) {
     Dual r;
     r.v = a.v * b;
-    for (int i = 0; i < N; ++i) r.d[i] = a.d[i] * b;
+    r.d = a.d * b;
     return r;
   }
   friend Dual operator*(double a, const Dual& b) {
     Dual r;
     r.v = a * b.v;
-    for (int i = 0; i < N; ++i) r.d[i] = a * b.d[i];
+    r.d = a * b.d;
     return r;
   }
   friend Dual operator/(const Dual& a, double b) {
     Dual r;
     r.v = a.v / b;
     const double inv = 1.0 / b;
-    for (int i = 0; i < N; ++i) r.d[i] = a.d[i] * inv;
+    r.d = a.d * inv;
     return r;
   }
   friend Dual operator/(double a, const Dual& b) {
     Dual r;
     r.v = a / b.v;
     const double k = -r.v / b.v;
-    for (int i = 0; i < N; ++i) r.d[i] = k * b.d[i];
+    r.d = k * b.d;
     return r;
   }
 
@@ -146,7 +158,7 @@ struct Dual {
   friend Dual chain(const Dual& a, double value, double slope) {
     Dual r;
     r.v = value;
-    for (int i = 0; i < N; ++i) r.d[i] = slope * a.d[i];
+    r.d = slope * a.d;
     return r;
   }
   friend Dual sqrt(const Dual& a) {
