@@ -15,6 +15,7 @@
 #include "marsatt/kinematics.hpp"
 #include "marsatt/simulation.hpp"
 #include "marsatt/studies/compare.hpp"
+#include "marsatt/studies/lincov.hpp"
 #include "marsatt/studies/overrides.hpp"
 #include "marsatt/studies/scenario.hpp"
 #include "marsatt/studies/scenario_toml.hpp"
@@ -287,6 +288,42 @@ Run run(const py::object& scenario, const py::object& integrator, const py::obje
   return out;
 }
 
+py::list names_of(const auto& names) {
+  py::list l;
+  for (const SensitivityName& n : names) l.append(std::string(n.name));
+  return l;
+}
+
+// The checkpoints' times, modes, values (n x 13) and Jacobians (n x 13 x 14) as NumPy arrays.
+py::dict sensitivity_dict(const SensitivityResult& r, const std::string& integrator) {
+  const auto n = static_cast<py::ssize_t>(r.checkpoints.size());
+  py::array_t<double> t(n), value({n, static_cast<py::ssize_t>(kSensitivityOutputs)}),
+      jac({n, static_cast<py::ssize_t>(kSensitivityOutputs), static_cast<py::ssize_t>(kSensitivityInputs)});
+  py::list modes;
+  auto tv = t.mutable_unchecked<1>();
+  auto vv = value.mutable_unchecked<2>();
+  auto jv = jac.mutable_unchecked<3>();
+  for (py::ssize_t c = 0; c < n; ++c) {
+    const Checkpoint& k = r.checkpoints[static_cast<std::size_t>(c)];
+    tv(c) = k.t;
+    modes.append(std::string(mode_name(k.mode)));
+    for (int i = 0; i < kSensitivityOutputs; ++i) {
+      vv(c, i) = k.value[i];
+      for (int j = 0; j < kSensitivityInputs; ++j) jv(c, i, j) = k.jacobian(i, j);
+    }
+  }
+  py::dict d;
+  d["t"] = t;
+  d["mode"] = modes;
+  d["inputs"] = names_of(sensitivity_inputs());
+  d["outputs"] = names_of(sensitivity_outputs());
+  d["value"] = value;
+  d["jacobian"] = jac;
+  d["gains"] = py::dict(py::arg("K") = r.gains.K, py::arg("P") = r.gains.P);
+  d["integrator"] = integrator;
+  return d;
+}
+
 py::dict side_dict(const CompareSide& c) {
   py::dict d;
   d["name"] = c.name;
@@ -382,6 +419,45 @@ PYBIND11_MODULE(marsatt, m) {
         py::arg("method") = py::none(), py::arg("dt") = py::none(), py::arg("rtol") = py::none(),
         py::arg("atol") = py::none(), py::arg("control") = py::none(),
         "Run a scenario (default: the built-in mission), as `marsatt run` with the same options");
+
+  m.def(
+      "sensitivity",
+      [](const py::object& scenario, const py::object& integrator, const py::object& method, const py::object& dt) {
+        const Scenario s = with_overrides(scenario, overrides(integrator, method, dt, py::none(), py::none(), py::none()));
+        SensitivityResult r;
+        {
+          py::gil_scoped_release release;
+          r = scenario_sensitivity(s);
+        }
+        return sensitivity_dict(r, s.integrator_config().label());
+      },
+      py::arg("scenario") = py::none(), py::arg("integrator") = py::none(), py::arg("method") = py::none(),
+      py::arg("dt") = py::none(),
+      "Exact derivatives of the run's interval ends, as `marsatt sensitivity`: t (n), mode, inputs (14), outputs (13), "
+      "value (n x 13), jacobian (n x 13 x 14)");
+
+  m.def(
+      "lincov",
+      [](const std::string& spec_path, bool with_monte_carlo, int threads) {
+        const SweepSpec spec = load_sweep(spec_path);
+        py::list points;
+        for (std::size_t p = 0; p < spec.points.size(); ++p) {
+          nlohmann::ordered_json j;
+          {
+            py::gil_scoped_release release;
+            const LinCov l = lincov(spec, p);
+            std::vector<MonteCarloCheckpoint> mc;
+            if (with_monte_carlo)
+              mc = studies::monte_carlo(spec, p, threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+            j = lincov_json(spec, l, with_monte_carlo ? &mc : nullptr);
+          }
+          points.append(py::module_::import("json").attr("loads")(j.dump()));
+        }
+        return points;
+      },
+      py::arg("spec"), py::arg("monte_carlo") = true, py::arg("threads") = 0,
+      "The LinCov of each grid point of a sweep spec (normal dispersions only), beside its Monte Carlo, as `marsatt "
+      "sweep --lincov --json` (one dict per grid point)");
 
   m.def(
       "compare",

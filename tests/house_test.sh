@@ -18,7 +18,7 @@ out=$(hits "#include *\"($apps_headers)\"" "${core[@]}" "${studies[@]}" python b
 out=$(hits '#include *<(mpi\.h|CLI/)' "${core[@]}" "${studies[@]}" python benchmarks) &&
   fail "MPI or the CLI's parser outside apps/: $out"
 # printing and running programs: stdout/stderr writes, popen/system, gnuplot
-out=$(hits '(std::(cout|cerr|clog)|[^n]printf *\(|fputs|puts *\(|popen|std::system *\(|gnuplot)' "${core[@]}" "${studies[@]}" |
+out=$(hits '(std::(cout|cerr|clog)|[^n]printf *\(|fputs|\bputs *\(|popen|std::system *\(|gnuplot)' "${core[@]}" "${studies[@]}" |
       grep -v '^[^:]*:[0-9]*: *//') && fail "the core or the studies print or run a program: $out"
 # the build says the same: python and benchmarks link the studies, not the CLI's parts
 out=$(grep -n 'marsatt_cli_parts\|marsatt_app' python/CMakeLists.txt benchmarks/CMakeLists.txt) &&

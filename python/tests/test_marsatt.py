@@ -360,3 +360,31 @@ def test_validate_bad_arrays_raise_value_error():
         marsatt.validate(np.array([0, 1, 2, 2, 4, 5, 6, 7, 8, 9.0]), sigma)
     with pytest.raises(ValueError, match="--dt: their RK4 step"):
         marsatt.validate(t, sigma, dt=0.3)
+
+
+def test_sensitivity_arrays_are_the_cli_document():
+    r = marsatt.sensitivity()
+    j = json.loads(cli("sensitivity", "--json").stdout)
+    n = len(j["checkpoints"])
+    assert r["value"].shape == (n, 13) and r["jacobian"].shape == (n, 13, 14) and r["t"].shape == (n,)
+    assert r["inputs"] == [i["name"] for i in j["inputs"]] and r["outputs"] == [o["name"] for o in j["outputs"]]
+    assert list(r["t"]) == [c["t"] for c in j["checkpoints"]] and r["mode"] == [c["mode"] for c in j["checkpoints"]]
+    for k, c in enumerate(j["checkpoints"]):
+        assert list(r["value"][k]) == c["value"]  # the same run: the same bits, printed round trip
+        assert r["jacobian"][k].tolist() == c["jacobian"]
+    assert r["integrator"] == j["integrator"] and r["gains"] == j["gains"]
+
+
+def test_sensitivity_refusals_are_the_cli_message():
+    with pytest.raises(ValueError, match="sensitivities are taken through rk4, erk and splitting"):
+        marsatt.sensitivity(integrator="cvode")
+
+
+def test_lincov_is_the_cli_document(tmp_path):
+    spec = tmp_path / "spec.toml"
+    spec.write_text("[simulation]\nfinal_time_s = 600.0\n[sweep]\ncases = 20\n[sweep.dispersion]\n"
+                    "sigma_BN0_sigma_deg = 1.0\ngains_rel_sigma = 0.01\n")
+    points = marsatt.lincov(str(spec), threads=1)
+    j = json.loads(cli("sweep", str(spec), "--lincov", "--json", "--quiet").stdout)
+    assert points == j["points"]
+    assert "mc_sigma" not in marsatt.lincov(str(spec), monte_carlo=False)[0]["checkpoints"][0]["outputs"]["sigma_BN_1"]
