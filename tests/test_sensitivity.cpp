@@ -5,6 +5,7 @@
 
 #include "helpers.hpp"
 #include "marsatt/dual.hpp"
+#include "marsatt/euler_poinsot.hpp"
 #include "marsatt/integrators.hpp"
 #include "marsatt/kinematics.hpp"
 #include "marsatt/sensitivity.hpp"
@@ -160,4 +161,92 @@ TEST_CASE("sensitivities refuse what they cannot differentiate, naming it", "[se
   cfg = SimulationConfig{};
   cfg.sigma_BR_by_subtraction = true;
   CHECK_THROWS_WITH(sensitivity(cfg, integrator(IntegratorKind::rk4)), Catch::Contains("slips"));
+}
+
+namespace {
+// e^{At} of one axis of the linearised loop about a fixed reference, x = (s, omega):
+// s' = omega / 4, I omega' = -K s - P omega, written out by hand: with the eigenvalues
+// alpha +- i beta, e^{At} = e^{alpha t} [cos(beta t) 1 + sin(beta t) / beta (A - alpha 1)], and
+// e^{alpha t} [1 + t (A - alpha 1)] at critical damping (beta = 0).
+Eigen::Matrix2d oscillator_flow(double K, double P, double I, double t) {
+  Eigen::Matrix2d A;
+  A << 0.0, 0.25, -K / I, -P / I;
+  const double alpha = -P / (2.0 * I), beta2 = K / (4.0 * I) - alpha * alpha;
+  const Eigen::Matrix2d B = A - alpha * Eigen::Matrix2d::Identity();
+  if (std::abs(beta2) < 1e-12 * K / I) return std::exp(alpha * t) * (Eigen::Matrix2d::Identity() + t * B);
+  const double beta = std::sqrt(beta2);
+  return std::exp(alpha * t) * (std::cos(beta * t) * Eigen::Matrix2d::Identity() + std::sin(beta * t) / beta * B);
+}
+}  // namespace
+
+TEST_CASE("about a fixed reference, the sensitivity to the initial state is e^{At} of the linearised loop",
+          "[sensitivity][physics]") {
+  // Sun pointing (an inertial frame), a tiny error so that the loop is linear to O(1e-12), and
+  // the gains of the capstone: axes with zeta = 0.71, 1 (critical), 0.82.
+  const double K = 1.0 / 180.0, P = 1.0 / 6.0, t_end = 120.0;
+  std::vector<double> worst;
+  for (double tc : {0.04, 0.02}) {
+    SimulationConfig cfg;
+    cfg.fixed_mode = Mode::sun;
+    cfg.gains = PdGains{K, P};
+    cfg.final_time_s = t_end;
+    cfg.control_period_s = cfg.output_interval_s = tc;
+    cfg.x0 = make_state(dcm_to_mrp(mrp_to_dcm(Vec3(1e-6, -2e-6, 1.5e-6)) * test::published::RsN()), Vec3::Zero());
+    IntegratorConfig ic = integrator(IntegratorKind::rk4);
+    ic.rk4.dt_s = tc;
+    const Checkpoint end = sensitivity(cfg, ic).checkpoints.back();
+    REQUIRE(end.t == t_end);
+    double w = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const Eigen::Matrix2d F = oscillator_flow(K, P, capstone_inertia()(i, i), t_end);
+      // rows sigma_BR_i (6 + i) and omega_BR_B_i (9 + i); columns theta_i and omega_i. [BN0] ->
+      // R(theta) [BN0] with R = I + [theta x] to first order, which as a DCM turns B by -theta:
+      // sigma_BR = -theta / 4 to first order.
+      Eigen::Matrix2d S;
+      S << -4.0 * end.jacobian(6 + i, i), end.jacobian(6 + i, 3 + i), -4.0 * end.jacobian(9 + i, i),
+          end.jacobian(9 + i, 3 + i);
+      w = std::max(w, (S - F).cwiseAbs().maxCoeff() / F.cwiseAbs().maxCoeff());
+      // no coupling between the axes in the linear loop: what there is comes from the 1e-6 offset
+      // (sigma x theta / 2 terms), 1e-6 of the direct term's 0.5 at most
+      CHECK(std::abs(end.jacobian(6 + (i + 1) % 3, i)) < 1e-6);
+    }
+    worst.push_back(w);
+  }
+  INFO("relative differences from e^{At}: " << worst[0] << " (tc = 0.04 s), " << worst[1] << " (tc = 0.02 s)");
+  // the zero-order hold is first order in the control period: the difference halves with it
+  CHECK(worst[1] < 1e-3);  // measured 3.9e-4
+  CHECK(worst[0] / worst[1] > 1.8);
+  CHECK(worst[0] / worst[1] < 2.2);
+}
+
+TEST_CASE("torque-free: the sensitivities are the derivatives of the exact Euler-Poinsot solution",
+          "[sensitivity][physics]") {
+  // Central differences with Richardson extrapolation of the closed form (no integrator), at the
+  // end of a 300 s tumble; rk4 at dt = 0.05 s is that solution to ~1e-10, and so its derivatives.
+  SimulationConfig cfg;
+  cfg.law = ControlLaw::none;
+  cfg.fixed_mode = Mode::sun;
+  cfg.final_time_s = 300.0;
+  cfg.control_period_s = cfg.output_interval_s = 1.0;
+  IntegratorConfig ic = integrator(IntegratorKind::rk4);
+  ic.rk4.dt_s = 0.05;
+  const Checkpoint end = sensitivity(cfg, ic).checkpoints.back();
+  const Vec3 sigma0 = cfg.x0.head<3>();
+  auto exact = [&](int input, double p) {
+    State x0 = cfg.x0;
+    Mat3 I = cfg.inertia_B;
+    if (input < 3) x0.head<3>() = dcm_to_mrp(Eigen::AngleAxisd(p, Vec3::Unit(input)).toRotationMatrix() * mrp_to_dcm(sigma0));
+    else if (input < 6) x0[input] += p;
+    else I(input - 6, input - 6) *= 1.0 + p;
+    return EulerPoinsot(I, x0).state(cfg.final_time_s);
+  };
+  for (int j = 0; j < 9; ++j) {
+    const double h = j >= 3 && j < 6 ? 1e-6 : 1e-4;
+    const State d1 = (exact(j, h) - exact(j, -h)) / (2 * h), d2 = (exact(j, h / 2) - exact(j, -h / 2)) / h;
+    const State r = (4 * d2 - d1) / 3;
+    for (int i = 0; i < 6; ++i) {
+      INFO("d " << sensitivity_outputs()[i].name << " / d " << sensitivity_inputs()[j].name);
+      CHECK(std::abs(end.jacobian(i, j) - r[i]) <= 1e-6 * (1.0 + std::abs(r[i])) + 4 * std::abs(r[i] - d2[i]));
+    }
+  }
 }
