@@ -33,7 +33,7 @@ if(MARSATT_SANITIZE)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(SUNDIALS REQUIRED COMPONENTS cvode arkode nvecserial)
+find_package(SUNDIALS REQUIRED COMPONENTS cvodes arkode nvecserial)
 if(SUNDIALS_VERSION VERSION_LESS 6.0 OR NOT SUNDIALS_VERSION VERSION_LESS 7.0)
   message(FATAL_ERROR "marsatt needs SUNDIALS 6.x, found ${SUNDIALS_VERSION}")
 endif()

@@ -2,7 +2,7 @@ find_package(benchmark REQUIRED)
 
 # Google Benchmark timings: RHS, RK4 step, CVODE step (adapter and bare C API), full missions.
 add_executable(bench_timing timing.cpp)
-target_link_libraries(bench_timing PRIVATE marsatt benchmark::benchmark Boost::headers SUNDIALS::cvode_static
+target_link_libraries(bench_timing PRIVATE marsatt benchmark::benchmark Boost::headers SUNDIALS::cvodes_static
                       SUNDIALS::arkode_static SUNDIALS::nvecserial_static fmt::fmt-header-only)
 target_compile_definitions(bench_timing PRIVATE MARSATT_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 
@@ -40,7 +40,7 @@ if(TARGET MPI::MPI_CXX)
   target_link_options(startup_hello_mpi PRIVATE -Wl,--no-as-needed)
 endif()
 add_executable(startup_hello_libs startup_hello.cpp)
-target_link_libraries(startup_hello_libs PRIVATE SUNDIALS::cvode_shared SUNDIALS::arkode_shared
+target_link_libraries(startup_hello_libs PRIVATE SUNDIALS::cvodes_shared SUNDIALS::arkode_shared
                       SUNDIALS::nvecserial_shared tomlplusplus::tomlplusplus fmt::fmt)
 target_link_options(startup_hello_libs PRIVATE -Wl,--no-as-needed)
 add_executable(startup_hello_static_runtime startup_hello.cpp)

@@ -27,7 +27,7 @@ set_target_properties(marsatt PROPERTIES EXPORT_NAME marsatt)
 # Only src/integrators sees SUNDIALS (the adapters and the Butcher tables); the rest of the
 # library is plain C++ and Eigen.
 # Linked statically: a program that uses marsatt loads no SUNDIALS shared library at start-up.
-target_link_libraries(marsatt PRIVATE SUNDIALS::cvode_static SUNDIALS::arkode_static SUNDIALS::nvecserial_static)
+target_link_libraries(marsatt PRIVATE SUNDIALS::cvodes_static SUNDIALS::arkode_static SUNDIALS::nvecserial_static)
 # The sensitivities' dual runs are cloned for AVX2 and AVX-512 (src/sensitivity.cpp): no
 # contraction into FMAs, so that every clone gives the baseline's bits.
 set_source_files_properties(src/sensitivity.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

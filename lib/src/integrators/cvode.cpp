@@ -1,6 +1,6 @@
 #include "marsatt/integrators/cvode.hpp"
 
-#include <cvode/cvode.h>
+#include <cvodes/cvodes.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
