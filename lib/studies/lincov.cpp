@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "marsatt/errors.hpp"
+#include "marsatt/kinematics.hpp"
 #include "marsatt/studies/scenario.hpp"
 
 namespace marsatt::studies {
@@ -146,12 +147,19 @@ LinCov lincov(const SweepSpec& spec, std::size_t point) {
       o.sigma[i] = std::sqrt(v);
       if (v > 0.0) o.share.row(i) = (contribution / v).transpose();
     }
+    // sigma_BR's covariance J diag(s^2) J^T, and its spread across the nominal direction: the part
+    // a norm takes in at second order
+    const Eigen::Matrix<double, 3, kSensitivityInputs> J_BR = c.jacobian.middleRows<3>(6);
+    const Mat3 C = J_BR * var.asDiagonal() * J_BR.transpose();
+    const Vec3 n = o.nominal.segment<3>(6).normalized();
+    const double across = std::sqrt(std::max(0.0, C.trace() - n.dot(C * n)));
+    o.pointing_error_linear = across < 0.1 * o.nominal.segment<3>(6).norm();
     l.checkpoints.push_back(o);
   }
   return l;
 }
 
-std::vector<MonteCarloCheckpoint> monte_carlo(const SweepSpec& spec, std::size_t point, int threads) {
+std::vector<MonteCarloCheckpoint> monte_carlo(const SweepSpec& spec, std::size_t point, int threads, long long* skipped) {
   const long long n = spec.cases;
   std::vector<std::vector<Checkpoint>> runs(static_cast<std::size_t>(n));
   std::atomic<long long> next{0};
@@ -161,7 +169,13 @@ std::vector<MonteCarloCheckpoint> monte_carlo(const SweepSpec& spec, std::size_t
     for (long long c = next++; c < n; c = next++) {
       try {
         const Scenario s = dispersed_scenario(spec, static_cast<long long>(point) * spec.cases + c);
-        const SimulationConfig cfg = s.simulation();
+        SimulationConfig cfg;
+        try {
+          cfg = s.simulation();
+        } catch (const InputError&) {
+          if (skipped == nullptr) throw;
+          continue;  // left out: runs[c] stays empty
+        }
         const RigidBody body(cfg.inertia_B);
         auto integ = make_integrator(s.integrator_config(), body);
         CheckpointRecorder rec;
@@ -179,14 +193,34 @@ std::vector<MonteCarloCheckpoint> monte_carlo(const SweepSpec& spec, std::size_t
   worker();
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
+  // An MRP near |sigma| = 1 (the sun frame's sigma_RN is a half turn) ends in either set: each
+  // case's sigma_BN and sigma_BR are taken in the set nearer the nominal run's, so that the
+  // statistics are those of the attitude, not of the set's switch.
+  const Scenario& s0 = spec.points.at(point);
+  const SimulationConfig cfg0 = s0.simulation();
+  const RigidBody body0(cfg0.inertia_B);
+  auto integ0 = make_integrator(s0.integrator_config(), body0);
+  CheckpointRecorder nominal;
+  simulate(cfg0, *integ0, &nominal);
+  std::erase_if(runs, [](const std::vector<Checkpoint>& r) { return r.empty(); });
+  if (skipped != nullptr) *skipped = n - static_cast<long long>(runs.size());
+  if (runs.empty()) throw InputError("lincov: every dispersed case of the Monte Carlo is invalid");
+  for (auto& r : runs)
+    for (std::size_t k = 0; k < r.size() && k < nominal.checkpoints.size(); ++k)
+      for (int at : {0, 6}) {
+        const Vec3 mine = r[k].value.segment<3>(at), near = nominal.checkpoints[k].value.segment<3>(at);
+        if (mine.squaredNorm() > 0.0 && (mrp_shadow(mine) - near).norm() < (mine - near).norm())
+          r[k].value.segment<3>(at) = mrp_shadow(mine);
+      }
   const std::size_t m = runs.front().size();
   std::vector<MonteCarloCheckpoint> out(m);
   for (std::size_t k = 0; k < m; ++k) {
     OutputVector sum = OutputVector::Zero(), sq = OutputVector::Zero();
     for (const auto& r : runs) sum += r.at(k).value;
-    out[k].mean = sum / static_cast<double>(n);
+    const auto runs_n = static_cast<double>(runs.size());
+    out[k].mean = sum / runs_n;
     for (const auto& r : runs) sq += (r.at(k).value - out[k].mean).cwiseAbs2();
-    out[k].sigma = (sq / static_cast<double>(std::max<long long>(n - 1, 1))).cwiseSqrt();
+    out[k].sigma = (sq / std::max(runs_n - 1.0, 1.0)).cwiseSqrt();
   }
   return out;
 }
@@ -206,8 +240,9 @@ std::string lincov_text(const SweepSpec& spec, const LinCov& l, const std::vecto
     if (mc != nullptr) o += fmt::format("{:>11}{:>11}{:>8}", "MC 1s", "MC 3s", "LC/MC");
     o += "   largest shares of the variance\n";
     for (int i = 0; i < kSensitivityOutputs; ++i) {
-      o += fmt::format("  {:<19}{:>11.3e}{:>11.3e}{:>11.3e}", sensitivity_outputs()[i].name, c.nominal[i], c.sigma[i],
-                       3.0 * c.sigma[i]);
+      const bool flagged = i == 12 && !c.pointing_error_linear;
+      o += fmt::format("  {:<19}{:>11.3e}{:>11.3e}{:>11.3e}", std::string(sensitivity_outputs()[i].name) + (flagged ? "*" : ""),
+                       c.nominal[i], c.sigma[i], 3.0 * c.sigma[i]);
       if (mc != nullptr) {
         const double m = (*mc)[k].sigma[i];
         o += fmt::format("{:>11.3e}{:>11.3e}{:>8}", m, 3.0 * m, m > 0.0 ? fmt::format("{:.3f}", c.sigma[i] / m) : "-");
@@ -224,8 +259,15 @@ std::string lincov_text(const SweepSpec& spec, const LinCov& l, const std::vecto
       o += "\n";
     }
   }
+  bool any_flagged = false;
+  for (const LinCovCheckpoint& c : l.checkpoints) any_flagged = any_flagged || !c.pointing_error_linear;
+  if (any_flagged)
+    o += "\n* not a linear output here: the pointing error is the norm of sigma_BR, whose spread across its direction is more than a "
+         "tenth of its nominal size\n";
   if (mc != nullptr)
-    o += fmt::format("\nMC: {} dispersed cases of this point (sample standard deviations); 3s = 3 x 1s\n", spec.cases);
+    o += fmt::format("{}MC: {} dispersed cases of this point (sample standard deviations; sigma_BN and sigma_BR in the MRP "
+                     "set nearer the nominal's); 3s = 3 x 1s\n",
+                     any_flagged ? "" : "\n", spec.cases);
   return o;
 }
 
@@ -243,6 +285,7 @@ nlohmann::ordered_json lincov_json(const SweepSpec& spec, const LinCov& l, const
     cj["t"] = c.t;
     cj["mode"] = std::string(mode_name(c.mode));
     cj["final"] = c.final;
+    cj["pointing_error_linear"] = c.pointing_error_linear;
     nlohmann::ordered_json outs = nlohmann::ordered_json::object();
     for (int i = 0; i < kSensitivityOutputs; ++i) {
       nlohmann::ordered_json oj;

@@ -38,6 +38,10 @@ struct LinCovCheckpoint {
   OutputVector nominal = OutputVector::Zero();
   OutputVector sigma = OutputVector::Zero();
   Jacobian share = Jacobian::Zero();
+  /// The pointing error is the norm of sigma_BR: linear in the inputs only while sigma_BR's
+  /// spread across its nominal direction (from its LinCov covariance) is below a tenth of its
+  /// nominal size; a spread along it moves the norm linearly.
+  bool pointing_error_linear = true;
 };
 
 /// The Monte Carlo's sample statistics of the same outputs over the spec's cases at a point.
@@ -55,7 +59,10 @@ struct LinCov {
 /// The LinCov of grid point `point`: the nominal scenario's sensitivities and the spec's sigmas.
 LinCov lincov(const SweepSpec& spec, std::size_t point);
 /// The same outputs from the spec's dispersed cases at `point` (simulate() runs, on `threads`).
-std::vector<MonteCarloCheckpoint> monte_carlo(const SweepSpec& spec, std::size_t point, int threads);
+/// A case whose dispersed scenario is invalid (a wide inertia law's non-positive moment) throws
+/// its InputError, or with `skipped` is left out and counted there.
+std::vector<MonteCarloCheckpoint> monte_carlo(const SweepSpec& spec, std::size_t point, int threads,
+                                              long long* skipped = nullptr);
 
 /// LinCov 1 sigma and 3 sigma beside the Monte Carlo's (3 sigma: three sample standard
 /// deviations), their ratio, and the error budget: each input's share of each output's variance.
