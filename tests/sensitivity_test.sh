@@ -88,7 +88,7 @@ PY
 #    sample standard deviation (n - 1) of its cases (the final pointing error: sweep --out's column).
 cat > "$tmp/spec.toml" <<'TOML'
 [simulation]
-final_time_s = 2000.0
+final_time_s = 4100.0
 [sweep]
 cases = 60
 seed = 5
@@ -101,7 +101,7 @@ gains_rel_sigma = 0.01
 TOML
 python3 -c "
 import re; t = open('$tmp/base.toml').read()
-open('$tmp/short.toml', 'w').write(re.sub(r'(?m)^final_time_s = .*', 'final_time_s = 2000.0', t))"
+open('$tmp/short.toml', 'w').write(re.sub(r'(?m)^final_time_s = .*', 'final_time_s = 4100.0', t))"
 "$bin" sweep "$tmp/spec.toml" --lincov --json --quiet > "$tmp/lc.json" || fail "sweep --lincov --json"
 "$bin" sweep "$tmp/spec.toml" --out "$tmp/cases.csv" --quiet || fail "sweep --out"
 "$bin" sensitivity "$tmp/short.toml" --json > "$tmp/short.json" || fail "sensitivity of the spec's scenario"
@@ -129,6 +129,15 @@ for c, s in zip(pt["checkpoints"], S["checkpoints"]):
         if sum(terms) > 0:
             for k, n in enumerate(names):
                 assert abs(out["variance_share"][n] - terms[k] / sum(terms)) <= 1e-12, (o["name"], n)
+    # pointing_error_linear: sigma_BR's spread across its nominal direction, from its covariance
+    # C = J diag(s^2) J^T, below a tenth of its nominal size
+    J = [s["jacobian"][6 + a] for a in range(3)]
+    C = [[sum(J[a][k] * J[b][k] * sig[k] ** 2 for k in range(14)) for b in range(3)] for a in range(3)]
+    nom = s["value"][6:9]
+    size = math.sqrt(sum(x * x for x in nom))
+    n = [x / size for x in nom]
+    across = math.sqrt(max(0.0, sum(C[a][a] for a in range(3)) - sum(n[a] * C[a][b] * n[b] for a in range(3) for b in range(3))))
+    assert c["pointing_error_linear"] == (across < 0.1 * size), (c["t"], across, size)
 final = pt["checkpoints"][-1]["outputs"]["pointing_error_deg"]
 pe = [float(x["final_pointing_error_deg"]) for x in cases]
 assert abs(final["mc_sigma"] - statistics.stdev(pe)) <= 1e-9 * statistics.stdev(pe), (final["mc_sigma"], statistics.stdev(pe))
