@@ -7,6 +7,7 @@
 #include "helpers.hpp"
 #include "marsatt/kinematics.hpp"
 #include "marsatt/random.hpp"
+#include "marsatt/studies/lincov.hpp"
 #include "marsatt/studies/sweep_runner.hpp"
 #include "marsatt/studies/sweep_summary.hpp"
 
@@ -272,4 +273,42 @@ TEST_CASE("the runner hands every case to its sink once, and a failing sink fail
     CHECK(e.index == 5);
     CHECK(std::string(e.what()) == "case 5 (grid point 1, case 5): disk full");
   }
+}
+
+TEST_CASE("lincov's Monte Carlo: the sample standard deviation of each output, sigma_BN in the set nearer the nominal",
+          "[sweep][lincov]") {
+  // The end of the first sun interval: the sun frame's sigma_RN is a half turn (|sigma| = 1), and
+  // some of these 1000 cases end in the other MRP set of nearly the same attitude.
+  const SweepSpec spec = parse_sweep(
+      "[simulation]\nfinal_time_s = 1917.0\n[sweep]\ncases = 1000\nseed = 1\n[sweep.dispersion]\n"
+      "sigma_BN0_sigma_deg = 1.0\nomega_BN_B0_sigma_deg_s = [0.05, 0.05, 0.05]\ninertia_rel_sigma = 0.01\n"
+      "inertia_misalignment_sigma_deg = 0.1\ngains_rel_sigma = 0.01\n",
+      "mc.toml");
+  auto checkpoints = [](const Scenario& s) {
+    const SimulationConfig cfg = s.simulation();
+    const RigidBody body(cfg.inertia_B);
+    auto integ = make_integrator(s.integrator_config(), body);
+    CheckpointRecorder rec;
+    simulate(cfg, *integ, &rec);
+    return rec.checkpoints;
+  };
+  const Vec3 nominal = checkpoints(spec.points[0]).back().value.head<3>();
+  std::vector<Vec3> mapped, raw;
+  for (long long c = 0; c < spec.cases; ++c) {
+    const Vec3 s = checkpoints(dispersed_scenario(spec, c)).back().value.head<3>();
+    const Vec3 shadow = -s / s.squaredNorm();
+    raw.push_back(s);
+    mapped.push_back((shadow - nominal).norm() < (s - nominal).norm() ? shadow : s);
+  }
+  auto sample_sigma = [](const std::vector<Vec3>& v, int i) {
+    double mean = 0.0, sq = 0.0;
+    for (const Vec3& x : v) mean += x[i] / static_cast<double>(v.size());
+    for (const Vec3& x : v) sq += (x[i] - mean) * (x[i] - mean);
+    return std::sqrt(sq / static_cast<double>(v.size() - 1));
+  };
+  const std::vector<MonteCarloCheckpoint> mc = monte_carlo(spec, 0, 2);
+  REQUIRE(mc.size() == 1);  // the run ends with the sun interval: one checkpoint
+  for (int i = 0; i < 3; ++i) CHECK(std::abs(mc[0].sigma[i] - sample_sigma(mapped, i)) <= 1e-9 * sample_sigma(mapped, i));
+  // and the mapping matters here: some cases did end in the other set
+  CHECK(sample_sigma(raw, 1) > 100.0 * sample_sigma(mapped, 1));
 }
