@@ -149,10 +149,12 @@ grep -q "^LinCov .* s on 1 thread; Monte Carlo .* s on" "$tmp/lc.txt" || fail "t
 
 # 5. What cannot be differentiated or linearised: one line, exit 2
 expect_rc=2
-expect_error "cvode" "sensitivity: integrator.kind: sensitivities are taken through rk4, erk and splitting" \
-  sensitivity --integrator cvode
+expect_error "arkode" "sensitivity: integrator.kind: sensitivities are taken through rk4, erk, splitting (lp2, lp4) and cvode" \
+  sensitivity --integrator arkode
 expect_error "splitting exact" "exact's Euler-Poinsot flow" sensitivity --integrator splitting --method exact
 expect_error "continuous control" "take sampled control" sensitivity --integrator rk4 --control continuous
+expect_error "cvode, continuous control" "sensitivities through cvode take sampled control" \
+  sensitivity --integrator cvode --control continuous
 sed 's/^sigma_BN0_sigma_deg = 1.0/sigma_BN0 = "uniform"/' "$tmp/spec.toml" > "$tmp/uniform.toml"
 expect_error "uniform attitude" "lincov: sweep.dispersion.sigma_BN0: a uniformly random attitude is not a linear neighbourhood" \
   sweep "$tmp/uniform.toml" --lincov --quiet

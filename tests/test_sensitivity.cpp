@@ -154,7 +154,7 @@ TEST_CASE("every derivative equals Richardson-extrapolated central differences o
 
 TEST_CASE("sensitivities refuse what they cannot differentiate, naming it", "[sensitivity]") {
   SimulationConfig cfg;
-  CHECK_THROWS_WITH(sensitivity(cfg, integrator(IntegratorKind::cvode)), Catch::Contains("cvode is not one of them"));
+  CHECK_THROWS_WITH(sensitivity(cfg, integrator(IntegratorKind::arkode)), Catch::Contains("arkode is not one of them"));
   CHECK_THROWS_WITH(sensitivity(cfg, integrator(IntegratorKind::splitting, "exact")), Catch::Contains("lp2 or lp4"));
   cfg.timing = ControlTiming::continuous;
   CHECK_THROWS_WITH(sensitivity(cfg, integrator(IntegratorKind::rk4)), Catch::Contains("sampled control"));
@@ -249,4 +249,35 @@ TEST_CASE("torque-free: the sensitivities are the derivatives of the exact Euler
       CHECK(std::abs(end.jacobian(i, j) - r[i]) <= 1e-6 * (1.0 + std::abs(r[i])) + 4 * std::abs(r[i] - d2[i]));
     }
   }
+}
+
+TEST_CASE("CVODES' forward sensitivities converge to the dual number's as the tolerance falls", "[sensitivity][cvodes]") {
+  // The mission (8 MRP switches, each a located root with its jump): cvode's sensitivities at
+  // rtol 1e-10 and 1e-12 against rk4's at dt = 0.05 s, whose own truncation (measured: the same
+  // difference at dt = 0.2, 0.1 and 0.05 s) is far below. The error is taken per input, relative
+  // to that input's largest derivative over the outputs at the checkpoint.
+  SimulationConfig cfg;
+  IntegratorConfig rk = integrator(IntegratorKind::rk4);
+  rk.rk4.dt_s = 0.05;
+  const SensitivityResult ref = sensitivity(cfg, rk);
+  auto worst_at = [&](double rtol) {
+    IntegratorConfig cv = integrator(IntegratorKind::cvode);
+    cv.cvode.rtol = rtol;
+    const SensitivityResult s = sensitivity(cfg, cv);
+    REQUIRE(s.checkpoints.size() == ref.checkpoints.size());
+    for (std::size_t c = 0; c < s.checkpoints.size(); ++c)  // the same run: cvode's values are rk4's to ~1e-9
+      CHECK((s.checkpoints[c].value - ref.checkpoints[c].value).cwiseAbs().maxCoeff() < 1e-7);
+    double worst = 0.0;
+    for (std::size_t c = 0; c < s.checkpoints.size(); ++c)
+      for (int j = 0; j < kSensitivityInputs; ++j) {
+        const double scale = ref.checkpoints[c].jacobian.col(j).cwiseAbs().maxCoeff();
+        if (scale > 0.0)
+          worst = std::max(worst, (s.checkpoints[c].jacobian.col(j) - ref.checkpoints[c].jacobian.col(j)).cwiseAbs().maxCoeff() / scale);
+      }
+    return worst;
+  };
+  const double loose = worst_at(1e-10), tight = worst_at(1e-12);
+  INFO("cvode against rk4 dt = 0.05 s: " << loose << " at rtol 1e-10, " << tight << " at rtol 1e-12");
+  CHECK(tight < 1e-4);          // measured 3.1e-5
+  CHECK(loose > 10.0 * tight);  // measured 60x: the tolerance, not a modelling difference
 }

@@ -10,6 +10,16 @@
 #include <stdexcept>
 #include <string>
 
+#include <cvodes/cvodes.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+#include <sunnonlinsol/sunnonlinsol_newton.h>
+
+#include <cstdlib>
+#include <exception>
+
 #include "integrators/erk_step.hpp"
 #include "integrators/splitting_steps.hpp"
 #include "marsatt/dual.hpp"
@@ -165,6 +175,216 @@ class SplitStepper {
   bool carried_ = false;
 };
 
+// cvode through CVODES' forward sensitivities, sampled control: the state integrated as
+// CvodeIntegrator does (the same method, tolerances and settings; a restart at each control
+// instant, where the held torque changes), and the 14 sensitivities beside it, staggered and in
+// the error test. The sensitivity right-hand side is the dual number's: one dual evaluation of
+// the rigid body at (y, S) with the held torque's dual gives J_x S + J_u du/dp + df/dp, all 14
+// columns at once. The MRP switch is the root |sigma|^2 = 1 (as the adapter's); its jump carries
+// the event time's own derivative (below).
+class CvodesStepper {
+ public:
+  CvodesStepper(const CvodeSettings& s, const Body<D>& body) : s_(s), body_(body) {
+    if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::runtime_error("cvodes: could not create a context");
+    y_ = N_VNew_Serial(6, ctx_);
+    abstol_ = N_VNew_Serial(6, ctx_);
+    yS_ = N_VCloneVectorArray(kSensitivityInputs, y_);
+    if (y_ == nullptr || abstol_ == nullptr || yS_ == nullptr) throw std::runtime_error("cvodes: could not create vectors");
+    for (int i = 0; i < 6; ++i) NV_Ith_S(abstol_, i) = i < 3 ? s.atol_sigma_value() : s.atol_omega_value();
+    for (int j = 0; j < kSensitivityInputs; ++j) N_VConst(0.0, yS_[j]);
+    N_VConst(0.0, y_);
+    const bool adams = s.method == CvodeMethod::adams;
+    mem_ = CVodeCreate(adams ? CV_ADAMS : CV_BDF, ctx_);
+    if (mem_ == nullptr) throw std::runtime_error("cvodes: could not create the solver");
+    check(CVodeInit(mem_, rhs_cb, 0.0, y_), "CVodeInit");
+    check(CVodeSetUserData(mem_, this), "CVodeSetUserData");
+    check(CVodeSetErrHandlerFn(mem_, silent, nullptr), "CVodeSetErrHandlerFn");
+    check(CVodeSVtolerances(mem_, s.rtol, abstol_), "CVodeSVtolerances");
+    check(CVodeSetMaxNumSteps(mem_, s.max_steps), "CVodeSetMaxNumSteps");
+    if (s.max_order > 0) check(CVodeSetMaxOrd(mem_, s.max_order), "CVodeSetMaxOrd");
+    if (s.max_step_s > 0.0) check(CVodeSetMaxStep(mem_, s.max_step_s), "CVodeSetMaxStep");
+    if (adams) {
+      nls_ = SUNNonlinSol_FixedPoint(y_, 0, ctx_);
+      check(CVodeSetNonlinearSolver(mem_, nls_), "CVodeSetNonlinearSolver");
+    } else {
+      nls_ = SUNNonlinSol_Newton(y_, ctx_);
+      check(CVodeSetNonlinearSolver(mem_, nls_), "CVodeSetNonlinearSolver");
+      A_ = SUNDenseMatrix(6, 6, ctx_);
+      ls_ = SUNLinSol_Dense(y_, A_, ctx_);
+      check(CVodeSetLinearSolver(mem_, ls_, A_), "CVodeSetLinearSolver");
+    }
+    check(CVodeSensInit(mem_, kSensitivityInputs, CV_STAGGERED, sens_cb, yS_), "CVodeSensInit");
+    // The error test's scale of each input (EE tolerances: atol / pbar): radians, rad/s, relative.
+    double pbar[kSensitivityInputs];
+    for (int j = 0; j < kSensitivityInputs; ++j) pbar[j] = j >= 3 && j < 6 ? 1e-3 : 1.0;
+    check(CVodeSetSensParams(mem_, nullptr, pbar, nullptr), "CVodeSetSensParams");
+    check(CVodeSensEEtolerances(mem_), "CVodeSensEEtolerances");
+    check(CVodeSetSensErrCon(mem_, SUNTRUE), "CVodeSetSensErrCon");
+    if (adams) {
+      nls_sens_ = SUNNonlinSol_FixedPointSens(kSensitivityInputs, y_, 0, ctx_);
+      check(CVodeSetNonlinearSolverSensStg(mem_, nls_sens_), "CVodeSetNonlinearSolverSensStg");
+    }
+    if (s.switch_mrp) {
+      check(CVodeRootInit(mem_, 1, root_cb), "CVodeRootInit");
+      int up = 1;
+      check(CVodeSetRootDirection(mem_, &up), "CVodeSetRootDirection");
+    }
+  }
+  ~CvodesStepper() {
+    if (ls_) SUNLinSolFree(ls_);
+    if (A_) SUNMatDestroy(A_);
+    if (nls_sens_) SUNNonlinSolFree(nls_sens_);
+    if (nls_) SUNNonlinSolFree(nls_);
+    if (mem_) CVodeFree(&mem_);
+    if (yS_) N_VDestroyVectorArray(yS_, kSensitivityInputs);
+    if (abstol_) N_VDestroy(abstol_);
+    if (y_) N_VDestroy(y_);
+    if (ctx_) SUNContext_Free(&ctx_);
+  }
+  CvodesStepper(const CvodesStepper&) = delete;
+  CvodesStepper& operator=(const CvodesStepper&) = delete;
+
+  void reset(const StateT<D>& x0) { x_ = x0; }
+  const StateT<D>& state() const { return x_; }
+
+  void advance(const Vec3T<D>& u, double t0, double t_end) {
+    u_ = u;
+    load(x_);
+    restart(t0);
+    double t = t0;
+    while (t < t_end) {
+      check(CVodeSetStopTime(mem_, t_end), "CVodeSetStopTime");
+      const int flag = CVode(mem_, t_end, y_, &t, CV_NORMAL);
+      if (latched_) std::rethrow_exception(latched_);
+      if (flag < 0) throw CvodeError(flag_name(flag), t, "CVode");
+      check(CVodeGetSens(mem_, &t, yS_), "CVodeGetSens");
+      x_ = stored();
+      if (flag == CV_ROOT_RETURN) {
+        switch_set(t);
+        load(x_);
+        restart(t);
+      }
+    }
+  }
+
+ private:
+  // The state and its sensitivities as one dual vector, and back.
+  StateT<D> stored() const {
+    StateT<D> x;
+    for (int i = 0; i < 6; ++i) {
+      x[i] = NV_Ith_S(y_, i);
+      for (int j = 0; j < kSensitivityInputs; ++j) x[i].d[j] = NV_Ith_S(yS_[j], i);
+    }
+    return x;
+  }
+  void load(const StateT<D>& x) {
+    for (int i = 0; i < 6; ++i) {
+      NV_Ith_S(y_, i) = x[i].v;
+      for (int j = 0; j < kSensitivityInputs; ++j) NV_Ith_S(yS_[j], i) = x[i].d[j];
+    }
+  }
+  void restart(double t) {
+    check(CVodeReInit(mem_, t, y_), "CVodeReInit");
+    check(CVodeSensReInit(mem_, CV_STAGGERED, yS_), "CVodeSensReInit");
+  }
+  StateT<D> rate(const StateT<D>& x) const {
+    return eq::rigid_body_rate<D>(body_.inertia, body_.inertia_inv, false, x, u_);
+  }
+  // At the root t*(p) of g = |sigma|^2 - 1 the set switches, sigma+ = shadow(sigma-). The state
+  // there as a function of the inputs is x(t*(p), p), whose derivative is S- + f- dt*/dp with
+  // dt*/dp = -(dg/dx S-) / (dg/dx f-): the shadow map applied to that, less f+ dt*/dp, is the
+  // sensitivity after the switch (the jump with its event-time term). For this switch the
+  // event-time term cancels: a change of set is a change of chart of one trajectory, so
+  // f+ = D(shadow) f-, and the jump is D(shadow) S-. The general form stays, for events that are
+  // not changes of chart.
+  void switch_set(double t) {
+    const StateT<D> f_minus = rate(x_);
+    std::array<double, kSensitivityInputs> dt{};
+    double g_f = 0.0;
+    for (int i = 0; i < 3; ++i) g_f += 2.0 * x_[i].v * f_minus[i].v;
+    for (int j = 0; j < kSensitivityInputs; ++j) {
+      double g_s = 0.0;
+      for (int i = 0; i < 3; ++i) g_s += 2.0 * x_[i].v * x_[i].d[j];
+      dt[static_cast<std::size_t>(j)] = -g_s / g_f;
+    }
+    StateT<D> total = x_;
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < kSensitivityInputs; ++j) total[i].d[j] += f_minus[i].v * dt[static_cast<std::size_t>(j)];
+    total.head<3>() = eq::mrp_shadow<D>(Vec3T<D>(total.head<3>()));
+    const StateT<D> f_plus = rate(total);
+    x_ = total;
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < kSensitivityInputs; ++j) x_[i].d[j] -= f_plus[i].v * dt[static_cast<std::size_t>(j)];
+    (void)t;
+  }
+
+  template <class F>
+  int guarded(F&& f) noexcept {
+    if (latched_) return -1;
+    try {
+      f();
+      return 0;
+    } catch (...) {
+      latched_ = std::current_exception();
+      return -1;
+    }
+  }
+  static int rhs_cb(realtype, N_Vector y, N_Vector ydot, void* self) {
+    auto* me = static_cast<CvodesStepper*>(self);
+    return me->guarded([&] {
+      State x;
+      for (int i = 0; i < 6; ++i) x[i] = NV_Ith_S(y, i);
+      Vec3 u;
+      for (int i = 0; i < 3; ++i) u[i] = me->u_[i].v;
+      Mat3 I, Iinv;
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) I(r, c) = me->body_.inertia(r, c).v, Iinv(r, c) = me->body_.inertia_inv(r, c).v;
+      const State f = eq::rigid_body_rate<double>(I, Iinv, false, x, u);
+      for (int i = 0; i < 6; ++i) NV_Ith_S(ydot, i) = f[i];
+    });
+  }
+  static int sens_cb(int, realtype, N_Vector y, N_Vector, N_Vector* yS, N_Vector* ySdot, void* self, N_Vector, N_Vector) {
+    auto* me = static_cast<CvodesStepper*>(self);
+    return me->guarded([&] {
+      StateT<D> x;
+      for (int i = 0; i < 6; ++i) {
+        x[i] = NV_Ith_S(y, i);
+        for (int j = 0; j < kSensitivityInputs; ++j) x[i].d[j] = NV_Ith_S(yS[j], i);
+      }
+      const StateT<D> f = me->rate(x);
+      for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < kSensitivityInputs; ++j) NV_Ith_S(ySdot[j], i) = f[i].d[j];
+    });
+  }
+  static int root_cb(realtype, N_Vector y, realtype* g, void*) {
+    g[0] = NV_Ith_S(y, 0) * NV_Ith_S(y, 0) + NV_Ith_S(y, 1) * NV_Ith_S(y, 1) + NV_Ith_S(y, 2) * NV_Ith_S(y, 2) - 1.0;
+    return 0;
+  }
+  static void silent(int, const char*, const char*, char*, void*) {}
+  static std::string flag_name(int flag) {
+    char* name = CVodeGetReturnFlagName(flag);
+    std::string out = name != nullptr ? name : "CV_UNKNOWN";
+    std::free(name);
+    return out;
+  }
+  void check(int flag, const char* where) const {
+    if (flag < 0) throw CvodeError(flag_name(flag), 0.0, where);
+  }
+
+  CvodeSettings s_;
+  const Body<D>& body_;
+  SUNContext ctx_ = nullptr;
+  N_Vector y_ = nullptr, abstol_ = nullptr;
+  N_Vector* yS_ = nullptr;
+  void* mem_ = nullptr;
+  SUNNonlinearSolver nls_ = nullptr, nls_sens_ = nullptr;
+  SUNMatrix A_ = nullptr;
+  SUNLinearSolver ls_ = nullptr;
+  std::exception_ptr latched_;
+  StateT<D> x_;
+  Vec3T<D> u_ = Vec3T<D>::Zero();
+};
+
 template <class T>
 struct CheckpointT {
   double t = 0.0;
@@ -269,6 +489,12 @@ std::vector<CheckpointT<T>> run_with(const SimulationConfig& cfg, const Integrat
     const auto [dcm_BP, moments, through_BP] = principal_frame(nominal);
     SplitStepper<T> s(ic, dcm_BP, moments, nominal.axes(), through_BP);
     return run_any<T>(cfg, p, s);
+  }
+  if constexpr (std::is_same_v<T, D>) {
+    if (ic.kind == IntegratorKind::cvode) {
+      CvodesStepper s(ic.cvode, p.body);
+      return run<T>(cfg, p, s);
+    }
   }
   RkStepper<T> s(ic, p.body);
   return run_any<T>(cfg, p, s);
@@ -390,9 +616,9 @@ const std::array<SensitivityName, kSensitivityOutputs>& sensitivity_outputs() {
 
 void check_sensitivity_supported(const SimulationConfig& cfg, const IntegratorConfig& ic) {
   const std::string kind(integrator_name(ic.kind));
-  if (ic.kind == IntegratorKind::cvode || ic.kind == IntegratorKind::arkode)
-    throw InvalidSetting("integrator.kind", "sensitivities are taken through rk4, erk and splitting (lp2, lp4); " +
-                                                kind + " is not one of them");
+  if (ic.kind == IntegratorKind::arkode)
+    throw InvalidSetting("integrator.kind", "sensitivities are taken through rk4, erk, splitting (lp2, lp4) and cvode "
+                                            "(CVODES); arkode is not one of them");
   if (ic.kind == IntegratorKind::splitting && ic.splitting.method == SplittingMethod::exact)
     throw InvalidSetting("integrator.method",
                          "sensitivities through splitting take lp2 or lp4: exact's Euler-Poinsot flow (elliptic "
@@ -453,6 +679,8 @@ std::vector<Checkpoint> checkpoint_values(const SimulationConfig& cfg, const Int
   cfg.validate();
   ic.validate();
   check_sensitivity_supported(cfg, ic);
+  if (ic.kind == IntegratorKind::cvode)
+    throw InvalidSetting("integrator.kind", "the double loop runs rk4, erk and splitting (cvode runs its own adapter)");
   std::vector<Checkpoint> out;
   for (const CheckpointT<double>& c : run_with<double>(cfg, ic, nominal_params(cfg), NominalFrame{})) {
     Checkpoint o;

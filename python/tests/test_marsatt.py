@@ -376,8 +376,8 @@ def test_sensitivity_arrays_are_the_cli_document():
 
 
 def test_sensitivity_refusals_are_the_cli_message():
-    with pytest.raises(ValueError, match="sensitivities are taken through rk4, erk and splitting"):
-        marsatt.sensitivity(integrator="cvode")
+    with pytest.raises(ValueError, match="sensitivities are taken through rk4, erk, splitting"):
+        marsatt.sensitivity(integrator="arkode")
 
 
 def test_lincov_is_the_cli_document(tmp_path):
