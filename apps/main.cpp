@@ -418,7 +418,8 @@ int main(int argc, char** argv) {
   bool sens_json = false;
   Overrides sens_o;
   auto* sens = app.add_subcommand("sensitivity", "Exact derivatives of a run's interval ends with respect to its initial "
-                                                 "state, inertia, misalignment and gains (rk4, erk, splitting lp2/lp4)");
+                                                 "state, inertia, misalignment and gains (rk4, erk, splitting lp2/lp4, "
+                                                 "cvode)");
   sens->add_option("scenario", sens_file, "scenario TOML file (default: the built-in mission)");
   sens->add_flag("--json", sens_json, "print the Jacobians as one JSON object");
   sens->add_option("--out", sens_csv, "write one CSV row per checkpoint and output: t,mode,output,value,d_<input>...");

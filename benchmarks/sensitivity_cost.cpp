@@ -1,6 +1,7 @@
-// Cost of the exact sensitivities: all 14 derivatives of a mission in one dual-number pass against
-// the plain run, and against 29 finite-difference runs (central differences of 14 inputs and the
-// nominal), side by side in one process. Prints and saves docs/results/sensitivity_cost.{csv,md}.
+// Cost of the exact sensitivities: all 14 derivatives of a mission in one dual-number pass (and
+// through CVODES for cvode) against the plain run, and against 29 finite-difference runs (central
+// differences of 14 inputs and the nominal), side by side in one process. Prints and saves
+// docs/results/sensitivity_cost.{csv,md}.
 #include <algorithm>
 #include <vector>
 
@@ -35,16 +36,17 @@ int main(int argc, char** argv) try {
   using K = IntegratorKind;
   const std::vector<IntegratorConfig> ics = {make_config(K::rk4, "", 1.0), make_config(K::erk, "verner6", 1.0),
                                              make_config(K::erk, "dopri5", 1.0), make_config(K::splitting, "lp2", 1.0),
-                                             make_config(K::splitting, "lp4", 1.0)};
+                                             make_config(K::splitting, "lp4", 1.0), make_config(K::cvode, "adams", 1e-10)};
   std::string csv = "integrator,plain_run_s,sensitivity_s,ratio,finite_difference_ratio\n";
   std::string md = fmt::format(
-      "Medians of {} interleaved runs of the {} s mission, in one process ({}).\n\n"
+      "Medians of {} interleaved runs of the {} s mission (7 for cvode), in one process ({}).\n\n"
       "| integrator | plain run [ms] | all 14 derivatives [ms] | ratio | 29 finite-difference runs |\n|---|---|---|---|---|\n",
       repeats, cfg.final_time_s, machine());
   for (const IntegratorConfig& ic : ics) {
     const RigidBody body(cfg.inertia_B);
     std::vector<double> plain, dual;
-    for (int r = 0; r < repeats; ++r) {
+    const int n = ic.kind == K::cvode ? std::min(repeats, 7) : repeats;  // CVODES: about a second a pass
+    for (int r = 0; r < n; ++r) {
       plain.push_back(time_once([&] {
         auto integ = make_integrator(ic, body);
         CheckpointRecorder rec;
