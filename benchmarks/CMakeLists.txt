@@ -12,7 +12,7 @@ if(MARSATT_BUILD_TESTS)
 endif()
 
 # The studies: each writes CSV, a PNG and a Markdown fragment into docs/results (--out DIR).
-foreach(study conservation work_precision reference_rate exact_solution sensitivity_cost lincov_study)
+foreach(study conservation work_precision reference_rate exact_solution sensitivity_cost lincov_study dual_speed)
   add_executable(study_${study} ${study}.cpp)
   target_link_libraries(study_${study} PRIVATE marsatt_studies fmt::fmt-header-only)
   target_compile_definitions(study_${study} PRIVATE MARSATT_BUILD_TYPE="${CMAKE_BUILD_TYPE}")

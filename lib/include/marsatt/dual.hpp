@@ -3,9 +3,10 @@
 // equations of equations.hpp: the value is computed with the same operations in the same order as
 // with double (so its bits are double's), the derivatives by the chain rule alongside.
 //
-// Why not Eigen's AutoDiffScalar<Matrix<double, N, 1>>: benchmarks/dual_speed measures both on the
-// mission's control period (rk4), and this plain struct runs it faster (no expression templates
-// around a fixed-size vector, derivative loops the compiler unrolls); see docs/sensitivity.md.
+// Why not Eigen's AutoDiffScalar<Matrix<double, N, 1>>: benchmarks/dual_speed runs both through
+// one control period's equations (the same derivatives), and AutoDiffScalar takes 1.66x as long
+// (its expression templates over a fixed-size vector against whole-vector operations here); see
+// docs/sensitivity.md.
 #include <array>
 #include <cmath>
 
