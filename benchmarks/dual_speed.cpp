@@ -1,7 +1,10 @@
 // Which dual number: marsatt's Dual<14> against Eigen's AutoDiffScalar<Matrix<double, 14, 1>>
-// (unsupported/Eigen/AutoDiff) on the equations the sensitivities spend their time in: the rigid
-// body's right-hand side and the tracking error with the PD law, with the same 14 seeded inputs.
-// Both give the same derivatives (checked here); the wall times are medians of interleaved runs.
+// (unsupported/Eigen/AutoDiff) through the same templates (equations.hpp):
+//  - correctness: the derivative of the round trip sigma -> [BN] -> Shepperd's quaternion ->
+//    sigma, which is the identity;
+//  - speed: what the sensitivities spend their time in, four right-hand sides of the rigid body
+//    with the same 14 seeded inputs (where both give the same derivatives, checked), medians of
+//    interleaved runs.
 // Prints and saves docs/results/dual_speed.{csv,md}.
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
@@ -34,15 +37,11 @@ T seeded(double v, int j) {
   return x;
 }
 
-// One control period's equations at T: the tracking error against a reference, the PD torque,
-// and four right-hand sides (an RK4 step's worth), summed into a checksum of values and
-// derivatives so that nothing is optimised away.
+// Four right-hand sides (an RK4 step's worth) at T with a torque made from the seeded gains.
 template <class T>
-double period(const eq::StateT<T>& x, const eq::Mat3T<T>& I, const eq::Mat3T<T>& Iinv, const Reference& ref,
+double period(const eq::StateT<T>& x, const eq::Mat3T<T>& I, const eq::Mat3T<T>& Iinv, const Reference&,
               const T& K, const T& P, eq::StateT<T>& out) {
-  const eq::Mat3T<T> dcm_BN = eq::mrp_to_dcm<T>(x.template head<3>());
-  const eq::TrackingErrorT<T> e = eq::tracking_error_from_dcm<T>(dcm_BN, x.template tail<3>(), ref);
-  const eq::Vec3T<T> u = eq::pd_torque<T>(K, P, e);
+  const eq::Vec3T<T> u = -K * x.template head<3>() - P * x.template tail<3>();
   eq::StateT<T> y = x;
   for (int k = 0; k < 4; ++k) {
     const eq::StateT<T> f = eq::rigid_body_rate<T>(I, Iinv, false, y, u);
@@ -97,7 +96,19 @@ int main(int argc, char** argv) try {
   double worst = 0.0;
   for (int i = 0; i < 6; ++i)
     for (int j = 0; j < 14; ++j) worst = std::max(worst, std::abs(deriv(out_d[i], j) - deriv(out_a[i], j)));
-  checks.expect(worst < 1e-12, fmt::format("the two give the same derivatives (largest difference {:.2g})", worst));
+  checks.expect(worst < 1e-12, fmt::format("the two give the same derivatives of the right-hand sides (largest difference {:.2g})", worst));
+  // The round trip sigma -> [BN] -> quaternion -> sigma: its Jacobian is the identity.
+  auto round_trip = [](auto tag) {
+    using T = decltype(tag);
+    const eq::Vec3T<T> s(seeded<T>(0.3, 0), seeded<T>(-0.4, 1), seeded<T>(0.5, 2));
+    const eq::Vec3T<T> back = eq::dcm_to_mrp<T>(eq::mrp_to_dcm<T>(s));
+    double worst_entry = 0.0;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) worst_entry = std::max(worst_entry, std::abs(deriv(back[i], j) - (i == j ? 1.0 : 0.0)));
+    return worst_entry;
+  };
+  const double trip_d = round_trip(D{}), trip_a = round_trip(AD{});
+  checks.expect(trip_d < 1e-12, fmt::format("Dual: the round trip's Jacobian is the identity (largest error {:.2g})", trip_d));
   std::vector<double> td, ta;
   double sink = 0.0;
   for (int r = 0; r < repeats; ++r) {
@@ -112,14 +123,16 @@ int main(int argc, char** argv) try {
   std::sort(ta.begin(), ta.end());
   const double md = td[td.size() / 2] / periods, ma = ta[ta.size() / 2] / periods;
   const std::string md_text = fmt::format(
-      "One control period's equations (tracking error, PD law, four right-hand sides) with 14 derivatives, "
-      "medians of {} interleaved runs of {} periods ({}; checksum {:.3g}).\n\n"
-      "| dual number | per period [us] | ratio |\n|---|---|---|\n"
-      "| marsatt::Dual<14> (one GCC vector, baseline x86-64 here: no target clones) | {:.3f} | 1 |\n"
-      "| Eigen::AutoDiffScalar<Matrix<double, 14, 1>> | {:.3f} | {:.2f}x |\n",
-      repeats, periods, machine(), sink, 1e6 * md, 1e6 * ma, ma / md);
+      "Through the same templates (equations.hpp): the round trip sigma -> [BN] -> Shepperd's quaternion -> "
+      "sigma, whose Jacobian is the identity, and four rigid-body right-hand sides with 14 derivatives (medians "
+      "of {} interleaved runs of {}; {}; checksum {:.3g}).\n\n"
+      "| dual number | round trip: largest error of its Jacobian | four right-hand sides [us] | ratio |\n|---|---|---|---|\n"
+      "| marsatt::Dual<14> (one GCC vector, baseline x86-64 here: no target clones) | {:.2g} | {:.3f} | 1 |\n"
+      "| Eigen::AutoDiffScalar<Matrix<double, 14, 1>> | {:.2g} | {:.3f} | {:.2f}x |\n",
+      repeats, periods, machine(), sink, trip_d, 1e6 * md, trip_a, 1e6 * ma, ma / md);
   std::fputs(md_text.c_str(), stdout);
-  write(args, "dual_speed.csv", fmt::format("type,seconds_per_period\nDual,{}\nAutoDiffScalar,{}\n", md, ma));
+  write(args, "dual_speed.csv", fmt::format("type,round_trip_jacobian_error,seconds_per_four_rhs\nDual,{},{}\nAutoDiffScalar,{},{}\n",
+                                            trip_d, md, trip_a, ma));
   write(args, "dual_speed.md", md_text);
   return checks.exit_code();
 } catch (const std::exception& e) {

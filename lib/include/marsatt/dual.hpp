@@ -3,10 +3,10 @@
 // equations of equations.hpp: the value is computed with the same operations in the same order as
 // with double (so its bits are double's), the derivatives by the chain rule alongside.
 //
-// Why not Eigen's AutoDiffScalar<Matrix<double, N, 1>>: benchmarks/dual_speed runs both through
-// one control period's equations (the same derivatives), and AutoDiffScalar takes 1.66x as long
-// (its expression templates over a fixed-size vector against whole-vector operations here); see
-// docs/sensitivity.md.
+// Why not Eigen's AutoDiffScalar<Matrix<double, N, 1>>: benchmarks/dual_speed runs both through the
+// same templates. AutoDiffScalar gets the Jacobian of the round trip sigma -> [BN] -> Shepperd's
+// quaternion -> sigma (the identity) wrong by 0.91, and takes 1.36x as long on the rigid body's
+// right-hand sides, where both agree; see docs/sensitivity.md.
 #include <array>
 #include <cmath>
 
