@@ -277,12 +277,13 @@ TEST_CASE("the runner hands every case to its sink once, and a failing sink fail
 
 TEST_CASE("lincov's Monte Carlo: the sample standard deviation of each output, sigma_BN in the set nearer the nominal",
           "[sweep][lincov]") {
-  // The end of the first sun interval: the sun frame's sigma_RN is a half turn (|sigma| = 1), and
-  // some of these 1000 cases end in the other MRP set of nearly the same attitude.
+  // Sun pointing from the sun frame itself, at rest: the sun frame's sigma_RN is a half turn,
+  // |sigma| = 1, so the nominal stays on the switching surface and the dispersed cases end on
+  // either side of it, in either MRP set of nearly the same attitude.
   const SweepSpec spec = parse_sweep(
-      "[simulation]\nfinal_time_s = 1917.0\n[sweep]\ncases = 1000\nseed = 1\n[sweep.dispersion]\n"
-      "sigma_BN0_sigma_deg = 1.0\nomega_BN_B0_sigma_deg_s = [0.05, 0.05, 0.05]\ninertia_rel_sigma = 0.01\n"
-      "inertia_misalignment_sigma_deg = 0.1\ngains_rel_sigma = 0.01\n",
+      "[simulation]\nfinal_time_s = 60.0\n[control]\nmode = \"sun\"\n[spacecraft]\n"
+      "sigma_BN0 = [0.0, 0.7071067811865476, 0.7071067811865475]\nomega_BN_B0_deg_s = [0.0, 0.0, 0.0]\n"
+      "[sweep]\ncases = 40\nseed = 2\n[sweep.dispersion]\nsigma_BN0_sigma_deg = 0.01\n",
       "mc.toml");
   auto checkpoints = [](const Scenario& s) {
     const SimulationConfig cfg = s.simulation();
@@ -307,8 +308,12 @@ TEST_CASE("lincov's Monte Carlo: the sample standard deviation of each output, s
     return std::sqrt(sq / static_cast<double>(v.size() - 1));
   };
   const std::vector<MonteCarloCheckpoint> mc = monte_carlo(spec, 0, 2);
-  REQUIRE(mc.size() == 1);  // the run ends with the sun interval: one checkpoint
+  REQUIRE(mc.size() == 1);  // one mode: the run's end is the one checkpoint
   for (int i = 0; i < 3; ++i) CHECK(std::abs(mc[0].sigma[i] - sample_sigma(mapped, i)) <= 1e-9 * sample_sigma(mapped, i));
-  // and the mapping matters here: some cases did end in the other set
+  // and the mapping matters here: cases did end in the other set
   CHECK(sample_sigma(raw, 1) > 100.0 * sample_sigma(mapped, 1));
+  std::size_t other = 0;
+  for (std::size_t c = 0; c < raw.size(); ++c) other += raw[c] != mapped[c] ? 1 : 0;
+  INFO(other << " of " << raw.size() << " cases ended in the other set");
+  CHECK(other > 0);
 }
