@@ -21,6 +21,7 @@
 #include <exception>
 
 #include "integrators/erk_step.hpp"
+#include "integrators/sundials.hpp"
 #include "integrators/splitting_steps.hpp"
 #include "marsatt/dual.hpp"
 #include "marsatt/errors.hpp"
@@ -194,25 +195,12 @@ class CvodesStepper {
     for (int j = 0; j < kSensitivityInputs; ++j) N_VConst(0.0, yS_[j]);
     N_VConst(0.0, y_);
     const bool adams = s.method == CvodeMethod::adams;
-    mem_ = CVodeCreate(adams ? CV_ADAMS : CV_BDF, ctx_);
-    if (mem_ == nullptr) throw std::runtime_error("cvodes: could not create the solver");
-    check(CVodeInit(mem_, rhs_cb, 0.0, y_), "CVodeInit");
-    check(CVodeSetUserData(mem_, this), "CVodeSetUserData");
-    check(CVodeSetErrHandlerFn(mem_, silent, nullptr), "CVodeSetErrHandlerFn");
-    check(CVodeSVtolerances(mem_, s.rtol, abstol_), "CVodeSVtolerances");
-    check(CVodeSetMaxNumSteps(mem_, s.max_steps), "CVodeSetMaxNumSteps");
-    if (s.max_order > 0) check(CVodeSetMaxOrd(mem_, s.max_order), "CVodeSetMaxOrd");
-    if (s.max_step_s > 0.0) check(CVodeSetMaxStep(mem_, s.max_step_s), "CVodeSetMaxStep");
-    if (adams) {
-      nls_ = SUNNonlinSol_FixedPoint(y_, 0, ctx_);
-      check(CVodeSetNonlinearSolver(mem_, nls_), "CVodeSetNonlinearSolver");
-    } else {
-      nls_ = SUNNonlinSol_Newton(y_, ctx_);
-      check(CVodeSetNonlinearSolver(mem_, nls_), "CVodeSetNonlinearSolver");
-      A_ = SUNDenseMatrix(6, 6, ctx_);
-      ls_ = SUNLinSol_Dense(y_, A_, ctx_);
-      check(CVodeSetLinearSolver(mem_, ls_, A_), "CVodeSetLinearSolver");
-    }
+    const sundials::CvodeParts parts =
+        sundials::make_cvode(s, ctx_, y_, abstol_, rhs_cb, this, [this](int flag, const char* where) { check(flag, where); });
+    mem_ = parts.mem;
+    nls_ = parts.nls;
+    A_ = parts.A;
+    ls_ = parts.ls;
     check(CVodeSensInit(mem_, kSensitivityInputs, CV_STAGGERED, sens_cb, yS_), "CVodeSensInit");
     // The error test's scale of each input (EE tolerances: atol / pbar): radians, rad/s, relative.
     double pbar[kSensitivityInputs];
@@ -320,14 +308,7 @@ class CvodesStepper {
 
   template <class F>
   int guarded(F&& f) noexcept {
-    if (latched_) return -1;
-    try {
-      f();
-      return 0;
-    } catch (...) {
-      latched_ = std::current_exception();
-      return -1;
-    }
+    return sundials::latched_call(latched_, std::forward<F>(f));
   }
   static int rhs_cb(realtype, N_Vector y, N_Vector ydot, void* self) {
     auto* me = static_cast<CvodesStepper*>(self);
@@ -360,7 +341,6 @@ class CvodesStepper {
     g[0] = NV_Ith_S(y, 0) * NV_Ith_S(y, 0) + NV_Ith_S(y, 1) * NV_Ith_S(y, 1) + NV_Ith_S(y, 2) * NV_Ith_S(y, 2) - 1.0;
     return 0;
   }
-  static void silent(int, const char*, const char*, char*, void*) {}
   static std::string flag_name(int flag) {
     char* name = CVodeGetReturnFlagName(flag);
     std::string out = name != nullptr ? name : "CV_UNKNOWN";

@@ -50,6 +50,36 @@ void CvodeSettings::validate() const {
 }
 
 namespace {
+// CVODE's own messages go to stderr by default; failures are reported by exceptions instead.
+void silent_handler(int, const char*, const char*, char*, void*) {}
+}  // namespace
+
+sundials::CvodeParts sundials::make_cvode(const CvodeSettings& s, SUNContext ctx, N_Vector y, N_Vector abstol, CVRhsFn rhs,
+                                          void* user, const std::function<void(int, const char*)>& check) {
+  CvodeParts p;
+  const bool adams = s.method == CvodeMethod::adams;
+  p.mem = check_ptr(CVodeCreate(adams ? CV_ADAMS : CV_BDF, ctx), "CVODE memory");
+  check(CVodeInit(p.mem, rhs, 0.0, y), "CVodeInit");
+  check(CVodeSetUserData(p.mem, user), "CVodeSetUserData");
+  check(CVodeSetErrHandlerFn(p.mem, silent_handler, nullptr), "CVodeSetErrHandlerFn");
+  check(CVodeSVtolerances(p.mem, s.rtol, abstol), "CVodeSVtolerances");
+  check(CVodeSetMaxNumSteps(p.mem, s.max_steps), "CVodeSetMaxNumSteps");
+  if (s.max_order > 0) check(CVodeSetMaxOrd(p.mem, s.max_order), "CVodeSetMaxOrd");
+  if (s.max_step_s > 0.0) check(CVodeSetMaxStep(p.mem, s.max_step_s), "CVodeSetMaxStep");
+  if (adams) {
+    p.nls = check_ptr(SUNNonlinSol_FixedPoint(y, 0, ctx), "fixed-point solver");
+    check(CVodeSetNonlinearSolver(p.mem, p.nls), "CVodeSetNonlinearSolver");
+  } else {
+    p.nls = check_ptr(SUNNonlinSol_Newton(y, ctx), "Newton solver");
+    check(CVodeSetNonlinearSolver(p.mem, p.nls), "CVodeSetNonlinearSolver");
+    p.A = check_ptr(SUNDenseMatrix(6, 6, ctx), "dense matrix");
+    p.ls = check_ptr(SUNLinSol_Dense(y, p.A, ctx), "dense linear solver");
+    check(CVodeSetLinearSolver(p.mem, p.ls, p.A), "CVodeSetLinearSolver");
+  }
+  return p;
+}
+
+namespace {
 
 struct CvodeDriver final : sundials::Driver {
   const CvodeSettings& settings;
@@ -67,25 +97,12 @@ struct CvodeDriver final : sundials::Driver {
     for (int i = 0; i < 3; ++i) a[i] = s.atol_sigma_value();
     for (int i = 3; i < 6; ++i) a[i] = s.atol_omega_value();
 
-    const bool adams = s.method == CvodeMethod::adams;
-    mem = check_ptr(CVodeCreate(adams ? CV_ADAMS : CV_BDF, ctx_), "CVODE memory");
-    check(CVodeInit(mem, rhs_cb, 0.0, y_), "CVodeInit");
-    check(CVodeSetUserData(mem, this), "CVodeSetUserData");
-    check(CVodeSetErrHandlerFn(mem, silent_error_handler, nullptr), "CVodeSetErrHandlerFn");
-    check(CVodeSVtolerances(mem, s.rtol, abstol), "CVodeSVtolerances");
-    check(CVodeSetMaxNumSteps(mem, s.max_steps), "CVodeSetMaxNumSteps");
-    if (s.max_order > 0) check(CVodeSetMaxOrd(mem, s.max_order), "CVodeSetMaxOrd");
-    if (s.max_step_s > 0.0) check(CVodeSetMaxStep(mem, s.max_step_s), "CVodeSetMaxStep");
-    if (adams) {
-      nls = check_ptr(SUNNonlinSol_FixedPoint(y_, 0, ctx_), "fixed-point solver");
-      check(CVodeSetNonlinearSolver(mem, nls), "CVodeSetNonlinearSolver");
-    } else {
-      nls = check_ptr(SUNNonlinSol_Newton(y_, ctx_), "Newton solver");
-      check(CVodeSetNonlinearSolver(mem, nls), "CVodeSetNonlinearSolver");
-      A = check_ptr(SUNDenseMatrix(6, 6, ctx_), "dense matrix");
-      ls = check_ptr(SUNLinSol_Dense(y_, A, ctx_), "dense linear solver");
-      check(CVodeSetLinearSolver(mem, ls, A), "CVodeSetLinearSolver");
-    }
+    const sundials::CvodeParts parts =
+        sundials::make_cvode(s, ctx_, y_, abstol, rhs_cb, this, [this](int flag, const char* where) { check(flag, where); });
+    mem = parts.mem;
+    nls = parts.nls;
+    A = parts.A;
+    ls = parts.ls;
     configure_roots();
   }
   ~CvodeDriver() override {
@@ -143,8 +160,6 @@ struct CvodeDriver final : sundials::Driver {
         for (int c = 0; c < 6; ++c) SM_ELEMENT_D(J, r, c) = j(r, c);
     });
   }
-  // CVODE's own messages go to stderr by default; failures are reported by exceptions instead.
-  static void silent_error_handler(int, const char*, const char*, char*, void*) {}
 };
 
 }  // namespace

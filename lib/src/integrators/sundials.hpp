@@ -5,11 +5,16 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 
+#include <cvodes/cvodes.h>
+
 #include <exception>
+#include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "marsatt/integrator.hpp"
+#include "marsatt/integrators/cvode.hpp"
 
 namespace marsatt::sundials {
 
@@ -26,6 +31,32 @@ inline double default_atol_omega(double rtol) { return rtol * 1e-4; }
 /// Shared checks of (rtol, atol_sigma, atol_omega); prefix names the settings ("cvode").
 void validate_tolerances(const std::string& prefix, double rtol, const std::optional<double>& atol_sigma,
                          const std::optional<double>& atol_omega);
+
+/// A callback's body run without unwinding through C: 0, or -1 after a throw, kept in `latched`
+/// for the caller to rethrow (or at once when one is already latched).
+template <class F>
+int latched_call(std::exception_ptr& latched, F&& f) noexcept {
+  if (latched) return -1;
+  try {
+    f();
+    return 0;
+  } catch (...) {
+    latched = std::current_exception();
+    return -1;
+  }
+}
+
+/// A CVODE(S) solver as CvodeIntegrator configures it: the method, the tolerances and limits, and
+/// the nonlinear (and, for BDF, dense linear) solver. The caller frees what it returns;
+/// check(flag, where) reports a failed call.
+struct CvodeParts {
+  void* mem = nullptr;
+  SUNNonlinearSolver nls = nullptr;
+  SUNMatrix A = nullptr;
+  SUNLinearSolver ls = nullptr;
+};
+CvodeParts make_cvode(const CvodeSettings& s, SUNContext ctx, N_Vector y, N_Vector abstol, CVRhsFn rhs, void* user,
+                      const std::function<void(int, const char*)>& check);
 
 /// How the shadow-set switch of sigma_BN is made.
 enum class MrpSwitch {
@@ -75,14 +106,7 @@ class Driver {
   /// Run f, latching any exception: 0, or -1 after a throw (or when one is already latched).
   template <class F>
   int guarded(F&& f) noexcept {
-    if (latched_) return -1;
-    try {
-      f();
-      return 0;
-    } catch (...) {
-      latched_ = std::current_exception();
-      return -1;
-    }
+    return latched_call(latched_, std::forward<F>(f));
   }
 
   void check(int flag, const char* where, double t = 0.0) const;
