@@ -8,6 +8,10 @@ add_library(marsatt
   src/mission.cpp
   src/simulation.cpp
   src/sensitivity.cpp
+  src/sensitivity/dual_rk4.cpp
+  src/sensitivity/dual_erk.cpp
+  src/sensitivity/dual_split.cpp
+  src/sensitivity/cvodes.cpp
   src/euler_poinsot.cpp
   src/random.cpp
   # the integrator family: one folder, one factory
@@ -28,9 +32,11 @@ set_target_properties(marsatt PROPERTIES EXPORT_NAME marsatt)
 # library is plain C++ and Eigen.
 # Linked statically: a program that uses marsatt loads no SUNDIALS shared library at start-up.
 target_link_libraries(marsatt PRIVATE SUNDIALS::cvodes_static SUNDIALS::arkode_static SUNDIALS::nvecserial_static)
-# The sensitivities' dual runs are cloned for AVX2 and AVX-512 (src/sensitivity.cpp): no
+# The sensitivities' dual runs are cloned for AVX2 and AVX-512 (src/sensitivity/loop.hpp): no
 # contraction into FMAs, so that every clone gives the baseline's bits.
-set_source_files_properties(src/sensitivity.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+set_source_files_properties(src/sensitivity.cpp src/sensitivity/dual_rk4.cpp src/sensitivity/dual_erk.cpp
+                            src/sensitivity/dual_split.cpp src/sensitivity/cvodes.cpp
+                            PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 
 # The studies library (marsatt::studies): scenario files, the capstone's tasks, compare, sweep
 # and validate, above the core. It parses text and reads and writes the files it is handed; it

@@ -1,0 +1,257 @@
+#pragma once
+// The sensitivities' shared pieces (private to lib/src): the parameters in a number type T, the
+// rk and splitting steppers, and simulate()'s sampled loop written for any T. The dual runs are
+// instantiated in their own translation units, one per method (dual_rk4.cpp, dual_erk.cpp,
+// dual_split.cpp, cvodes.cpp), so that they compile side by side and a change to one rebuilds it
+// alone; sensitivity.cpp holds the double runs and the API.
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "../integrators/erk_step.hpp"
+#include "../integrators/splitting_steps.hpp"
+#include "marsatt/dual.hpp"
+#include "marsatt/equations.hpp"
+#include "marsatt/integrators.hpp"
+#include "marsatt/kinematics.hpp"
+#include "marsatt/sensitivity.hpp"
+
+namespace marsatt::sensitivity_detail {
+
+using eq::Mat3T;
+using eq::StateT;
+using eq::Vec3T;
+using eq::Vec4T;
+using D = Dual<kSensitivityInputs>;
+
+// Where each input sits in the dual's derivative vector.
+constexpr int kTheta = 0, kOmega = 3, kInertia = 6, kMisalignment = 9, kK = 12, kP = 13;
+
+template <class T>
+struct Body {
+  Mat3T<T> inertia, inertia_inv;
+  bool diagonal = false;
+};
+
+// A run's parameters in the number type T: the initial state, the body and the gains.
+template <class T>
+struct Params {
+  StateT<T> x0;
+  Body<T> body;
+  T K, P;
+};
+
+// rk4 and erk with the fixed-step loop's conventions (fixed_step_impl.hpp): the input held over
+// each step, the last step clipped, the MRP switch after each full step.
+// Erk picks the scheme at compile time, so that rk4's and erk's dual runs are separate
+// translation units (dual_rk4.cpp, dual_erk.cpp).
+template <class T, bool Erk>
+class RkStepper {
+ public:
+  RkStepper(const IntegratorConfig& ic, const Body<T>& body) : body_(body) {
+    if constexpr (!Erk) {
+      dt_ = ic.rk4.dt_s;
+      switch_mrp_ = ic.rk4.switch_mrp;
+    } else {
+      dt_ = ic.erk.dt_s;
+      switch_mrp_ = ic.erk.switch_mrp;
+      table_ = load_butcher_table(ic.erk.method);
+    }
+  }
+  void reset(const StateT<T>& x0) { x_ = x0; }
+  const StateT<T>& state() const { return x_; }
+
+  void advance(const Vec3T<T>& u, double t0, double t_end) {
+    const auto f = [this, &u](double, const StateT<T>& y) {
+      return eq::rigid_body_rate<T>(body_.inertia, body_.inertia_inv, body_.diagonal, y, u);
+    };
+    const StepPlan plan = StepPlan::of(t_end - t0, dt_);
+    double t = t0;
+    for (long long k = 0; k < plan.steps(); ++k) {
+      const double h = plan.h(k, dt_);
+      if constexpr (!Erk) {
+        x_ = rk4_step(f, t, x_, h);
+      } else {
+        if (h != scaled_h_) {
+          scaled_ = scaled_by(table_, h);
+          scaled_h_ = h;
+        }
+        switch (table_.stages) {
+          case 7: x_ = erk_step<7>(scaled_, f, t, x_); break;
+          case 8: x_ = erk_step<8>(scaled_, f, t, x_); break;
+          case 13: x_ = erk_step<13>(scaled_, f, t, x_); break;
+          default: throw std::logic_error("sensitivity: no erk kernel for " + std::to_string(table_.stages) + " stages");
+        }
+      }
+      t = plan.end_of(k, t0, dt_, t_end);
+      if (switch_mrp_ && eq::beyond_short_set<T>(x_.template head<3>()))
+        x_.template head<3>() = eq::mrp_shadow<T>(x_.template head<3>());
+    }
+  }
+
+ private:
+  const Body<T>& body_;
+  double dt_ = 1.0;
+  bool switch_mrp_ = true;
+  ButcherTable table_, scaled_;
+  double scaled_h_ = 0.0;
+  StateT<T> x_;
+};
+
+// splitting lp2 and lp4 as SplittingIntegrator::advance runs them in a sampled loop: the
+// principal-frame momentum and beta(PN) carried from period to period, sigma_BN and omega_BN_B
+// made from them at each control instant.
+template <class T>
+class SplitStepper {
+ public:
+  SplitStepper(const IntegratorConfig& ic, const Mat3T<T>& dcm_BP, const Vec3T<T>& moments,
+               const std::array<int, 3>& axes, bool through_BP)
+      : dt_(ic.splitting.dt_s),
+        lp4_(ic.splitting.method == SplittingMethod::lp4),
+        dcm_BP_(dcm_BP),
+        moments_(moments),
+        axes_(axes),
+        through_BP_(through_BP),
+        q_BP_(eq::dcm_to_quat<T>(dcm_BP)) {}
+  void reset(const StateT<T>& x0) {
+    x_ = x0;
+    carried_ = false;
+  }
+  const StateT<T>& state() const { return x_; }
+
+  void advance(const Vec3T<T>& u, double t0, double t_end) {
+    if (!carried_) {
+      q_ = split::quat_of_mrp<T>(x_.template head<3>());
+      if (through_BP_) q_ = split::compose<T>(Vec4T<T>(q_BP_[0], -q_BP_[1], -q_BP_[2], -q_BP_[3]), q_);
+      Pi_ = moments_.cwiseProduct(dcm_BP_.transpose() * x_.template tail<3>());
+    }
+    const Vec3T<T> u_P = dcm_BP_.transpose() * u;
+    const auto kick_drift_kick = [&](double hh) {
+      Pi_ += 0.5 * hh * u_P;
+      split::strang<T>(axes_, hh, moments_, Pi_, q_);
+      Pi_ += 0.5 * hh * u_P;
+    };
+    const auto [g1, g2] = split::triple_jump();
+    const StepPlan plan = StepPlan::of(t_end - t0, dt_);
+    for (long long k = 0; k < plan.steps(); ++k) {
+      const double h = plan.h(k, dt_);
+      if (!lp4_) {
+        kick_drift_kick(h);
+      } else {
+        kick_drift_kick(g1 * h);
+        kick_drift_kick(g2 * h);
+        kick_drift_kick(g1 * h);
+      }
+    }
+    const Vec4T<T> q_out = through_BP_ ? split::compose<T>(q_BP_, q_) : q_;
+    x_.template head<3>() = split::short_mrp_of_quat<T>(Vec4T<T>(q_out / q_out.norm()));
+    x_.template tail<3>() = dcm_BP_ * Pi_.cwiseQuotient(moments_);
+    carried_ = true;
+  }
+
+ private:
+  double dt_;
+  bool lp4_;
+  Mat3T<T> dcm_BP_;
+  Vec3T<T> moments_;
+  std::array<int, 3> axes_;
+  bool through_BP_;
+  Vec4T<T> q_BP_;
+  StateT<T> x_;
+  Vec4T<T> q_;
+  Vec3T<T> Pi_;
+  bool carried_ = false;
+};
+
+template <class T>
+struct CheckpointT {
+  double t = 0.0;
+  Mode mode = Mode::sun;
+  bool final = false;
+  std::array<T, kSensitivityOutputs> value;
+};
+
+template <class T>
+std::array<T, kSensitivityOutputs> outputs_of(const StateT<T>& x, const eq::TrackingErrorT<T>& e) {
+  std::array<T, kSensitivityOutputs> o;
+  for (int i = 0; i < 3; ++i) {
+    o[i] = x[i];
+    o[3 + i] = x[3 + i];
+    o[6 + i] = e.sigma_BR[i];
+    o[9 + i] = e.omega_BR_B[i];
+  }
+  o[12] = eq::mrp_principal_angle<T>(e.sigma_BR) * 180.0 / kPi;  // rad_to_deg, as make_sample
+  return o;
+}
+
+inline std::string at_time(double t) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, " at t = %.17g s", t);
+  return buf;
+}
+
+// simulate()'s sampled loop (simulation.cpp) in T: the same instants, the same mode rules, the
+// same equations; the sweep's interval ends (sweep_runner.cpp's CaseMetrics) as checkpoints.
+template <class T, class Stepper>
+std::vector<CheckpointT<T>> run(const SimulationConfig& cfg, const Params<T>& p, Stepper& stepper) {
+  const ModeSelector modes(cfg.rules);
+  const double tc = cfg.control_period_s, tf = cfg.final_time_s;
+  const long long every = whole_multiple(cfg.output_interval_s, tc);
+  const auto n_periods = static_cast<long long>(std::ceil(tf / tc - 1e-9));
+  stepper.reset(p.x0);
+  std::vector<CheckpointT<T>> out;
+  CheckpointT<T> last;
+  bool any = false;
+  long long until_sample = 0;
+  for (long long k = 0;; ++k) {
+    const double t = std::min(static_cast<double>(k) * tc, tf);
+    const MissionGeometry::At geo = cfg.geometry.at(t);
+    const Mode mode = cfg.fixed_mode ? *cfg.fixed_mode : modes.select(geo);
+    const StateT<T>& x = stepper.state();
+    for (int i = 0; i < 6; ++i)
+      if (!std::isfinite(value_of(x[i])))
+        throw std::runtime_error(std::string(i < 3 ? "non-finite attitude sigma_BN" : "non-finite rate omega_BN_B") +
+                                 at_time(t));
+    const Mat3T<T> dcm_BN = eq::mrp_to_dcm<T>(x.template head<3>());
+    const Reference ref = cfg.geometry.reference(mode, geo);
+    const eq::TrackingErrorT<T> e = eq::tracking_error_from_dcm<T>(dcm_BN, x.template tail<3>(), ref);
+    Vec3T<T> u = Vec3T<T>::Zero();
+    if (cfg.law == ControlLaw::pd) u = eq::pd_torque<T>(p.K, p.P, e);
+    if (cfg.law == ControlLaw::constant) u = cfg.constant_torque_B.cast<T>();
+    const bool done = k >= n_periods;
+    if (until_sample == 0 || done) {
+      if (any && mode != last.mode) out.push_back(last);
+      any = true;
+      last = {t, mode, false, outputs_of<T>(x, e)};
+      until_sample = every;
+    }
+    --until_sample;
+    if (done) break;
+    stepper.advance(u, t, std::min(static_cast<double>(k + 1) * tc, tf));
+  }
+  last.final = true;
+  out.push_back(last);
+  return out;
+}
+
+// The dual runs, each in its own translation unit, cloned there for the widest vector unit the
+// machine has (MARSATT_WIDEST_VECTORS).
+std::vector<CheckpointT<D>> run_dual(const SimulationConfig& cfg, const Params<D>& p, RkStepper<D, false>& s);
+std::vector<CheckpointT<D>> run_dual(const SimulationConfig& cfg, const Params<D>& p, RkStepper<D, true>& s);
+std::vector<CheckpointT<D>> run_dual(const SimulationConfig& cfg, const Params<D>& p, SplitStepper<D>& s);
+std::vector<CheckpointT<D>> run_cvodes(const SimulationConfig& cfg, const CvodeSettings& s, const Params<D>& p);
+
+// GCC's target_clones picks one clone at load time: the 14 derivatives of each operation are
+// loops the compiler vectorises, 2 doubles wide on baseline x86-64, 4 with AVX2 and 8 with
+// AVX-512. flatten inlines the whole run into each clone; -ffp-contract=off (lib/CMakeLists.txt)
+// keeps every clone's results the same bits as the baseline's.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#define MARSATT_WIDEST_VECTORS __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"), flatten))
+#else
+#define MARSATT_WIDEST_VECTORS
+#endif
+
+}  // namespace marsatt::sensitivity_detail
