@@ -4,7 +4,8 @@
 //    sigma, which is the identity;
 //  - speed: what the sensitivities spend their time in, four right-hand sides of the rigid body
 //    with the same 14 seeded inputs (where both give the same derivatives, checked), medians of
-//    interleaved runs.
+//    interleaved runs, each compiled for AVX2 and for AVX-512 (as the sensitivities' dual runs
+//    are) and timed where the machine has it: Dual<14, 4> for AVX2, Dual<14, 8> for AVX-512.
 // Prints and saves docs/results/dual_speed.{csv,md}.
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
@@ -22,17 +23,22 @@ using namespace marsatt::study;
 
 namespace {
 
-using D = Dual<14>;
+using D = Dual<14, 4>;
+using DWide = Dual<14, 8>;
 using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, 14, 1>>;
+template <class T>
+constexpr bool is_ours = !std::is_same_v<T, AD>;
 
-double value(const D& x) { return x.v; }
+template <int W>
+double value(const Dual<14, W>& x) { return x.v; }
 double value(const AD& x) { return x.value(); }
-double deriv(const D& x, int j) { return x.d[j]; }
+template <int W>
+double deriv(const Dual<14, W>& x, int j) { return x.d[j]; }
 double deriv(const AD& x, int j) { return x.derivatives()[j]; }
 template <class T>
 T seeded(double v, int j) {
   T x(v);
-  if constexpr (std::is_same_v<T, D>) x.d[j] = 1.0;
+  if constexpr (is_ours<T>) x.d[j] = 1.0;
   else x.derivatives() = Eigen::Matrix<double, 14, 1>::Unit(j);
   return x;
 }
@@ -71,12 +77,47 @@ Inputs<T> inputs() {
     }
   for (int i = 0; i < 3; ++i) {
     in.I(i, i) = seeded<T>(I0(i, i), 6 + i);
-    if constexpr (std::is_same_v<T, D>) in.I(i, i).d[6 + i] = I0(i, i);
+    if constexpr (is_ours<T>) in.I(i, i).d[6 + i] = I0(i, i);
     else in.I(i, i).derivatives()[6 + i] = I0(i, i);
   }
   in.K = seeded<T>(1.0 / 180.0, 12);
   in.P = seeded<T>(1.0 / 6.0, 13);
   return in;
+}
+
+// The timed loop, compiled for one instruction set at a time (flatten: every template inlined into
+// it, as in the sensitivities' dual runs).
+template <class T>
+double periods_of(const Inputs<T>& in, const Reference& ref, int periods, eq::StateT<T>& out) {
+  double sink = 0.0;
+  for (int k = 0; k < periods; ++k) sink += period<T>(in.x, in.I, in.Iinv, ref, in.K, in.P, out);
+  return sink;
+}
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define FOR_AVX2 __attribute__((target("arch=x86-64-v3"), flatten))
+#define FOR_AVX512 __attribute__((target("arch=x86-64-v4"), flatten))
+bool has_avx2() { return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"); }
+bool has_avx512() {
+  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512cd") &&
+         __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl");
+}
+#else
+#define FOR_AVX2
+#define FOR_AVX512
+bool has_avx2() { return true; }
+bool has_avx512() { return false; }
+#endif
+FOR_AVX2 double avx2_ours(const Inputs<D>& in, const Reference& ref, int n, eq::StateT<D>& out) {
+  return periods_of<D>(in, ref, n, out);
+}
+FOR_AVX2 double avx2_eigen(const Inputs<AD>& in, const Reference& ref, int n, eq::StateT<AD>& out) {
+  return periods_of<AD>(in, ref, n, out);
+}
+FOR_AVX512 double avx512_ours(const Inputs<DWide>& in, const Reference& ref, int n, eq::StateT<DWide>& out) {
+  return periods_of<DWide>(in, ref, n, out);
+}
+FOR_AVX512 double avx512_eigen(const Inputs<AD>& in, const Reference& ref, int n, eq::StateT<AD>& out) {
+  return periods_of<AD>(in, ref, n, out);
 }
 
 }  // namespace
@@ -109,30 +150,52 @@ int main(int argc, char** argv) try {
   };
   const double trip_d = round_trip(D{}), trip_a = round_trip(AD{});
   checks.expect(trip_d < 1e-12, fmt::format("Dual: the round trip's Jacobian is the identity (largest error {:.2g})", trip_d));
-  std::vector<double> td, ta;
+  // Medians of interleaved runs, ours then Eigen's, per instruction set.
+  struct Row {
+    std::string isa, ours;
+    double ours_s, eigen_s;
+  };
+  std::vector<Row> rows;
   double sink = 0.0;
-  for (int r = 0; r < repeats; ++r) {
-    auto t0 = std::chrono::steady_clock::now();
-    for (int k = 0; k < periods; ++k) sink += period<D>(d.x, d.I, d.Iinv, ref, d.K, d.P, out_d);
-    td.push_back(seconds_since(t0));
-    t0 = std::chrono::steady_clock::now();
-    for (int k = 0; k < periods; ++k) sink += period<AD>(a.x, a.I, a.Iinv, ref, a.K, a.P, out_a);
-    ta.push_back(seconds_since(t0));
+  auto time_pair = [&](const std::string& isa, const std::string& ours, auto run_ours, auto run_eigen) {
+    std::vector<double> to, te;
+    for (int r = 0; r < repeats; ++r) {
+      auto t0 = std::chrono::steady_clock::now();
+      sink += run_ours();
+      to.push_back(seconds_since(t0));
+      t0 = std::chrono::steady_clock::now();
+      sink += run_eigen();
+      te.push_back(seconds_since(t0));
+    }
+    std::sort(to.begin(), to.end());
+    std::sort(te.begin(), te.end());
+    rows.push_back({isa, ours, to[to.size() / 2] / periods, te[te.size() / 2] / periods});
+  };
+  if (has_avx2())
+    time_pair("AVX2", "Dual<14, 4>", [&] { return avx2_ours(d, ref, periods, out_d); },
+              [&] { return avx2_eigen(a, ref, periods, out_a); });
+  if (has_avx512()) {
+    const Inputs<DWide> w = inputs<DWide>();
+    eq::StateT<DWide> out_w;
+    time_pair("AVX-512", "Dual<14, 8>", [&] { return avx512_ours(w, ref, periods, out_w); },
+              [&] { return avx512_eigen(a, ref, periods, out_a); });
   }
-  std::sort(td.begin(), td.end());
-  std::sort(ta.begin(), ta.end());
-  const double md = td[td.size() / 2] / periods, ma = ta[ta.size() / 2] / periods;
-  const std::string md_text = fmt::format(
+  std::string md_text = fmt::format(
       "Through the same templates (equations.hpp): the round trip sigma -> [BN] -> Shepperd's quaternion -> "
-      "sigma, whose Jacobian is the identity, and four rigid-body right-hand sides with 14 derivatives (medians "
-      "of {} interleaved runs of {}; {}; checksum {:.3g}).\n\n"
-      "| dual number | round trip: largest error of its Jacobian | four right-hand sides [us] | ratio |\n|---|---|---|---|\n"
-      "| marsatt::Dual<14> (one GCC vector, baseline x86-64 here: no target clones) | {:.2g} | {:.3f} | 1 |\n"
-      "| Eigen::AutoDiffScalar<Matrix<double, 14, 1>> | {:.2g} | {:.3f} | {:.2f}x |\n",
-      repeats, periods, machine(), sink, trip_d, 1e6 * md, trip_a, 1e6 * ma, ma / md);
+      "sigma, whose Jacobian is the identity, and four rigid-body right-hand sides with 14 derivatives, compiled "
+      "for each instruction set the machine has (medians of {} interleaved runs of {}; {}; checksum {:.3g}).\n\n"
+      "Round trip, largest error of its Jacobian: marsatt::Dual {:.2g}, Eigen::AutoDiffScalar {:.2g}.\n\n"
+      "| instruction set | marsatt's dual | four right-hand sides [us] | Eigen::AutoDiffScalar<Matrix<double, 14, 1>> [us] | Eigen's / ours |\n"
+      "|---|---|---|---|---|\n",
+      repeats, periods, machine(), sink, trip_d, trip_a);
+  std::string csv = "instruction_set,type,round_trip_jacobian_error,seconds_per_four_rhs\n";
+  for (const Row& r : rows) {
+    md_text += fmt::format("| {} | {} | {:.3f} | {:.3f} | {:.2f}x |\n", r.isa, r.ours, 1e6 * r.ours_s, 1e6 * r.eigen_s,
+                           r.eigen_s / r.ours_s);
+    csv += fmt::format("{},Dual,{},{}\n{},AutoDiffScalar,{},{}\n", r.isa, trip_d, r.ours_s, r.isa, trip_a, r.eigen_s);
+  }
   std::fputs(md_text.c_str(), stdout);
-  write(args, "dual_speed.csv", fmt::format("type,round_trip_jacobian_error,seconds_per_four_rhs\nDual,{},{}\nAutoDiffScalar,{},{}\n",
-                                            trip_d, md, trip_a, ma));
+  write(args, "dual_speed.csv", csv);
   write(args, "dual_speed.md", md_text);
   return checks.exit_code();
 } catch (const std::exception& e) {

@@ -37,14 +37,18 @@ int main(int argc, char** argv) try {
   const std::vector<IntegratorConfig> ics = {make_config(K::rk4, "", 1.0), make_config(K::erk, "verner6", 1.0),
                                              make_config(K::erk, "dopri5", 1.0), make_config(K::splitting, "lp2", 1.0),
                                              make_config(K::splitting, "lp4", 1.0), make_config(K::cvode, "adams", 1e-10)};
-  std::string csv = "integrator,plain_run_s,sensitivity_s,ratio,finite_difference_ratio\n";
+  // The dual run on this machine's widest vectors, and on AVX2's on every machine (the cost where
+  // there is no AVX-512); cvode's sensitivity right-hand side always takes AVX2's.
+  std::string csv = "integrator,plain_run_s,sensitivity_s,ratio,sensitivity_avx2_s,ratio_avx2,finite_difference_ratio\n";
   std::string md = fmt::format(
-      "Medians of {} interleaved runs of the {} s mission (7 for cvode), in one process ({}).\n\n"
-      "| integrator | plain run [ms] | all 14 derivatives [ms] | ratio | 29 finite-difference runs |\n|---|---|---|---|---|\n",
-      repeats, cfg.final_time_s, machine());
+      "Medians of {} interleaved runs of the {} s mission (7 for cvode), in one process ({}; the widest vectors "
+      "here: {}).\n\n"
+      "| integrator | plain run [ms] | all 14 derivatives [ms] | ratio | with AVX2's vectors [ms] | ratio | 29 finite-difference runs |\n"
+      "|---|---|---|---|---|---|---|\n",
+      repeats, cfg.final_time_s, machine(), sensitivity_vectors());
   for (const IntegratorConfig& ic : ics) {
     const RigidBody body(cfg.inertia_B);
-    std::vector<double> plain, dual;
+    std::vector<double> plain, dual, avx2;
     const int n = ic.kind == K::cvode ? std::min(repeats, 7) : repeats;  // CVODES: about a second a pass
     for (int r = 0; r < n; ++r) {
       plain.push_back(time_once([&] {
@@ -53,11 +57,14 @@ int main(int argc, char** argv) try {
         simulate(cfg, *integ, &rec);
       }));
       dual.push_back(time_once([&] { (void)sensitivity(cfg, ic); }));
+      avx2.push_back(time_once([&] { (void)sensitivity(cfg, ic, false); }));
     }
-    const double p = median(plain), d = median(dual);
-    csv += fmt::format("{},{},{},{},{}\n", ic.label(), p, d, d / p, 29.0);
-    md += fmt::format("| {} | {:.3f} | {:.3f} | {:.2f}x | 29x |\n", ic.label(), 1e3 * p, 1e3 * d, d / p);
-    std::printf("%-22s plain %.3f ms, all 14 derivatives %.3f ms: %.2fx\n", ic.label().c_str(), 1e3 * p, 1e3 * d, d / p);
+    const double p = median(plain), d = median(dual), a = median(avx2);
+    csv += fmt::format("{},{},{},{},{},{},{}\n", ic.label(), p, d, d / p, a, a / p, 29.0);
+    md += fmt::format("| {} | {:.3f} | {:.3f} | {:.2f}x | {:.3f} | {:.2f}x | 29x |\n", ic.label(), 1e3 * p, 1e3 * d, d / p,
+                      1e3 * a, a / p);
+    std::printf("%-22s plain %.3f ms, all 14 derivatives %.3f ms: %.2fx (AVX2's vectors %.2fx)\n", ic.label().c_str(),
+                1e3 * p, 1e3 * d, d / p, a / p);
   }
   write(args, "sensitivity_cost.csv", csv);
   write(args, "sensitivity_cost.md", md);

@@ -128,6 +128,27 @@ TEST_CASE("the double loop is simulate() to the bit at every checkpoint, and the
   }
 }
 
+TEST_CASE("the dual in AVX-512's chunks of 8 gives the bits of AVX2's chunks of 4", "[sensitivity]") {
+  // Each derivative lane is the same operations in the same order whatever the chunk, and nothing
+  // is contracted into FMAs (-ffp-contract=off): the two runs must agree to the bit. On a machine
+  // without AVX-512 both calls take the chunks of 4 and the check holds trivially.
+  for (const SimulationConfig& cfg : {SimulationConfig{}, tilted_body()}) {
+    for (const IntegratorConfig& ic : differentiable()) {
+      INFO(ic.label());
+      const SensitivityResult wide = sensitivity(cfg, ic), avx2 = sensitivity(cfg, ic, false);
+      REQUIRE(wide.checkpoints.size() == avx2.checkpoints.size());
+      int differing = 0;
+      for (std::size_t c = 0; c < wide.checkpoints.size(); ++c)
+        for (int i = 0; i < kSensitivityOutputs; ++i) {
+          differing += !same_bits(wide.checkpoints[c].value[i], avx2.checkpoints[c].value[i]);
+          for (int j = 0; j < kSensitivityInputs; ++j)
+            differing += !same_bits(wide.checkpoints[c].jacobian(i, j), avx2.checkpoints[c].jacobian(i, j));
+        }
+      CHECK(differing == 0);
+    }
+  }
+}
+
 TEST_CASE("every derivative equals Richardson-extrapolated central differences of simulate()", "[sensitivity]") {
   SimulationConfig mission;
   for (const SimulationConfig& cfg : {mission, tilted_body()}) {

@@ -16,9 +16,12 @@ namespace {
 
 using namespace sensitivity_detail;
 
+template <class T>
+constexpr bool is_dual = !std::is_same_v<T, double>;
+
 template <class T, class Stepper>
 std::vector<CheckpointT<T>> run_any(const SimulationConfig& cfg, const Params<T>& p, Stepper& s) {
-  if constexpr (std::is_same_v<T, D>) return run_dual(cfg, p, s);
+  if constexpr (is_dual<T>) return run_dual(cfg, p, s);
   else return run<T>(cfg, p, s);
 }
 
@@ -32,8 +35,9 @@ std::vector<CheckpointT<T>> run_with(const SimulationConfig& cfg, const Integrat
     SplitStepper<T> s(ic, dcm_BP, moments, nominal.axes(), through_BP);
     return run_any<T>(cfg, p, s);
   }
-  if constexpr (std::is_same_v<T, D>) {
-    if (ic.kind == IntegratorKind::cvode) return run_cvodes(cfg, ic.cvode, p);
+  if (ic.kind == IntegratorKind::cvode) {
+    if constexpr (std::is_same_v<T, D>) return run_cvodes(cfg, ic.cvode, p);
+    else throw std::logic_error("sensitivity: cvode runs with the default dual");
   }
   if (ic.kind == IntegratorKind::erk) {
     RkStepper<T, true> s(ic, p.body);
@@ -56,18 +60,20 @@ Params<double> nominal_params(const SimulationConfig& cfg) {
 }
 
 // R(theta) to first order about theta = 0, which is all a first derivative sees.
-Mat3T<D> small_rotation(int first) {
-  Vec3T<D> theta;
-  for (int i = 0; i < 3; ++i) theta[i] = D::variable(0.0, first + i);
-  return Mat3T<D>::Identity() + eq::tilde<D>(theta);
+template <class Dx>
+Mat3T<Dx> small_rotation(int first) {
+  Vec3T<Dx> theta;
+  for (int i = 0; i < 3; ++i) theta[i] = Dx::variable(0.0, first + i);
+  return Mat3T<Dx>::Identity() + eq::tilde<Dx>(theta);
 }
 
 // The parameters as duals: the nominal values to the bit, the inputs' directions seeded.
+template <class D>
 Params<D> dual_params(const SimulationConfig& cfg, const Params<double>& nominal) {
   Params<D> p;
   // attitude: [BN0] -> R(theta) [BN0], in the start set the run begins from
   const Vec3 sigma0 = nominal.x0.head<3>();
-  const Vec3T<D> sigma = eq::dcm_to_mrp<D>(Mat3T<D>(small_rotation(kTheta) * mrp_to_dcm(sigma0)));
+  const Vec3T<D> sigma = eq::dcm_to_mrp<D>(Mat3T<D>(small_rotation<D>(kTheta) * mrp_to_dcm(sigma0)));
   for (int i = 0; i < 3; ++i) {
     p.x0[i] = sigma[i];
     p.x0[i].v = sigma0[i];
@@ -92,7 +98,7 @@ Params<D> dual_params(const SimulationConfig& cfg, const Params<double>& nominal
     I = V * moments.asDiagonal() * V.transpose();
     I = (0.5 * (I + I.transpose())).eval();
   }
-  const Mat3T<D> C = small_rotation(kMisalignment);
+  const Mat3T<D> C = small_rotation<D>(kMisalignment);
   I = (C * I * C.transpose()).eval();
   const Mat3& Iinv0 = nominal.body.inertia_inv;
   for (int r = 0; r < 3; ++r)
@@ -183,6 +189,7 @@ struct NominalFrame {
     return std::tuple<Mat3, Vec3, bool>(s.dcm_BP(), s.moments(), !s.principal_is_body());
   }
 };
+template <class D>
 struct DualFrame {
   auto operator()(const SplittingIntegrator& s) const {
     Vec3T<D> moments;
@@ -190,21 +197,20 @@ struct DualFrame {
       moments[i] = s.moments()[i];
       moments[i].d[kInertia + i] = s.moments()[i];
     }
-    const Mat3T<D> dcm_BP = small_rotation(kMisalignment) * s.dcm_BP();
+    const Mat3T<D> dcm_BP = small_rotation<D>(kMisalignment) * s.dcm_BP();
     return std::tuple<Mat3T<D>, Vec3T<D>, bool>(dcm_BP, moments, true);
   }
 };
 }  // namespace
 
-SensitivityResult sensitivity(const SimulationConfig& cfg, const IntegratorConfig& ic) {
-  cfg.validate();
-  ic.validate();
-  check_sensitivity_supported(cfg, ic);
-  const Params<double> nominal = nominal_params(cfg);
-  const Params<D> p = dual_params(cfg, nominal);
+namespace {
+// The outputs and derivatives of the dual run in D's lanes.
+template <class D>
+SensitivityResult dual_result(const SimulationConfig& cfg, const IntegratorConfig& ic, const Params<double>& nominal) {
+  const Params<D> p = dual_params<D>(cfg, nominal);
   SensitivityResult r;
   r.gains = {nominal.K, nominal.P};
-  for (const CheckpointT<D>& c : run_with<D>(cfg, ic, p, DualFrame{})) {
+  for (const CheckpointT<D>& c : run_with<D>(cfg, ic, p, DualFrame<D>{})) {
     Checkpoint out;
     out.t = c.t;
     out.mode = c.mode;
@@ -216,6 +222,39 @@ SensitivityResult sensitivity(const SimulationConfig& cfg, const IntegratorConfi
     r.checkpoints.push_back(out);
   }
   return r;
+}
+}  // namespace
+
+bool sensitivity_detail::wide_lanes() {
+#if MARSATT_HAS_WIDE_DUAL
+  static const bool has = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+                          __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx512dq") &&
+                          __builtin_cpu_supports("avx512vl");
+  return has;
+#else
+  return false;
+#endif
+}
+
+std::string_view sensitivity_vectors() {
+  if (wide_lanes()) return "AVX-512";
+#if MARSATT_HAS_WIDE_DUAL
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return "AVX2";
+#endif
+  return "baseline";
+}
+
+SensitivityResult sensitivity(const SimulationConfig& cfg, const IntegratorConfig& ic, bool widest) {
+  cfg.validate();
+  ic.validate();
+  check_sensitivity_supported(cfg, ic);
+  const Params<double> nominal = nominal_params(cfg);
+#if MARSATT_HAS_WIDE_DUAL
+  if (widest && ic.kind != IntegratorKind::cvode && wide_lanes()) return dual_result<DWide>(cfg, ic, nominal);
+#else
+  (void)widest;
+#endif
+  return dual_result<D>(cfg, ic, nominal);
 }
 
 std::vector<Checkpoint> checkpoint_values(const SimulationConfig& cfg, const IntegratorConfig& ic) {

@@ -15,19 +15,66 @@
 namespace marsatt {
 
 namespace detail {
-// The derivatives as one GCC vector of N doubles padded to a multiple of 8: each operation is a
-// few whole-vector instructions at the widest width the code is compiled for (2, 4 or 8 doubles),
-// where a loop of 14 was left scalar by the vectoriser. The padding lanes stay 0.
-template <int N>
+// The derivatives as chunks of W doubles, padded to whole chunks: each operation is one
+// instruction per chunk when W is the vector unit's width (4 for AVX2, 8 for AVX-512), where a
+// loop of 14 was left scalar by the vectoriser. The width must match the unit: GCC builds a
+// vector wider than the unit each time it is multiplied by a scalar in memory, one lane at a
+// time, then loads it whole, a stalled load (docs/sensitivity.md, "Cost"). The padding lanes
+// stay 0.
+template <int N, int W>
 struct Lanes {
-  static constexpr int padded = (N + 7) / 8 * 8;
-  typedef double type __attribute__((vector_size(padded * sizeof(double)), aligned(sizeof(double))));
+  static constexpr int width = W;
+  static constexpr int chunks = (N + width - 1) / width;
+  typedef double Chunk __attribute__((vector_size(width * sizeof(double)), aligned(sizeof(double))));
+  Chunk c[chunks]{};
+
+  double& operator[](int i) { return reinterpret_cast<double*>(c)[i]; }
+  double operator[](int i) const { return reinterpret_cast<const double*>(c)[i]; }
+
+  friend Lanes operator+(const Lanes& a, const Lanes& b) {
+    Lanes r;
+    for (int k = 0; k < chunks; ++k) r.c[k] = a.c[k] + b.c[k];
+    return r;
+  }
+  friend Lanes operator-(const Lanes& a, const Lanes& b) {
+    Lanes r;
+    for (int k = 0; k < chunks; ++k) r.c[k] = a.c[k] - b.c[k];
+    return r;
+  }
+  friend Lanes operator-(const Lanes& a) {
+    Lanes r;
+    for (int k = 0; k < chunks; ++k) r.c[k] = -a.c[k];
+    return r;
+  }
+  friend Lanes operator*(const Lanes& a, double b) {
+    Lanes r;
+    for (int k = 0; k < chunks; ++k) r.c[k] = a.c[k] * b;
+    return r;
+  }
+  friend Lanes operator*(double a, const Lanes& b) {
+    Lanes r;
+    for (int k = 0; k < chunks; ++k) r.c[k] = a * b.c[k];
+    return r;
+  }
+  Lanes& operator+=(const Lanes& b) {
+    for (int k = 0; k < chunks; ++k) c[k] += b.c[k];
+    return *this;
+  }
+  Lanes& operator-=(const Lanes& b) {
+    for (int k = 0; k < chunks; ++k) c[k] -= b.c[k];
+    return *this;
+  }
+  Lanes& operator*=(double b) {
+    for (int k = 0; k < chunks; ++k) c[k] *= b;
+    return *this;
+  }
 };
 }  // namespace detail
 
-template <int N>
+/// N derivative directions in chunks of W doubles (4: AVX2's width, the default; 8 for AVX-512).
+template <int N, int W = 4>
 struct Dual {
-  using Derivatives = typename detail::Lanes<N>::type;
+  using Derivatives = detail::Lanes<N, W>;
   double v = 0.0;      ///< the value
   Derivatives d{};     ///< d v / d p_i in lanes 0 .. N-1
 
@@ -179,20 +226,20 @@ struct Dual {
 
 /// The value of a double or a dual.
 inline double value_of(double x) { return x; }
-template <int N>
-double value_of(const Dual<N>& x) {
+template <int N, int W>
+double value_of(const Dual<N, W>& x) {
   return x.v;
 }
 
 }  // namespace marsatt
 
 namespace Eigen {
-template <int N>
-struct NumTraits<marsatt::Dual<N>> : GenericNumTraits<double> {
-  using Real = marsatt::Dual<N>;
-  using NonInteger = marsatt::Dual<N>;
-  using Nested = marsatt::Dual<N>;
-  using Literal = marsatt::Dual<N>;
+template <int N, int W>
+struct NumTraits<marsatt::Dual<N, W>> : GenericNumTraits<double> {
+  using Real = marsatt::Dual<N, W>;
+  using NonInteger = marsatt::Dual<N, W>;
+  using Nested = marsatt::Dual<N, W>;
+  using Literal = marsatt::Dual<N, W>;
   enum {
     IsComplex = 0,
     IsInteger = 0,
@@ -209,12 +256,12 @@ struct NumTraits<marsatt::Dual<N>> : GenericNumTraits<double> {
   static int digits10() { return std::numeric_limits<double>::digits10; }
 };
 // A double constant times a dual vector, without promoting the constant.
-template <int N, typename Op>
-struct ScalarBinaryOpTraits<marsatt::Dual<N>, double, Op> {
-  using ReturnType = marsatt::Dual<N>;
+template <int N, int W, typename Op>
+struct ScalarBinaryOpTraits<marsatt::Dual<N, W>, double, Op> {
+  using ReturnType = marsatt::Dual<N, W>;
 };
-template <int N, typename Op>
-struct ScalarBinaryOpTraits<double, marsatt::Dual<N>, Op> {
-  using ReturnType = marsatt::Dual<N>;
+template <int N, int W, typename Op>
+struct ScalarBinaryOpTraits<double, marsatt::Dual<N, W>, Op> {
+  using ReturnType = marsatt::Dual<N, W>;
 };
 }  // namespace Eigen

@@ -57,8 +57,13 @@ struct SensitivityResult {
 /// splitting exact, the slips) and why.
 void check_sensitivity_supported(const SimulationConfig& config, const IntegratorConfig& integrator);
 
-/// The outputs and their exact derivatives at every checkpoint of the run.
-SensitivityResult sensitivity(const SimulationConfig& config, const IntegratorConfig& integrator);
+/// The outputs and their exact derivatives at every checkpoint of the run. The dual run takes
+/// the machine's widest vectors (AVX-512 where it has them, else AVX2); widest = false takes
+/// AVX2's on every machine, the same bits (a test holds them to it).
+SensitivityResult sensitivity(const SimulationConfig& config, const IntegratorConfig& integrator, bool widest = true);
+
+/// The vectors the dual runs take on this machine: "AVX-512", "AVX2" or "baseline".
+std::string_view sensitivity_vectors();
 
 /// The same loop with double (no derivatives): the checkpoints' values, bit for bit those of
 /// simulate() with the same integrator (a test holds them to it).

@@ -25,7 +25,10 @@ using eq::Mat3T;
 using eq::StateT;
 using eq::Vec3T;
 using eq::Vec4T;
-using D = Dual<kSensitivityInputs>;
+// The dual number in AVX2's chunks of 4 (every machine, and CVODES), and in AVX-512's chunks of 8
+// for the machines that have it (dual.hpp: a chunk must be the vector unit's width).
+using D = Dual<kSensitivityInputs, 4>;
+using DWide = Dual<kSensitivityInputs, 8>;
 
 // Where each input sits in the dual's derivative vector.
 constexpr int kTheta = 0, kOmega = 3, kInertia = 6, kMisalignment = 9, kK = 12, kP = 13;
@@ -237,21 +240,30 @@ std::vector<CheckpointT<T>> run(const SimulationConfig& cfg, const Params<T>& p,
   return out;
 }
 
-// The dual runs, each in its own translation unit, cloned there for the widest vector unit the
-// machine has (MARSATT_WIDEST_VECTORS).
+// The dual runs, each in its own translation unit: D's cloned for AVX2 and the baseline
+// (MARSATT_DUAL_AVX2), DWide's compiled for AVX-512 (MARSATT_DUAL_AVX512) and called only where
+// the machine has it (wide_lanes()).
 std::vector<CheckpointT<D>> run_dual(const SimulationConfig& cfg, const Params<D>& p, RkStepper<D, false>& s);
 std::vector<CheckpointT<D>> run_dual(const SimulationConfig& cfg, const Params<D>& p, RkStepper<D, true>& s);
 std::vector<CheckpointT<D>> run_dual(const SimulationConfig& cfg, const Params<D>& p, SplitStepper<D>& s);
 std::vector<CheckpointT<D>> run_cvodes(const SimulationConfig& cfg, const CvodeSettings& s, const Params<D>& p);
 
-// GCC's target_clones picks one clone at load time: the 14 derivatives of each operation are
-// loops the compiler vectorises, 2 doubles wide on baseline x86-64, 4 with AVX2 and 8 with
-// AVX-512. flatten inlines the whole run into each clone; -ffp-contract=off (lib/CMakeLists.txt)
-// keeps every clone's results the same bits as the baseline's.
+// GCC's target_clones picks a clone at load time, target compiles for one instruction set; flatten
+// inlines the whole run into it, so that the dual's chunks stay in registers across operations.
+// -ffp-contract=off (lib/CMakeLists.txt) keeps every variant's results the baseline's bits.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-#define MARSATT_WIDEST_VECTORS __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"), flatten))
+#define MARSATT_DUAL_AVX2 __attribute__((target_clones("arch=x86-64-v3", "default"), flatten))
+#define MARSATT_DUAL_AVX512 __attribute__((target("arch=x86-64-v4"), flatten))
+#define MARSATT_HAS_WIDE_DUAL 1
+std::vector<CheckpointT<DWide>> run_dual(const SimulationConfig& cfg, const Params<DWide>& p, RkStepper<DWide, false>& s);
+std::vector<CheckpointT<DWide>> run_dual(const SimulationConfig& cfg, const Params<DWide>& p, RkStepper<DWide, true>& s);
+std::vector<CheckpointT<DWide>> run_dual(const SimulationConfig& cfg, const Params<DWide>& p, SplitStepper<DWide>& s);
 #else
-#define MARSATT_WIDEST_VECTORS
+#define MARSATT_DUAL_AVX2
+#define MARSATT_HAS_WIDE_DUAL 0
 #endif
+
+/// Whether this machine runs the AVX-512 dual runs (x86-64-v4: AVX-512 F, BW, CD, DQ and VL).
+bool wide_lanes();
 
 }  // namespace marsatt::sensitivity_detail
