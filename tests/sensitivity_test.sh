@@ -142,9 +142,21 @@ final = pt["checkpoints"][-1]["outputs"]["pointing_error_deg"]
 pe = [float(x["final_pointing_error_deg"]) for x in cases]
 assert abs(final["mc_sigma"] - statistics.stdev(pe)) <= 1e-9 * statistics.stdev(pe), (final["mc_sigma"], statistics.stdev(pe))
 assert abs(final["mc_mean"] - statistics.fmean(pe)) <= 1e-12 * abs(statistics.fmean(pe))
+# mc_mean_offset_sigmas = (mc_mean - nominal) / mc_sigma, wherever the Monte Carlo has a spread
+seen = 0
+for c in pt["checkpoints"]:
+    for name, out in c["outputs"].items():
+        if out["mc_sigma"] > 0:
+            want = (out["mc_mean"] - out["nominal"]) / out["mc_sigma"]
+            assert abs(out["mc_mean_offset_sigmas"] - want) <= 1e-12 * max(1.0, abs(want)), (name, out["mc_mean_offset_sigmas"], want)
+            seen += 1
+        else:
+            assert "mc_mean_offset_sigmas" not in out, name
+assert seen > 0
 PY
 "$bin" sweep "$tmp/spec.toml" --lincov > "$tmp/lc.txt" 2> /dev/null || fail "sweep --lincov"
 grep -q "LC/MC" "$tmp/lc.txt" || fail "the LinCov table has no LinCov/MC ratio column"
+grep -q "LC/MC   bias" "$tmp/lc.txt" || fail "the LinCov table has no bias column"
 grep -q "^LinCov .* s on 1 thread; Monte Carlo .* s on" "$tmp/lc.txt" || fail "the LinCov table lacks its times"
 
 # 5. What cannot be differentiated or linearised: one line, exit 2

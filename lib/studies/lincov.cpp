@@ -225,6 +225,15 @@ std::vector<MonteCarloCheckpoint> monte_carlo(const SweepSpec& spec, std::size_t
   return out;
 }
 
+namespace {
+// The Monte Carlo's mean less the nominal, in its standard deviations: the sample mean of a
+// linear output is the nominal to sigma / sqrt(n); curvature moves it by about half the second
+// derivative times the variance.
+double mean_offset(const MonteCarloCheckpoint& m, const LinCovCheckpoint& c, int i) {
+  return (m.mean[i] - c.nominal[i]) / m.sigma[i];
+}
+}  // namespace
+
 std::string lincov_text(const SweepSpec& spec, const LinCov& l, const std::vector<MonteCarloCheckpoint>* mc) {
   std::string o;
   const InputVector& s = l.input_sigma;
@@ -237,7 +246,7 @@ std::string lincov_text(const SweepSpec& spec, const LinCov& l, const std::vecto
     o += fmt::format("\n{}\n", c.final ? fmt::format("t = {} s, the end ({} mode)", c.t, mode_name(c.mode))
                                         : fmt::format("t = {} s, the end of a {} interval", c.t, mode_name(c.mode)));
     o += fmt::format("  {:<19}{:>11}{:>11}{:>11}", "output", "nominal", "LinCov 1s", "LinCov 3s");
-    if (mc != nullptr) o += fmt::format("{:>11}{:>11}{:>8}", "MC 1s", "MC 3s", "LC/MC");
+    if (mc != nullptr) o += fmt::format("{:>11}{:>11}{:>8}{:>7}", "MC 1s", "MC 3s", "LC/MC", "bias");
     o += "   largest shares of the variance\n";
     for (int i = 0; i < kSensitivityOutputs; ++i) {
       const bool flagged = i == 12 && !c.pointing_error_linear;
@@ -245,7 +254,8 @@ std::string lincov_text(const SweepSpec& spec, const LinCov& l, const std::vecto
                        c.nominal[i], c.sigma[i], 3.0 * c.sigma[i]);
       if (mc != nullptr) {
         const double m = (*mc)[k].sigma[i];
-        o += fmt::format("{:>11.3e}{:>11.3e}{:>8}", m, 3.0 * m, m > 0.0 ? fmt::format("{:.3f}", c.sigma[i] / m) : "-");
+        o += fmt::format("{:>11.3e}{:>11.3e}{:>8}{:>7}", m, 3.0 * m, m > 0.0 ? fmt::format("{:.3f}", c.sigma[i] / m) : "-",
+                         m > 0.0 ? fmt::format("{:.2f}", mean_offset((*mc)[k], c, i)) : "-");
       }
       // the inputs with the three largest shares
       std::array<int, kSensitivityInputs> order{};
@@ -266,8 +276,9 @@ std::string lincov_text(const SweepSpec& spec, const LinCov& l, const std::vecto
          "tenth of its nominal size\n";
   if (mc != nullptr)
     o += fmt::format("{}MC: {} dispersed cases of this point (sample standard deviations; sigma_BN and sigma_BR in the MRP "
-                     "set nearer the nominal's); 3s = 3 x 1s\n",
-                     any_flagged ? "" : "\n", spec.cases);
+                     "set nearer the nominal's); 3s = 3 x 1s; bias = (MC mean - nominal) / MC 1s: within about "
+                     "3/sqrt(cases) = {:.2f} for a linear output, beyond it the response's curvature\n",
+                     any_flagged ? "" : "\n", spec.cases, 3.0 / std::sqrt(static_cast<double>(spec.cases)));
   return o;
 }
 
@@ -296,6 +307,7 @@ nlohmann::ordered_json lincov_json(const SweepSpec& spec, const LinCov& l, const
         oj["mc_mean"] = (*mc)[k].mean[i];
         oj["mc_sigma"] = (*mc)[k].sigma[i];
         oj["mc_3sigma"] = 3.0 * (*mc)[k].sigma[i];
+        if ((*mc)[k].sigma[i] > 0.0) oj["mc_mean_offset_sigmas"] = mean_offset((*mc)[k], c, i);
       }
       nlohmann::ordered_json share = nlohmann::ordered_json::object();
       for (int q = 0; q < kSensitivityInputs; ++q) share[std::string(sensitivity_inputs()[q].name)] = c.share(i, q);
