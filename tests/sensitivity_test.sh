@@ -164,8 +164,10 @@ expect_rc=2
 expect_error "arkode" "sensitivity: integrator.kind: sensitivities are taken through rk4, erk, splitting (lp2, lp4) and cvode" \
   sensitivity --integrator arkode
 expect_error "splitting exact" "exact's Euler-Poinsot flow" sensitivity --integrator splitting --method exact
-expect_error "continuous control" "take sampled control" sensitivity --integrator rk4 --control continuous
-expect_error "cvode, continuous control" "sensitivities through cvode take sampled control" \
+expect_error "splitting, continuous control" "splitting takes sampled control only" \
+  sensitivity --integrator splitting --control continuous
+# a run that cannot be differentiated where it goes: exit 1 (a failed run), with its one line
+expect_rc=1 expect_error "cvode, continuous control, past 180 degrees" "the tracking error passes 180 degrees at t = 4379" \
   sensitivity --integrator cvode --control continuous
 sed 's/^sigma_BN0_sigma_deg = 1.0/sigma_BN0 = "uniform"/' "$tmp/spec.toml" > "$tmp/uniform.toml"
 expect_error "uniform attitude" "lincov: sweep.dispersion.sigma_BN0: a uniformly random attitude is not a linear neighbourhood" \

@@ -49,6 +49,23 @@ SimulationConfig tilted_body() {
   return cfg;
 }
 
+// The mission with the PD law inside the right-hand side (simulate()'s continuous control).
+SimulationConfig continuous(SimulationConfig cfg) {
+  cfg.timing = ControlTiming::continuous;
+  return cfg;
+}
+
+// Continuous control from a fast spin: the tracking error passes 180 degrees inside the step from
+// 10 to 11 s (the pointing error 179.98 degrees at 10 s, 177.6 at 11 s), where the law follows its
+// quaternion branch until the step ends.
+SimulationConfig spin_through_180() {
+  SimulationConfig cfg = continuous(SimulationConfig{});
+  cfg.fixed_mode = Mode::sun;
+  cfg.final_time_s = 120.0;
+  cfg.x0.tail<3>() = Vec3(0.0, 0.05, 0.3);
+  return cfg;
+}
+
 // The run with the inputs p applied, by the definitions of sensitivity.hpp written out here.
 SimulationConfig perturbed(const SimulationConfig& base, int input, double p) {
   SimulationConfig cfg = base;
@@ -108,9 +125,11 @@ double step_of(int input) { return input >= 3 && input < 6 ? 1e-6 : 1e-4; }
 // the difference: 1e-10 of the outputs' scale bounds it (measured: below 1e-13).
 TEST_CASE("the double loop is simulate() to the bit at every checkpoint, and the dual's values are its values",
           "[sensitivity]") {
-  for (const SimulationConfig& cfg : {SimulationConfig{}, tilted_body()}) {
+  for (const SimulationConfig& cfg : {SimulationConfig{}, tilted_body(), continuous(SimulationConfig{}),
+                                      continuous(tilted_body()), spin_through_180()}) {
     for (const IntegratorConfig& ic : differentiable()) {
-      INFO(ic.label());
+      if (cfg.timing == ControlTiming::continuous && ic.kind == IntegratorKind::splitting) continue;
+      INFO(ic.label() << (cfg.timing == ControlTiming::continuous ? ", continuous control" : ""));
       const std::vector<Checkpoint> loop = checkpoint_values(cfg, ic), sim = simulated(cfg, ic);
       const SensitivityResult dual = sensitivity(cfg, ic);
       REQUIRE(loop.size() == sim.size());
@@ -151,9 +170,11 @@ TEST_CASE("the dual in AVX-512's chunks of 8 gives the bits of AVX2's chunks of 
 
 TEST_CASE("every derivative equals Richardson-extrapolated central differences of simulate()", "[sensitivity]") {
   SimulationConfig mission;
-  for (const SimulationConfig& cfg : {mission, tilted_body()}) {
+  for (const SimulationConfig& cfg : {mission, tilted_body(), continuous(mission), continuous(tilted_body())}) {
     for (const IntegratorConfig& ic : {integrator(IntegratorKind::rk4), integrator(IntegratorKind::erk, "verner6"),
                                        integrator(IntegratorKind::splitting, "lp2")}) {
+      if (cfg.timing == ControlTiming::continuous && ic.kind == IntegratorKind::splitting) continue;
+      INFO((cfg.timing == ControlTiming::continuous ? "continuous control" : "sampled control"));
       const SensitivityResult s = sensitivity(cfg, ic);
       for (int j = 0; j < kSensitivityInputs; ++j) {
         const Difference fd = central_difference(cfg, ic, j, step_of(j));
@@ -178,7 +199,10 @@ TEST_CASE("sensitivities refuse what they cannot differentiate, naming it", "[se
   CHECK_THROWS_WITH(sensitivity(cfg, integrator(IntegratorKind::arkode)), Catch::Contains("arkode is not one of them"));
   CHECK_THROWS_WITH(sensitivity(cfg, integrator(IntegratorKind::splitting, "exact")), Catch::Contains("lp2 or lp4"));
   cfg.timing = ControlTiming::continuous;
-  CHECK_THROWS_WITH(sensitivity(cfg, integrator(IntegratorKind::rk4)), Catch::Contains("sampled control"));
+  CHECK_THROWS_WITH(sensitivity(cfg, integrator(IntegratorKind::splitting, "lp2")),
+                    Catch::Contains("sensitivities through splitting take sampled control"));
+  // the mission's tracking error passes 180 degrees at 4379 s under continuous control
+  CHECK_THROWS_WITH(sensitivity(cfg, integrator(IntegratorKind::cvode)), Catch::Contains("passes 180 degrees at t = 4379"));
   cfg = SimulationConfig{};
   cfg.sigma_BR_by_subtraction = true;
   CHECK_THROWS_WITH(sensitivity(cfg, integrator(IntegratorKind::rk4)), Catch::Contains("slips"));
@@ -301,4 +325,42 @@ TEST_CASE("CVODES' forward sensitivities converge to the dual number's as the to
   INFO("cvode against rk4 dt = 0.05 s: " << loose << " at rtol 1e-10, " << tight << " at rtol 1e-12");
   CHECK(tight < 1e-4);          // measured 3.1e-5
   CHECK(loose > 10.0 * tight);  // measured 60x: the tolerance, not a modelling difference
+}
+
+TEST_CASE("CVODES' forward sensitivities on continuous control: the dual rk4's converge to them as dt falls",
+          "[sensitivity][cvodes]") {
+  // The PD law inside the right-hand side: CVODES' sensitivity right-hand side is the dual law's;
+  // the two mode changes in 3100 s are located roots, which the sensitivities pass unchanged (their
+  // times depend on t alone); the MRP switches are roots with their jump. rk4 changes mode at the
+  // end of a step, up to dt late, so its exact discrete derivatives differ from the continuous ones
+  // by its step: the difference must fall with dt (measured 9.4e-4 at 0.02 s, 7.6e-5 at 0.005 s,
+  // the same at rtol 1e-8 and 1e-11: CVODES' own error is far below). The error is taken per
+  // input, relative to that input's largest derivative over the outputs and checkpoints.
+  SimulationConfig cfg = continuous(SimulationConfig{});
+  cfg.final_time_s = 3100.0;
+  IntegratorConfig cv = integrator(IntegratorKind::cvode);
+  cv.cvode.rtol = 1e-10;
+  const SensitivityResult c = sensitivity(cfg, cv);
+  REQUIRE(c.checkpoints.size() == 3);  // sun, nadir, gmo
+  auto difference_at = [&](double dt) {
+    IntegratorConfig rk = integrator(IntegratorKind::rk4);
+    rk.rk4.dt_s = dt;
+    const SensitivityResult r = sensitivity(cfg, rk);
+    REQUIRE(r.checkpoints.size() == c.checkpoints.size());
+    double worst = 0.0;
+    for (int j = 0; j < kSensitivityInputs; ++j) {
+      double scale = 0.0;
+      for (const Checkpoint& k : r.checkpoints) scale = std::max(scale, k.jacobian.col(j).cwiseAbs().maxCoeff());
+      for (std::size_t k = 0; k < c.checkpoints.size(); ++k) {
+        CHECK(c.checkpoints[k].t == r.checkpoints[k].t);
+        if (scale > 0.0)
+          worst = std::max(worst, (c.checkpoints[k].jacobian.col(j) - r.checkpoints[k].jacobian.col(j)).cwiseAbs().maxCoeff() / scale);
+      }
+    }
+    return worst;
+  };
+  const double coarse = difference_at(0.02), fine = difference_at(0.005);
+  INFO("cvode against the dual rk4, continuous control: " << coarse << " at dt = 0.02 s, " << fine << " at 0.005 s");
+  CHECK(fine < 2e-4);
+  CHECK(coarse > 4.0 * fine);  // rk4's step, converging to CVODES' continuous derivatives
 }

@@ -174,8 +174,9 @@ void check_sensitivity_supported(const SimulationConfig& cfg, const IntegratorCo
                          "functions) is not written for the dual number");
   if (ic.kind == IntegratorKind::rk4 && ic.rk4.switch_in_stages)
     throw InvalidSetting("integrator.switch_mrp_in_stages", "sensitivities are not taken through validate's slips");
-  if (cfg.timing != ControlTiming::sampled)
-    throw InvalidSetting("control.timing", "sensitivities through " + kind + " take sampled control");
+  if (cfg.timing != ControlTiming::sampled && ic.kind == IntegratorKind::splitting)
+    throw InvalidSetting("control.timing", "sensitivities through splitting take sampled control (rk4, erk and cvode "
+                                           "take continuous control too)");
   if (cfg.sigma_BR_by_subtraction || cfg.segment_handoff_s > 0.0)
     throw InvalidSetting(cfg.sigma_BR_by_subtraction ? "control.sigma_BR" : "control.segment_handoff_s",
                          "sensitivities are not taken through validate's slips");

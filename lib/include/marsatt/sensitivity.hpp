@@ -1,8 +1,10 @@
 #pragma once
-// Exact discrete sensitivities of a sampled-control run: the derivatives of what rk4, erk or
-// splitting (lp2, lp4) compute, taken by a dual number (dual.hpp) through the same equations
-// (equations.hpp) and the same steps. For an explicit RK scheme this equals integrating the
-// variational equations with that scheme; for the splitting it is the tangent map of its steps.
+// Exact discrete sensitivities of a run: the derivatives of what rk4, erk or splitting (lp2, lp4)
+// compute, taken by a dual number (dual.hpp) through the same equations (equations.hpp) and the
+// same steps, with sampled or (rk4, erk) continuous control. For an explicit RK scheme this
+// equals integrating the variational equations with that scheme; for the splitting it is the
+// tangent map of its steps. cvode's are CVODES' forward sensitivities, whose right-hand side is
+// the dual number's.
 #include <array>
 #include <string_view>
 #include <vector>
@@ -52,9 +54,11 @@ struct SensitivityResult {
   PdGains gains;  ///< the nominal gains the relative K and P scale
 };
 
-/// Whether the run can be differentiated: sampled control, rk4, erk or splitting lp2/lp4, no
-/// validate slip. Throws InvalidSetting naming what cannot (cvode, arkode, continuous control,
-/// splitting exact, the slips) and why.
+/// Whether the run can be differentiated: rk4, erk or cvode (CVODES) with sampled or continuous
+/// control, splitting lp2/lp4 with sampled control, no validate slip. Throws InvalidSetting naming
+/// what cannot (arkode, splitting exact or with continuous control, the slips) and why. With
+/// continuous control, cvode also refuses, when it happens, a tracking error passing 180 degrees
+/// (the law's branch event).
 void check_sensitivity_supported(const SimulationConfig& config, const IntegratorConfig& integrator);
 
 /// The outputs and their exact derivatives at every checkpoint of the run. The dual run takes

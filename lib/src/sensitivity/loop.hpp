@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "../integrators/erk_step.hpp"
@@ -17,6 +18,7 @@
 #include "marsatt/equations.hpp"
 #include "marsatt/integrators.hpp"
 #include "marsatt/kinematics.hpp"
+#include "marsatt/mission.hpp"
 #include "marsatt/sensitivity.hpp"
 
 namespace marsatt::sensitivity_detail {
@@ -64,13 +66,35 @@ class RkStepper {
       table_ = load_butcher_table(ic.erk.method);
     }
   }
-  void reset(const StateT<T>& x0) { x_ = x0; }
+  static constexpr bool takes_law = true;
+  void reset(const StateT<T>& x0) {
+    x_ = x0;
+    t_ = 0.0;
+  }
   const StateT<T>& state() const { return x_; }
 
+  /// Sampled control: u held from t0 to t_end.
   void advance(const Vec3T<T>& u, double t0, double t_end) {
     const auto f = [this, &u](double, const StateT<T>& y) {
       return eq::rigid_body_rate<T>(body_.inertia, body_.inertia_inv, body_.diagonal, y, u);
     };
+    steps(f, t0, t_end, [](double, const StateT<T>&) {});
+  }
+  /// Continuous control (FixedStepIntegrator with a law): u = law.torque(t, x) at every stage,
+  /// the law updated after each step, from the stepper's time to t_end.
+  template <class Law>
+  void advance_law(Law& law, double t_end) {
+    const auto f = [this, &law](double t, const StateT<T>& y) {
+      return eq::rigid_body_rate<T>(body_.inertia, body_.inertia_inv, body_.diagonal, y, law.torque(t, y));
+    };
+    steps(f, t_, t_end, [&law](double t, const StateT<T>& x) { law.update(t, x); });
+    t_ = std::max(t_, t_end);
+  }
+  double time() const { return t_; }
+
+ private:
+  template <class F, class After>
+  void steps(const F& f, double t0, double t_end, const After& after_step) {
     const StepPlan plan = StepPlan::of(t_end - t0, dt_);
     double t = t0;
     for (long long k = 0; k < plan.steps(); ++k) {
@@ -92,7 +116,9 @@ class RkStepper {
       t = plan.end_of(k, t0, dt_, t_end);
       if (switch_mrp_ && eq::beyond_short_set<T>(x_.template head<3>()))
         x_.template head<3>() = eq::mrp_shadow<T>(x_.template head<3>());
+      after_step(t, x_);
     }
+    t_ = t;
   }
 
  private:
@@ -102,6 +128,7 @@ class RkStepper {
   ButcherTable table_, scaled_;
   double scaled_h_ = 0.0;
   StateT<T> x_;
+  double t_ = 0.0;
 };
 
 // splitting lp2 and lp4 as SplittingIntegrator::advance runs them in a sampled loop: the
@@ -119,6 +146,7 @@ class SplitStepper {
         axes_(axes),
         through_BP_(through_BP),
         q_BP_(eq::dcm_to_quat<T>(dcm_BP)) {}
+  static constexpr bool takes_law = false;
   void reset(const StateT<T>& x0) {
     x_ = x0;
     carried_ = false;
@@ -196,10 +224,115 @@ inline std::string at_time(double t) {
   return buf;
 }
 
+// Continuous control in T (simulation.cpp's ContinuousPd): u inside the right-hand side; the mode
+// and the quaternion branch of B/R are the law's state, updated after each step (fixed-step) or
+// at each event (CVODES), from the values. Between updates sigma_BR follows that branch, so the
+// torque is smooth. The gains are T (their derivatives), the frames double.
+template <class T>
+class ContinuousLawT {
+ public:
+  ContinuousLawT(const SimulationConfig& cfg, const T& K, const T& P) : cfg_(cfg), modes_(cfg.rules), K_(K), P_(P) {}
+
+  Mode mode() const { return mode_; }
+  Reference reference(const MissionGeometry::At& geo) const { return cfg_.geometry.reference(mode_, geo); }
+
+  /// The tracking error on the current branch (sigma_BR may leave the short set until an update).
+  eq::TrackingErrorT<T> branch_error(const Reference& ref, const StateT<T>& x) const {
+    const Mat3T<T> dcm_BN = eq::mrp_to_dcm<T>(x.template head<3>());
+    Vec4T<T> b = eq::dcm_to_quat<T>(Mat3T<T>(dcm_BN * ref.dcm_RN.transpose()));
+    if (dot_of_values(b) < 0.0) b = -b;  // the branch: a choice made on the values
+    return {b.template tail<3>() / (1.0 + b[0]), x.template tail<3>() - dcm_BN * ref.omega_RN_N};
+  }
+  Vec3T<T> torque(double t, const StateT<T>& x) const {
+    switch (cfg_.law) {
+      case ControlLaw::pd: return eq::pd_torque<T>(K_, P_, branch_error(reference(cfg_.geometry.at(t)), x));
+      case ControlLaw::none: return Vec3T<T>::Zero();
+      case ControlLaw::constant: return cfg_.constant_torque_B.cast<T>();
+    }
+    return Vec3T<T>::Zero();
+  }
+  /// The law's events (ContinuousPd::event_functions): the two mode switching functions, then
+  /// beta0 of the branch, which crosses 0 where the principal angle of B/R passes 180 degrees.
+  static constexpr int kEvents = 3;
+  void event_functions(double t, const StateT<T>& x, double* g) const {
+    const MissionGeometry::At geo = cfg_.geometry.at(t);
+    if (cfg_.fixed_mode) {
+      g[0] = g[1] = 1.0;
+    } else {
+      modes_.switching_functions(geo, g);
+    }
+    const Mat3T<T> dcm_BN = eq::mrp_to_dcm<T>(x.template head<3>());
+    Vec4T<T> b = eq::dcm_to_quat<T>(Mat3T<T>(dcm_BN * reference(geo).dcm_RN.transpose()));
+    if (dot_of_values(b) < 0.0) b = -b;
+    g[2] = value_of(b[0]);
+  }
+  void update(double t, const StateT<T>& x) {
+    const MissionGeometry::At geo = cfg_.geometry.at(t);
+    mode_ = cfg_.fixed_mode ? *cfg_.fixed_mode : modes_.select(geo);
+    const Vec4T<T> b = eq::dcm_to_quat<T>(Mat3T<T>(eq::mrp_to_dcm<T>(x.template head<3>()) * reference(geo).dcm_RN.transpose()));
+    for (int i = 0; i < 4; ++i) branch_[i] = value_of(b[i]);
+  }
+
+ private:
+  double dot_of_values(const Vec4T<T>& b) const {
+    if constexpr (std::is_same_v<T, double>) {
+      return b.dot(branch_);
+    } else {
+      Vec4 v;
+      for (int i = 0; i < 4; ++i) v[i] = b[i].v;
+      return v.dot(branch_);
+    }
+  }
+  const SimulationConfig& cfg_;
+  ModeSelector modes_;
+  T K_, P_;
+  Mode mode_ = Mode::sun;
+  Vec4 branch_ = Vec4(1.0, 0.0, 0.0, 0.0);
+};
+
+// simulate()'s continuous loop in T: the stepper advanced from output time to output time with
+// the law inside, the samples' tracking error on the law's branch brought to the short set.
+template <class T, class Stepper>
+std::vector<CheckpointT<T>> run_continuous(const SimulationConfig& cfg, const Params<T>& p, Stepper& stepper,
+                                           ContinuousLawT<T>& law) {
+  stepper.reset(p.x0);
+  law.update(0.0, p.x0);
+  const double dt_out = cfg.output_interval_s, tf = cfg.final_time_s;
+  const auto n_out = static_cast<long long>(std::ceil(tf / dt_out - 1e-9));
+  std::vector<CheckpointT<T>> out;
+  CheckpointT<T> last;
+  bool any = false;
+  for (long long k = 0;; ++k) {
+    const double t = std::min(static_cast<double>(k) * dt_out, tf);
+    if (t > stepper.time()) stepper.advance_law(law, t);
+    const StateT<T>& x = stepper.state();
+    for (int i = 0; i < 6; ++i)
+      if (!std::isfinite(value_of(x[i])))
+        throw std::runtime_error(std::string(i < 3 ? "non-finite attitude sigma_BN" : "non-finite rate omega_BN_B") +
+                                 at_time(t));
+    const MissionGeometry::At geo = cfg.geometry.at(t);
+    const eq::TrackingErrorT<T> branch = law.branch_error(law.reference(geo), x);
+    const eq::TrackingErrorT<T> e{eq::mrp_short<T>(branch.sigma_BR), branch.omega_BR_B};
+    if (any && law.mode() != last.mode) out.push_back(last);
+    any = true;
+    last = {t, law.mode(), false, outputs_of<T>(x, e)};
+    if (k >= n_out) break;
+  }
+  last.final = true;
+  out.push_back(last);
+  return out;
+}
+
 // simulate()'s sampled loop (simulation.cpp) in T: the same instants, the same mode rules, the
 // same equations; the sweep's interval ends (sweep_runner.cpp's CaseMetrics) as checkpoints.
 template <class T, class Stepper>
 std::vector<CheckpointT<T>> run(const SimulationConfig& cfg, const Params<T>& p, Stepper& stepper) {
+  if constexpr (Stepper::takes_law) {
+    if (cfg.timing == ControlTiming::continuous) {
+      ContinuousLawT<T> law(cfg, p.K, p.P);
+      return run_continuous<T>(cfg, p, stepper, law);
+    }
+  }
   const ModeSelector modes(cfg.rules);
   const double tc = cfg.control_period_s, tf = cfg.final_time_s;
   const long long every = whole_multiple(cfg.output_interval_s, tc);
