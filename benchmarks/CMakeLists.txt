@@ -26,6 +26,13 @@ target_include_directories(study_exact_solution PRIVATE ${PROJECT_SOURCE_DIR}/te
 if(MARSATT_BUILD_TESTS)
   add_test(NAME study_quick_dir COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/quick)
   set_tests_properties(study_quick_dir PROPERTIES FIXTURES_SETUP quickdir)
+  # The sensitivity and LinCov studies' CSV columns against their definitions (check_columns.py)
+  if(Python3_EXECUTABLE)
+    add_test(NAME study_columns COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_columns.py
+                                        ${CMAKE_CURRENT_BINARY_DIR}/quick)
+    set_tests_properties(study_sensitivity_cost_quick study_lincov_study_quick PROPERTIES FIXTURES_SETUP studycsv)
+    set_tests_properties(study_columns PROPERTIES FIXTURES_REQUIRED "quickdir;studycsv")
+  endif()
 endif()
 
 # Start-up: a paired whole-process timer and its hello-world baseline (benchmarks/startup.sh).

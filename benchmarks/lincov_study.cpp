@@ -3,6 +3,7 @@
 // ratio of the two 3 sigma per output and checkpoint, each output's integration error (rk4 dt = 1
 // s against erk fehlberg8 dt = 1/8 s, the same sampled control), and the error budget at x1.
 // Writes docs/results/lincov.{csv,md}, lincov_ratio.png and lincov_budget.png.
+#include <cmath>
 #include <map>
 #include <thread>
 
@@ -65,7 +66,7 @@ int main(int argc, char** argv) try {
   truth.erk.dt_s = 0.125;
   const std::vector<Checkpoint> mine = outputs_with(s0, s0.integrator_config()), ref = outputs_with(s0, truth);
 
-  std::string csv = "scale,t,mode,output,nominal,integration_error,lincov_sigma,mc_sigma,ratio_3sigma,mc_mean_offset_sigmas,resolved,linear\n";
+  std::string csv = "scale,t,mode,output,nominal,integration_error,lincov_sigma,mc_mean,mc_sigma,ratio_3sigma,mc_mean_offset_sigmas,resolved,linear\n";
   std::string md, md_notes;
   std::string budget_csv = "t,output";
   for (const SensitivityName& n : sensitivity_inputs()) budget_csv += fmt::format(",{}", n.name);
@@ -99,16 +100,22 @@ int main(int argc, char** argv) try {
         // A linear response leaves the mean at the nominal (to the sample's 1/sqrt(n) sigma); a
         // curved one moves it by about half the curvature times the variance.
         const double offset = mc[k].sigma[i] > 0.0 ? (mc[k].mean[i] - c.nominal[i]) / mc[k].sigma[i] : std::nan("");
-        csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", scale, c.t, mode_name(c.mode),
-                           sensitivity_outputs()[i].name, c.nominal[i], err, c.sigma[i], mc[k].sigma[i], ratio, offset,
-                           resolved ? 1 : 0, linear ? 1 : 0);
+        csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", scale, c.t, mode_name(c.mode),
+                           sensitivity_outputs()[i].name, c.nominal[i], err, c.sigma[i], mc[k].mean[i], mc[k].sigma[i],
+                           ratio, offset, resolved ? 1 : 0, linear ? 1 : 0);
         if (scale == 0.1) ratio_small[{k, i}] = ratio;
         if (scale == 1.0 && resolved) {
           ++resolved_count;
           if (std::abs(ratio - 1.0) <= 0.1) ++within;
-          else outside.push_back(fmt::format("{} at {} s ({:.3f}{}, its Monte Carlo mean {:.2f} sigma off the nominal; {:.3f} at x0.1)",
-                                             sensitivity_outputs()[i].name, c.t, ratio, linear ? "" : ", flagged nonlinear",
-                                             offset, ratio_small[{k, i}]));
+          else {
+            // If the excess variance at x1 is second order in the inputs, it falls 100x at x0.1 while
+            // LinCov's falls 10x: the ratio there would be 1 / sqrt(1 + (ratio^-2 - 1) / 100).
+            const double second_order = 1.0 / std::sqrt(1.0 + (1.0 / (ratio * ratio) - 1.0) / 100.0);
+            outside.push_back(fmt::format("{} at {} s ({:.3f}{}, its Monte Carlo mean {:.2f} sigma off the nominal; {:.3f} "
+                                          "at x0.1, where second order alone would give {:.3f})",
+                                          sensitivity_outputs()[i].name, c.t, ratio, linear ? "" : ", flagged nonlinear",
+                                          offset, ratio_small[{k, i}], second_order));
+          }
         }
         if (scale == 1.0 && c.final) {
           budget_csv += fmt::format("{},{}", c.t, sensitivity_outputs()[i].name);

@@ -1,7 +1,7 @@
-// Exact discrete sensitivities: the sampled-control loop of simulate() (sensitivity/loop.hpp),
-// run with Dual<14> for the derivatives (each method's dual run in its own translation unit under
-// sensitivity/) and with double, here, as the check that it is the same loop (checkpoint_values()
-// equals simulate() bit for bit).
+// Exact discrete sensitivities: simulate()'s loops for sampled and continuous control
+// (sensitivity/loop.hpp), run with Dual<14, W> for the derivatives (each method's dual run in its
+// own translation unit under sensitivity/) and with double, here, as the check that they are the
+// same loops (checkpoint_values() equals simulate() bit for bit).
 #include "marsatt/sensitivity.hpp"
 
 #include <tuple>

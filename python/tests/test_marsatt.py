@@ -375,6 +375,22 @@ def test_sensitivity_arrays_are_the_cli_document():
     assert r["integrator"] == j["integrator"] and r["gains"] == j["gains"]
 
 
+def test_sensitivity_with_the_law_in_the_right_hand_side_is_the_cli_document(tmp_path):
+    # rk4 with stagewise control and cvode with continuous control: the PD law inside the
+    # right-hand side, differentiated through it (its derivatives are not the sampled run's)
+    sampled = marsatt.sensitivity()
+    for integrator, timing in (("rk4", "stagewise"), ("cvode", "continuous")):
+        sc = tmp_path / f"{timing}.toml"
+        sc.write_text(f'[simulation]\nfinal_time_s = 3000.0\n[integrator]\nkind = "{integrator}"\n'
+                      f'[control]\ntiming = "{timing}"\n')
+        r = marsatt.sensitivity(scenario=marsatt.load_scenario(str(sc)))
+        j = json.loads(cli("sensitivity", str(sc), "--json").stdout)
+        assert list(r["t"]) == [c["t"] for c in j["checkpoints"]] == [1917.0, 3000.0]
+        for k, c in enumerate(j["checkpoints"]):
+            assert r["jacobian"][k].tolist() == c["jacobian"]
+        assert r["jacobian"][0].tolist() != sampled["jacobian"][0].tolist()
+
+
 def test_sensitivity_refusals_are_the_cli_message():
     with pytest.raises(ValueError, match="sensitivities are taken through rk4, erk, splitting"):
         marsatt.sensitivity(integrator="arkode")

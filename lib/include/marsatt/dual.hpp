@@ -1,12 +1,13 @@
 #pragma once
 // A forward-mode dual number with N derivative directions, for exact derivatives through the
-// equations of equations.hpp: the value is computed with the same operations in the same order as
-// with double (so its bits are double's), the derivatives by the chain rule alongside.
+// equations of equations.hpp: each operation computes the value as double does (Eigen's
+// reductions aside, which sum a custom type in another order: the values agree to rounding), and
+// the derivatives by the chain rule alongside.
 //
 // Why not Eigen's AutoDiffScalar<Matrix<double, N, 1>>: benchmarks/dual_speed runs both through the
 // same templates. AutoDiffScalar gets the Jacobian of the round trip sigma -> [BN] -> Shepperd's
-// quaternion -> sigma (the identity) wrong by 0.91, and takes 1.36x as long on the rigid body's
-// right-hand sides, where both agree; see docs/sensitivity.md.
+// quaternion -> sigma (the identity) wrong by 0.91, and takes 1.5x (AVX2) to 2.9x (AVX-512) as
+// long on the rigid body's right-hand sides, where both agree; see docs/sensitivity.md.
 #include <array>
 #include <cmath>
 
