@@ -327,40 +327,47 @@ TEST_CASE("CVODES' forward sensitivities converge to the dual number's as the to
   CHECK(loose > 10.0 * tight);  // measured 60x: the tolerance, not a modelling difference
 }
 
-TEST_CASE("CVODES' forward sensitivities on continuous control: the dual rk4's converge to them as dt falls",
+TEST_CASE("CVODES' forward sensitivities on continuous control: the dual rk4's in one mode, cvode's own differences across modes",
           "[sensitivity][cvodes]") {
-  // The PD law inside the right-hand side: CVODES' sensitivity right-hand side is the dual law's;
-  // the two mode changes in 3100 s are located roots, which the sensitivities pass unchanged (their
-  // times depend on t alone); the MRP switches are roots with their jump. rk4 changes mode at the
-  // end of a step, up to dt late, so its exact discrete derivatives differ from the continuous ones
-  // by its step: the difference must fall with dt (measured 9.4e-4 at 0.02 s, 7.6e-5 at 0.005 s,
-  // the same at rtol 1e-8 and 1e-11: CVODES' own error is far below). The error is taken per
-  // input, relative to that input's largest derivative over the outputs and checkpoints.
-  SimulationConfig cfg = continuous(SimulationConfig{});
-  cfg.final_time_s = 3100.0;
+  // The PD law inside the right-hand side: CVODES' sensitivity right-hand side is the dual law's.
+  // In one mode (nadir, 1500 s) the dual rk4 at dt = 0.02 s is exact to its truncation, far
+  // below the difference checked (measured 5e-9 per input, relative to its largest derivative).
+  SimulationConfig one_mode = continuous(SimulationConfig{});
+  one_mode.fixed_mode = Mode::nadir;
+  one_mode.final_time_s = 1500.0;
   IntegratorConfig cv = integrator(IntegratorKind::cvode);
-  cv.cvode.rtol = 1e-10;
-  const SensitivityResult c = sensitivity(cfg, cv);
-  REQUIRE(c.checkpoints.size() == 3);  // sun, nadir, gmo
-  auto difference_at = [&](double dt) {
-    IntegratorConfig rk = integrator(IntegratorKind::rk4);
-    rk.rk4.dt_s = dt;
-    const SensitivityResult r = sensitivity(cfg, rk);
-    REQUIRE(r.checkpoints.size() == c.checkpoints.size());
-    double worst = 0.0;
-    for (int j = 0; j < kSensitivityInputs; ++j) {
-      double scale = 0.0;
-      for (const Checkpoint& k : r.checkpoints) scale = std::max(scale, k.jacobian.col(j).cwiseAbs().maxCoeff());
-      for (std::size_t k = 0; k < c.checkpoints.size(); ++k) {
-        CHECK(c.checkpoints[k].t == r.checkpoints[k].t);
-        if (scale > 0.0)
-          worst = std::max(worst, (c.checkpoints[k].jacobian.col(j) - r.checkpoints[k].jacobian.col(j)).cwiseAbs().maxCoeff() / scale);
+  cv.cvode.rtol = 1e-11;
+  IntegratorConfig rk = integrator(IntegratorKind::rk4);
+  rk.rk4.dt_s = 0.02;
+  const SensitivityResult c = sensitivity(one_mode, cv), r = sensitivity(one_mode, rk);
+  REQUIRE(c.checkpoints.size() == 1);
+  for (int j = 0; j < kSensitivityInputs; ++j) {
+    const double scale = r.checkpoints[0].jacobian.col(j).cwiseAbs().maxCoeff();
+    INFO(sensitivity_inputs()[j].name);
+    CHECK((c.checkpoints[0].jacobian.col(j) - r.checkpoints[0].jacobian.col(j)).cwiseAbs().maxCoeff() <= 1e-6 * scale);
+  }
+  // Across the mission's mode changes (two in 3100 s: located roots whose times depend on t
+  // alone, which the sensitivities pass unchanged) and its MRP switches, against Richardson
+  // differences of cvode's own runs (simulate(), rtol 1e-12), held to the same bound as the rk4
+  // differences above. rk4 would not do here: it changes mode at a step end, up to dt late, so
+  // its derivatives differ from the continuous ones by an amount that does not fall steadily with dt.
+  SimulationConfig mission = continuous(SimulationConfig{});
+  mission.final_time_s = 3100.0;
+  IntegratorConfig tight = cv;
+  tight.cvode.rtol = 1e-12;
+  const SensitivityResult s = sensitivity(mission, tight);
+  REQUIRE(s.checkpoints.size() == 3);  // sun, nadir, gmo
+  for (int j : {3, 6, 12}) {  // omega_BN_B0_1, inertia_rel_1, K_rel
+    const Difference fd = central_difference(mission, tight, j, step_of(j));
+    REQUIRE(fd.richardson.size() == s.checkpoints.size());
+    for (std::size_t k = 0; k < s.checkpoints.size(); ++k)
+      for (int i = 0; i < kSensitivityOutputs; ++i) {
+        const double exact = s.checkpoints[k].jacobian(i, j), d = fd.richardson[k][i];
+        // the extrapolation's error, and rounding (as the rk4 test: 1e-12 of the output over the step)
+        const double tol = 4.0 * fd.error[k][i] + 1e-12 * (1.0 + std::abs(s.checkpoints[k].value[i])) / step_of(j);
+        if (!(std::abs(exact - d) <= tol))
+          FAIL_CHECK("t=" << s.checkpoints[k].t << " d " << sensitivity_outputs()[i].name << " / d "
+                          << sensitivity_inputs()[j].name << ": CVODES " << exact << ", differences " << d << " +- " << tol);
       }
-    }
-    return worst;
-  };
-  const double coarse = difference_at(0.02), fine = difference_at(0.005);
-  INFO("cvode against the dual rk4, continuous control: " << coarse << " at dt = 0.02 s, " << fine << " at 0.005 s");
-  CHECK(fine < 2e-4);
-  CHECK(coarse > 4.0 * fine);  // rk4's step, converging to CVODES' continuous derivatives
+  }
 }
