@@ -103,13 +103,7 @@ class CvodesStepper {
       started_ = true;
     }
     while (t_ < t_end) {
-      check(CVodeSetStopTime(mem_, t_end), "CVodeSetStopTime");
-      const int flag = CVode(mem_, t_end, y_, &t_, CV_NORMAL);
-      if (latched_) std::rethrow_exception(latched_);
-      if (flag < 0) throw CvodeError(flag_name(flag), t_, "CVode");
-      check(CVodeGetSens(mem_, &t_, yS_), "CVodeGetSens");
-      x_ = stored();
-      if (flag == CV_ROOT_RETURN) {
+      if (step_to(t_end, &t_) == CV_ROOT_RETURN) {
         std::vector<int> found(static_cast<std::size_t>(n_roots_), 0);
         check(CVodeGetRootInfo(mem_, found.data()), "CVodeGetRootInfo");
         if (found.back() != 0)
@@ -135,13 +129,7 @@ class CvodesStepper {
     restart(t0);
     double t = t0;
     while (t < t_end) {
-      check(CVodeSetStopTime(mem_, t_end), "CVodeSetStopTime");
-      const int flag = CVode(mem_, t_end, y_, &t, CV_NORMAL);
-      if (latched_) std::rethrow_exception(latched_);
-      if (flag < 0) throw CvodeError(flag_name(flag), t, "CVode");
-      check(CVodeGetSens(mem_, &t, yS_), "CVodeGetSens");
-      x_ = stored();
-      if (flag == CV_ROOT_RETURN) {
+      if (step_to(t_end, &t) == CV_ROOT_RETURN) {
         switch_set(t);
         load(x_);
         restart(t);
@@ -150,6 +138,17 @@ class CvodesStepper {
   }
 
  private:
+  // One CVode call toward t_end (stopping there, or at a root): *t is where it stopped, x_ the
+  // state and sensitivities there; returns CVode's flag (CV_ROOT_RETURN at a root).
+  int step_to(double t_end, double* t) {
+    check(CVodeSetStopTime(mem_, t_end), "CVodeSetStopTime");
+    const int flag = CVode(mem_, t_end, y_, t, CV_NORMAL);
+    if (latched_) std::rethrow_exception(latched_);
+    if (flag < 0) throw CvodeError(flag_name(flag), *t, "CVode");
+    check(CVodeGetSens(mem_, t, yS_), "CVodeGetSens");
+    x_ = stored();
+    return flag;
+  }
   // The state and its sensitivities as one dual vector, and back.
   StateT<D> stored() const {
     StateT<D> x;
