@@ -18,7 +18,9 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # Position-independent code, so that the Python module can link the library; without semantic
 # interposition the calls inside the library stay direct.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-add_compile_options(-fno-semantic-interposition)
+if(NOT EMSCRIPTEN)
+  add_compile_options(-fno-semantic-interposition)
+endif()
 include(GNUInstallDirs)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
@@ -30,6 +32,17 @@ endif()
 if(MARSATT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The WebAssembly build (scripts/web, emscripten): the core and the studies library without
+# SUNDIALS (rk4, erk, splitting), and the page's module; the header-only libraries come from the
+# host's Debian packages (cmake/web.cmake).
+if(EMSCRIPTEN)
+  set(MARSATT_WEB ON)
+  include(cmake/web.cmake)
+  add_subdirectory(lib)
+  add_subdirectory(web)
+  return()
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -142,9 +142,6 @@ struct ValidateOptions {
 
 int cmd_validate(const ValidateOptions& o) {
   const Scenario s = o.scenario.empty() ? Scenario{} : load_scenario(o.scenario);
-  if (s.timing != "sampled")
-    throw InputError("validate: the scenario's control.timing must be \"sampled\" (the course's problem; stagewise "
-                     "control is one of the variants it tries)");
   ReadOptions ro;
   if (!o.columns.empty()) ro.columns = parse_column_map(o.columns);
   ro.rate_deg_s = o.rate_unit == "deg/s";

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "marsatt/simulation.hpp"
+#include "marsatt/studies/history.hpp"
 #include "marsatt/studies/scenario.hpp"
 
 namespace marsatt::app {
@@ -18,10 +19,6 @@ void write_file_atomically(const std::string& path, const std::string& text);
 /// rotation per step above kRk4StepRotationWarning): the numbers are then far less accurate
 /// than usual. integrator: its name ("rk4", "erk", "splitting"), for the message.
 void warn_if_unresolved(double max_step_rotation_rad, const std::string& integrator);
-
-/// The time history's CSV header line (with its newline) and one sample's row.
-std::string history_csv_header();
-void append_history_row(std::string& out, const Sample& s);
 
 /// Where an output path writes: "-" is standard output; a symbolic link is followed to the
 /// file it names; a regular file (or a new one) is replaced atomically through a temporary

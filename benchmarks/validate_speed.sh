@@ -18,19 +18,9 @@ python=/usr/bin/python3
 "$python" -c "import numpy" 2> /dev/null || { echo "benchmarks/validate_speed.sh: $python has no NumPy" >&2; exit 2; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-cases=("consistent|"
-       "one slip: gmo-backward-fd (h = 0.1 s)|--gmo-fd backward --h 0.1"
-       "two: rate-frame + gmo-forward-fd (h = 1 s)|--rate-frame --gmo-fd forward --h 1.0"
-       "two: gmo-backward-fd (h = 0.1 s, upper) + rk4-step (dt = 0.5 s)|--dt 0.5 --gmo-fd backward --h 0.1 --reading upper"
-       "three: rate-frame + gmo-forward-fd (h = 1 s) + mu-rate-lmo|--rate-frame --gmo-fd forward --h 1.0 --mu-rate-lmo"
-       "three: gains-rounded (5) + segment-handoff + mrp-subtraction|--gains-decimals 5 --segment-handoff --mrp-subtraction")
-echo "validate_speed: making ${#cases[@]} independent 6500 s solutions" >&2
-pids=()
-for k in "${!cases[@]}"; do
-  # shellcheck disable=SC2086
-  "$python" tests/independent/capstone_rk4.py "$tmp/$k.csv" ${cases[$k]#*|} & pids+=($!)
-done
-for p in "${pids[@]}"; do wait "$p"; done
+# shellcheck source=benchmarks/validate_cases.sh
+source benchmarks/validate_cases.sh
+make_validate_cases "$python" "$tmp"
 {
   echo "# marsatt validate wall time: benchmarks/validate_speed.sh ($(date -u +%Y-%m-%d)), median of $rounds runs each"
   machine_line

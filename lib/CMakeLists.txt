@@ -1,3 +1,33 @@
+# The physics core. The web build (MARSATT_WEB) has no SUNDIALS: no cvode, arkode or sensitivities.
+set(marsatt_sundials_sources
+  src/sensitivity.cpp
+  src/sensitivity/dual_rk4.cpp
+  src/sensitivity/dual_erk.cpp
+  src/sensitivity/dual_split.cpp
+  src/sensitivity/cvodes.cpp
+  src/integrators/sundials.cpp
+  src/integrators/cvode.cpp
+  src/integrators/arkode.cpp
+)
+if(MARSATT_WEB)
+  set(marsatt_sundials_sources)
+endif()
+# erk's Butcher tables: generated from ARKODE at build time by a native program; a cross build is
+# handed the header a native build made (MARSATT_ERK_TABLES_HEADER, cmake/web.cmake).
+set(marsatt_generated ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set(marsatt_erk_tables ${marsatt_generated}/marsatt_erk_tables.hpp)
+if(MARSATT_WEB)
+  configure_file(${MARSATT_ERK_TABLES_HEADER} ${marsatt_erk_tables} COPYONLY)
+else()
+  add_executable(marsatt_erk_tables tools/erk_tables.cpp)
+  target_link_libraries(marsatt_erk_tables PRIVATE SUNDIALS::arkode_static SUNDIALS::nvecserial_static)
+  add_custom_command(OUTPUT ${marsatt_erk_tables}
+                     COMMAND ${CMAKE_COMMAND} -E make_directory ${marsatt_generated}
+                     COMMAND marsatt_erk_tables ${marsatt_erk_tables}
+                     DEPENDS marsatt_erk_tables COMMENT "erk's Butcher tables from ARKODE")
+endif()
+add_custom_target(marsatt_erk_tables_header DEPENDS ${marsatt_erk_tables})  # scripts/web builds this alone
+
 add_library(marsatt
   src/kinematics.cpp
   src/orbit.cpp
@@ -7,31 +37,31 @@ add_library(marsatt
   src/control.cpp
   src/mission.cpp
   src/simulation.cpp
-  src/sensitivity.cpp
-  src/sensitivity/dual_rk4.cpp
-  src/sensitivity/dual_erk.cpp
-  src/sensitivity/dual_split.cpp
-  src/sensitivity/cvodes.cpp
   src/euler_poinsot.cpp
   src/random.cpp
   # the integrator family: one folder, one factory
   src/integrators/factory.cpp
   src/integrators/rk4.cpp
   src/integrators/erk.cpp
-  src/integrators/sundials.cpp
-  src/integrators/cvode.cpp
-  src/integrators/arkode.cpp
   src/integrators/splitting.cpp
+  src/integrators/settings.cpp
+  ${marsatt_sundials_sources}
+  ${marsatt_erk_tables}
 )
+target_include_directories(marsatt PRIVATE ${marsatt_generated})
 target_include_directories(marsatt PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # Boost is header-only and used inside src/ only: it stays out of the installed package.
 target_link_libraries(marsatt PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:Boost::headers> fmt::fmt-header-only)
 set_target_properties(marsatt PROPERTIES EXPORT_NAME marsatt)
-# Only src/integrators sees SUNDIALS (the adapters and the Butcher tables); the rest of the
-# library is plain C++ and Eigen.
+# Only src/integrators and src/sensitivity see SUNDIALS (the adapters); the rest of the library
+# is plain C++ and Eigen.
 # Linked statically: a program that uses marsatt loads no SUNDIALS shared library at start-up.
-target_link_libraries(marsatt PRIVATE SUNDIALS::cvodes_static SUNDIALS::arkode_static SUNDIALS::nvecserial_static)
+if(MARSATT_WEB)
+  target_compile_definitions(marsatt PUBLIC MARSATT_NO_SUNDIALS)
+else()
+  target_link_libraries(marsatt PRIVATE SUNDIALS::cvodes_static SUNDIALS::arkode_static SUNDIALS::nvecserial_static)
+endif()
 # The sensitivities' dual runs are cloned for AVX2 and AVX-512 (src/sensitivity/loop.hpp): no
 # contraction into FMAs, so that every clone gives the baseline's bits.
 set_source_files_properties(src/sensitivity.cpp src/sensitivity/dual_rk4.cpp src/sensitivity/dual_erk.cpp
@@ -50,13 +80,16 @@ add_library(marsatt_studies
   studies/sweep_spec.cpp
   studies/sweep_runner.cpp
   studies/sweep_summary.cpp
-  studies/lincov.cpp
   studies/trajectory.cpp
   studies/validate.cpp
   studies/diagnosis.cpp
   studies/validate_report.cpp
+  studies/history.cpp
   studies/toml_impl.cpp
 )
+if(NOT MARSATT_WEB)
+  target_sources(marsatt_studies PRIVATE studies/lincov.cpp)  # the sensitivities' (CVODES) LinCov
+endif()
 target_include_directories(marsatt_studies PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # toml++ and nlohmann_json are header-only here (their types are in the studies' headers); toml++'s

@@ -17,6 +17,8 @@ endfunction()
 foreach(unit kinematics frames dynamics control cvode euler_poinsot erk splitting sensitivity)
   marsatt_test_program(${unit} marsatt)
 endforeach()
+# test_erk holds the generated tables against ARKODE's own
+target_link_libraries(test_erk PRIVATE SUNDIALS::arkode_static SUNDIALS::nvecserial_static)
 foreach(unit app scenario sinks sweep sweep_output)
   marsatt_test_program(${unit} marsatt_studies marsatt_cli_parts)
 endforeach()

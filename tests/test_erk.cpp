@@ -3,7 +3,12 @@
 // 7-11 against the converged sampled-control solution, events, statistics, failures.
 #include <catch2/catch.hpp>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>  // before SUNDIALS' header, which uses FILE without it
+
+#include <arkode/arkode_butcher_erk.h>
 
 #include "helpers.hpp"
 #include "marsatt/errors.hpp"
@@ -35,6 +40,30 @@ std::unique_ptr<Integrator> fixed(bool native, ErkMethod m, double h) {
 }
 
 }  // namespace
+
+TEST_CASE("the generated tables are ARKodeButcherTable_LoadERK's to the bit", "[erk]") {
+  // erk's tables are generated at build time (lib/tools/erk_tables.cpp) so that a build without
+  // SUNDIALS has them: every coefficient must read back as the double ARKODE holds, bit for bit.
+  const ARKODE_ERKTableID ids[] = {ARKODE_DORMAND_PRINCE_7_4_5, ARKODE_VERNER_8_5_6, ARKODE_FEHLBERG_13_7_8};
+  auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
+  for (int m = 0; m < 3; ++m) {
+    INFO(erk_method_name(kMethods[m]));
+    ARKodeButcherTable B = ARKodeButcherTable_LoadERK(ids[m]);
+    REQUIRE(B != nullptr);
+    const ButcherTable t = load_butcher_table(kMethods[m]);
+    CHECK(t.stages == B->stages);
+    CHECK(t.order == B->q);
+    CHECK(t.embedded_order == B->p);
+    int differing = 0;
+    for (int i = 0; i < B->stages; ++i) {
+      differing += bits(t.b[i]) != bits(B->b[i]);
+      differing += bits(t.c[i]) != bits(B->c[i]);
+      for (int j = 0; j < B->stages; ++j) differing += bits(t.A[i][j]) != bits(B->A[i][j]);
+    }
+    CHECK(differing == 0);
+    ARKodeButcherTable_Free(B);
+  }
+}
 
 TEST_CASE("the tables come from SUNDIALS with their nominal orders and consistent nodes", "[erk]") {
   const int stages[] = {7, 8, 13}, orders[] = {5, 6, 8};

@@ -9,6 +9,7 @@
 #include <limits>
 #include <map>
 
+#include "parallel.hpp"
 #include "validate_runs.hpp"
 
 namespace marsatt::studies {
@@ -255,7 +256,7 @@ struct Search {
     for (const char* reading : {"antisymmetric", "vee", "upper", "lower"}) {
       Slip s = found[k];
       s.reading = reading;
-      jobs.push_back(std::async(std::launch::async, [this, s, &others] { return refit(s, others); }));
+      jobs.push_back(side_by_side([this, s, &others] { return refit(s, others); }));
     }
     Variant pick = jobs.front().get();
     for (std::size_t j = 1; j < jobs.size(); ++j) {
@@ -282,7 +283,7 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
         return s.variant == name || (group_of(name) != 0 && group_of(name) == group_of(s.variant));
       });
       if (clash) continue;
-      jobs.push_back(std::async(std::launch::async, [&search, &found, name] { return search.fit(name, found); }));
+      jobs.push_back(side_by_side([&search, &found, name] { return search.fit(name, found); }));
     }
     std::vector<Variant> scores;
     for (auto& j : jobs) scores.push_back(j.get());

@@ -10,6 +10,7 @@
 
 #include "marsatt/integrators.hpp"
 #include "marsatt/kinematics.hpp"
+#include "parallel.hpp"
 #include "validate_runs.hpp"
 
 namespace marsatt::studies {
@@ -124,6 +125,9 @@ MrpSets mrp_sets(const Trajectory& theirs, std::vector<bool>& shadow) {
 }  // namespace
 
 Validation validate(const Scenario& scenario, const Trajectory& theirs, double dt_s) {
+  if (scenario.timing != "sampled")
+    throw InputError("validate: the scenario's control.timing must be \"sampled\" (the course's problem; stagewise "
+                     "control is one of the variants it tries)");
   Validation v;
   v.dt_s = dt_s;
   const double tc = scenario.control_period_s;
@@ -144,7 +148,7 @@ Validation validate(const Scenario& scenario, const Trajectory& theirs, double d
   truth_s.integrator = "erk";
   truth_s.method = "fehlberg8";
   truth_s.dt_s = scenario.control_period_s / 8.0;
-  auto truth_job = std::async(std::launch::async, [&] { return run_at(truth_s, theirs.t); });
+  auto truth_job = side_by_side([&] { return run_at(truth_s, theirs.t); });
   const Run rk4 = run_at(base, theirs.t);
   const Run truth = truth_job.get();
   v.attitude_error = attitude_errors(theirs.sigma_BN, truth.x);

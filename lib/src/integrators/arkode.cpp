@@ -14,20 +14,6 @@ namespace marsatt {
 
 using sundials::number;
 
-double ArkodeSettings::atol_sigma_value() const { return atol_sigma.value_or(sundials::default_atol_sigma(rtol)); }
-double ArkodeSettings::atol_omega_value() const { return atol_omega.value_or(sundials::default_atol_omega(rtol)); }
-
-void ArkodeSettings::validate() const {
-  auto bad = [](const char* setting, const std::string& what) { throw InvalidSetting(setting, what); };
-  sundials::validate_tolerances("arkode", rtol, atol_sigma, atol_omega);
-  if (max_steps < 1) bad("arkode.max_steps", "arkode max_steps must be >= 1");
-  if (max_total_steps < 1) bad("arkode.max_total_steps", "arkode max_total_steps must be >= 1");
-  if (!(std::isfinite(max_step_s) && max_step_s >= 0.0))
-    bad("arkode.max_step_s", "arkode max_step must be a finite number >= 0");
-  if (!(std::isfinite(fixed_step_s) && fixed_step_s >= 0.0))
-    bad("arkode.fixed_step_s", "arkode fixed_step must be a finite number >= 0");
-}
-
 namespace {
 
 struct ArkodeDriver final : sundials::Driver {

@@ -25,30 +25,6 @@ T* check_ptr(T* p, const char* what) {
 
 }  // namespace
 
-std::string_view method_name(CvodeMethod m) { return m == CvodeMethod::adams ? "adams" : "bdf"; }
-
-std::optional<CvodeMethod> method_from_name(std::string_view name) {
-  if (name == "adams") return CvodeMethod::adams;
-  if (name == "bdf") return CvodeMethod::bdf;
-  return std::nullopt;
-}
-
-double CvodeSettings::atol_sigma_value() const { return atol_sigma.value_or(sundials::default_atol_sigma(rtol)); }
-double CvodeSettings::atol_omega_value() const { return atol_omega.value_or(sundials::default_atol_omega(rtol)); }
-
-void CvodeSettings::validate() const {
-  auto bad = [](const char* setting, const std::string& what) { throw InvalidSetting(setting, what); };
-  sundials::validate_tolerances("cvode", rtol, atol_sigma, atol_omega);
-  if (max_steps < 1) bad("cvode.max_steps", "cvode max_steps must be >= 1");
-  if (max_total_steps < 1) bad("cvode.max_total_steps", "cvode max_total_steps must be >= 1");
-  const int order_limit = method == CvodeMethod::adams ? 12 : 5;
-  if (max_order < 0 || max_order > order_limit)
-    bad("cvode.max_order", "cvode max_order must be in 1.." + std::to_string(order_limit) + " for " +
-                               std::string(method_name(method)) + " (0: the maximum)");
-  if (!(std::isfinite(max_step_s) && max_step_s >= 0.0))
-    bad("cvode.max_step_s", "cvode max_step must be a finite number >= 0");
-}
-
 namespace {
 // CVODE's own messages go to stderr by default; failures are reported by exceptions instead.
 void silent_handler(int, const char*, const char*, char*, void*) {}

@@ -6,8 +6,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "butcher_ids.hpp"
 #include "marsatt/errors.hpp"
+#include "marsatt_erk_tables.hpp"  // generated at build time from ARKODE (lib/tools/erk_tables.cpp)
 #include "erk_step.hpp"
 #include "fixed_step_impl.hpp"
 
@@ -29,19 +29,16 @@ std::optional<ErkMethod> erk_method_from_name(std::string_view name) {
 }
 
 ButcherTable load_butcher_table(ErkMethod m) {
-  ARKodeButcherTable B = ARKodeButcherTable_LoadERK(arkode_table_id(m));
-  if (B == nullptr || B->stages > ButcherTable::kMaxStages)
-    throw std::runtime_error("erk: SUNDIALS has no table " + std::string(erk_method_name(m)));
+  const erk_tables::Table& B = erk_tables::kTables[static_cast<int>(m)];
   ButcherTable t;
-  t.stages = B->stages;
-  t.order = B->q;
-  t.embedded_order = B->p;
+  t.stages = B.stages;
+  t.order = B.q;
+  t.embedded_order = B.p;
   for (int i = 0; i < t.stages; ++i) {
-    t.b[i] = B->b[i];
-    t.c[i] = B->c[i];
-    for (int j = 0; j < t.stages; ++j) t.A[i][j] = B->A[i][j];
+    t.b[i] = B.b[i];
+    t.c[i] = B.c[i];
+    for (int j = 0; j < t.stages; ++j) t.A[i][j] = B.A[i][j];
   }
-  ARKodeButcherTable_Free(B);
   // Needed stages, from the last back: a stage is needed when b uses it or a needed stage does.
   for (int i = t.stages - 1; i >= 0; --i) {
     bool used = t.b[i] != 0.0;

@@ -1,5 +1,6 @@
 #include <fmt/format.h>
 
+#include "marsatt/errors.hpp"
 #include "marsatt/integrators.hpp"
 
 namespace marsatt {
@@ -70,8 +71,16 @@ std::unique_ptr<Integrator> make_integrator(const IntegratorConfig& config, cons
   switch (config.kind) {
     case IntegratorKind::rk4: return std::make_unique<Rk4Integrator>(body, config.rk4);
     case IntegratorKind::erk: return std::make_unique<ErkIntegrator>(body, config.erk);
+#ifdef MARSATT_NO_SUNDIALS
+    case IntegratorKind::cvode:
+    case IntegratorKind::arkode:
+      throw InvalidSetting("integrator.kind", fmt::format("{} needs SUNDIALS, which this build (the web page's) does not "
+                                                         "have: rk4, erk and splitting run here",
+                                                         integrator_name(config.kind)));
+#else
     case IntegratorKind::cvode: return std::make_unique<CvodeIntegrator>(body, config.cvode);
     case IntegratorKind::arkode: return std::make_unique<ArkodeIntegrator>(body, config.arkode);
+#endif
     case IntegratorKind::splitting: return std::make_unique<SplittingIntegrator>(body, config.splitting);
   }
   return nullptr;

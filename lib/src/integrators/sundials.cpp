@@ -20,26 +20,6 @@ SolverError::SolverError(const std::string& solver, const std::string& flag_name
 
 namespace sundials {
 
-std::string number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-void validate_tolerances(const std::string& prefix, double rtol, const std::optional<double>& atol_sigma,
-                         const std::optional<double>& atol_omega) {
-  if (!(std::isfinite(rtol) && rtol > 0.0 && rtol < 1.0))
-    throw InvalidSetting(prefix + ".rtol", prefix + " rtol must be in (0, 1), got " + number(rtol));
-  // Below ~100 unit roundoffs the solvers cannot meet a relative tolerance (TOO_MUCH_ACC or
-  // failed error tests); refuse it up front.
-  if (rtol < 1e-14)
-    throw InvalidSetting(prefix + ".rtol", prefix + " rtol must be >= 1e-14 (about 100 unit roundoffs), got " + number(rtol));
-  if (atol_sigma && !(std::isfinite(*atol_sigma) && *atol_sigma > 0.0))
-    throw InvalidSetting(prefix + ".atol_sigma", prefix + " atol_sigma must be a finite number > 0");
-  if (atol_omega && !(std::isfinite(*atol_omega) && *atol_omega > 0.0))
-    throw InvalidSetting(prefix + ".atol_omega", prefix + " atol_omega must be a finite number > 0");
-}
-
 Driver::Driver(Integrator& owner, std::string solver, std::string evolve_name, std::string flag_prefix,
                FlagNameFn flag_names, MrpSwitch mrp_switch, long long max_total_steps)
     : owner_(owner),

@@ -1,6 +1,7 @@
 #pragma once
 // erk: a native fixed-step explicit Runge-Kutta engine over the one right-hand side, on
-// SUNDIALS' Butcher tables (the coefficients are loaded from ARKODE, never typed by hand).
+// SUNDIALS' Butcher tables (the coefficients are generated from ARKODE at build time, never
+// typed by hand).
 #include <array>
 #include <optional>
 #include <string_view>
@@ -31,7 +32,8 @@ struct ButcherTable {
   std::array<bool, kMaxStages> needed{};
   int needed_stages = 0;
 };
-/// The table from ARKodeButcherTable_LoadERK.
+/// The table of ARKodeButcherTable_LoadERK, to the bit: generated from it at build time
+/// (lib/tools/erk_tables.cpp), so that a build without SUNDIALS has it too.
 ButcherTable load_butcher_table(ErkMethod m);
 
 struct ErkSettings {

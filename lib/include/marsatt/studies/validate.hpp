@@ -77,8 +77,8 @@ struct Validation {
   std::string diagnosis_text() const;  ///< "likely slips: a + b (h = 1 s); together they explain ..."
 };
 
-/// Runs the truth, RK4 at dt and the variants at their sample times. dt must divide the
-/// scenario's control period (InputError otherwise).
+/// Runs the truth, RK4 at dt and the variants at their sample times. InputError when dt does not
+/// divide the scenario's control period or its control is not sampled.
 Validation validate(const Scenario& scenario, const Trajectory& theirs, double dt_s);
 
 /// The names of the variants the search tries, in the order they are tried (no-mrp-switch is

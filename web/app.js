@@ -1,0 +1,228 @@
+// The page: marsatt validate and marsatt run in the browser. marsatt itself runs in a worker
+// (worker.js); this file reads the files, shows the results and draws the plots.
+import { fmtG, timePlot, MODE_COLORS } from './plots.js';
+
+const $ = (id) => document.getElementById(id);
+const worker = new Worker('worker.js', { type: 'module' });
+let nextId = 0;
+const pending = new Map();
+worker.onmessage = (e) => {
+  const { id, text, ms } = e.data;
+  const done = pending.get(id);
+  pending.delete(id);
+  done({ out: JSON.parse(text), ms });
+};
+worker.onerror = (e) => setStatus('marsatt: error: the WebAssembly module failed to load (' + (e.message || 'unknown') + ')');
+function call(cmd, args = {}) {
+  return new Promise((resolve) => {
+    const id = nextId++;
+    pending.set(id, resolve);
+    // The files' bytes are moved to the worker, not copied.
+    const transfer = Object.values(args).filter((a) => a && a.bytes instanceof ArrayBuffer).map((a) => a.bytes.slice(0));
+    worker.postMessage({ id, cmd, args: withCopies(args, transfer) }, transfer);
+  });
+}
+function withCopies(args, transfer) {
+  const copy = { ...args };
+  let k = 0;
+  for (const [key, a] of Object.entries(args)) if (a && a.bytes instanceof ArrayBuffer) copy[key] = { name: a.name, bytes: transfer[k++] };
+  return copy;
+}
+
+function setStatus(text) { $('status').textContent = text; }
+function download(name, text, type) {
+  const url = URL.createObjectURL(new Blob([text], { type }));
+  const a = Object.assign(document.createElement('a'), { href: url, download: name });
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 1000);
+}
+async function readFile(file) { return { name: file.name, bytes: await file.arrayBuffer() }; }
+function dropTarget(el, onFile) {
+  el.addEventListener('dragover', (e) => { e.preventDefault(); el.classList.add('over'); });
+  el.addEventListener('dragleave', () => el.classList.remove('over'));
+  el.addEventListener('drop', (e) => {
+    e.preventDefault();
+    el.classList.remove('over');
+    if (e.dataTransfer.files.length) onFile(e.dataTransfer.files[0]);
+  });
+}
+
+// Tabs
+for (const b of document.querySelectorAll('.tab')) {
+  b.addEventListener('click', () => {
+    for (const o of document.querySelectorAll('.tab')) o.setAttribute('aria-selected', String(o === b));
+    for (const p of document.querySelectorAll('.panel')) p.hidden = p.id !== b.dataset.tab;
+  });
+}
+
+// ---- validate ----
+const state = { theirs: null, scenario: null, result: null };
+let validatePlot = null;
+
+function showError(el, message, hide) {
+  el.textContent = message;
+  el.hidden = false;
+  for (const h of hide) h.hidden = true;
+}
+
+async function validate(t0 = performance.now()) {
+  if (!state.theirs) return;
+  $('error').hidden = true;
+  $('result').hidden = true;
+  setStatus('validating ' + state.theirs.name + '…');
+  const { out, ms } = await call('validate', {
+    theirs: state.theirs, scenario: state.scenario, dt: Number($('dt').value),
+    columns: $('columns').value.trim(), rateUnit: $('rate-unit').value,
+  });
+  if (out.error) {
+    showError($('error'), out.error, [$('result')]);
+    setStatus('');
+    return;
+  }
+  state.result = out;
+  renderValidation(out, ms);
+  // from the drop (or the pick) to the result on the screen, plot drawn
+  $('timing').dataset.pageMs = String(performance.now() - t0);
+  setStatus('');
+}
+
+function renderValidation(out, ms) {
+  const j = JSON.parse(out.json);
+  $('verdict').textContent = out.verdict_text;
+  $('verdict').dataset.verdict = j.verdict;
+  $('diagnosis').textContent = out.diagnosis_text;
+  $('report').textContent = out.text;
+  $('timing').textContent = `validated ${out.samples} samples in ${Math.round(ms)} ms`;
+  $('timing').dataset.ms = String(ms);
+  const residuals = out.series.best_residual.length > 0;
+  const rows = j.intervals.map((iv, k) => {
+    const tr = document.createElement('tr');
+    tr.style.background = MODE_COLORS[iv.mode];
+    const cells = [k + 1, iv.t0.toFixed(0), iv.t1.toFixed(0), iv.mode, fmtG(iv.max_attitude_error_rad), String(iv.max_at_s),
+      fmtG(iv.max_rk4_difference_rad), residuals ? fmtG(iv.max_residual_rad) : '–'];
+    for (const c of cells) tr.append(Object.assign(document.createElement('td'), { textContent: String(c) }));
+    return tr;
+  });
+  $('intervals').tBodies[0].replaceChildren(...rows);
+  $('result').hidden = false;
+  drawValidationPlot();
+}
+
+function drawValidationPlot() {
+  const out = state.result;
+  if (!out) return;
+  const s = out.series;
+  const lines = [
+    { label: 'theirs − converged [rad]', values: s.attitude_error },
+    { label: 'RK4 truncation (marsatt RK4 − converged) [rad]', values: s.truncation },
+  ];
+  if (s.best_residual.length) lines.push({ label: 'theirs − RK4 with the diagnosed slips [rad]', values: s.best_residual });
+  if (validatePlot) validatePlot.destroy();
+  validatePlot = timePlot($('validate-plot'), { title: out.source, t: s.t, lines, intervals: out.intervals,
+    log: $('validate-log').checked, yLabel: 'attitude difference [rad]' });
+}
+
+$('theirs').addEventListener('change', async (e) => {
+  const f = e.target.files[0];
+  e.target.value = '';  // the same file picked again (saved again under its name) validates again
+  if (f) await takeTheirs(f);
+});
+dropTarget($('drop'), takeTheirs);
+async function takeTheirs(file) {
+  const t0 = performance.now();
+  state.theirs = await readFile(file);
+  $('theirs-name').textContent = file.name;
+  await validate(t0);
+}
+$('scenario-file').addEventListener('change', async (e) => {
+  state.scenario = e.target.files[0] ? await readFile(e.target.files[0]) : null;
+  $('scenario-name').textContent = state.scenario ? 'scenario: ' + state.scenario.name : '';
+  await validate();
+});
+$('revalidate').addEventListener('click', () => validate());
+$('validate-log').addEventListener('change', drawValidationPlot);
+$('download-json').addEventListener('click', () => download('validate.json', state.result.json, 'application/json'));
+$('download-csv').addEventListener('click', async () => download('validate.csv', (await call('validation_csv')).out.csv, 'text/csv'));
+
+// ---- run ----
+let runResult = null;
+const runPlots = [];
+const encoder = new TextEncoder();
+
+async function run() {
+  $('run-error').hidden = true;
+  $('run-result').hidden = true;
+  const text = $('run-scenario').value;
+  const scenario = text.trim() ? { name: state.runName || 'scenario.toml', bytes: encoder.encode(text).buffer } : null;
+  setStatus('running…');
+  const { out, ms } = await call('run', { scenario, integrator: $('run-integrator').value, method: $('run-method').value,
+    dt: $('run-dt').value ? Number($('run-dt').value) : 0 });
+  setStatus('');
+  if (out.error) {
+    showError($('run-error'), out.error, [$('run-result')]);
+    return;
+  }
+  runResult = out;
+  const f = out.final;
+  $('run-summary').textContent = `${out.final_time_s} s, ${out.label}, ${out.timing} control; ` +
+    `${out.stats.steps} steps, ${out.stats.rhs_evals} RHS evaluations, ${out.stats.mrp_switches} MRP switches`;
+  const fix9 = (v) => (v >= 0 ? '+' : '') + v.toFixed(9);
+  const rows = [['final t [s]', String(f.t)], ['mode', f.mode], ['σ_B/N', '(' + f.sigma_BN.map(fix9).join(', ') + ')'],
+    ['ω_B/N [rad/s]', '(' + f.omega_BN_B.map(fix9).join(', ') + ')'], ['pointing error [deg]', fmtG(f.pointing_error_deg, 6)]];
+  $('run-final').tBodies[0].replaceChildren(...rows.map(([k, v]) => {
+    const tr = document.createElement('tr');
+    tr.append(Object.assign(document.createElement('th'), { textContent: k }), Object.assign(document.createElement('td'), { textContent: v }));
+    return tr;
+  }));
+  const sw = out.mode_switches;
+  const intervals = sw.map((m, i) => ({ t0: m.t, t1: i + 1 < sw.length ? sw[i + 1].t : out.final_time_s, mode: m.mode }));
+  $('timeline').replaceChildren(...intervals.map((iv) => {
+    const d = document.createElement('div');
+    d.style.flexGrow = String(Math.max(iv.t1 - iv.t0, 0));
+    d.style.background = MODE_COLORS[iv.mode].replace(/0\.1\d\)/, '0.5)');
+    d.title = `${iv.mode}: ${iv.t0} .. ${iv.t1} s`;
+    d.textContent = iv.mode;
+    return d;
+  }));
+  $('run-timing').textContent = `ran in ${Math.round(ms)} ms`;
+  $('run-result').hidden = false;
+  drawRunPlots(intervals);
+}
+
+function drawRunPlots(intervals) {
+  const s = runResult.series;
+  for (const p of runPlots.splice(0)) p.destroy();
+  const three = (prefix, label) => [1, 2, 3].map((i) => ({ label: `${label} ${i}`, values: s[`${prefix}_${i}`] }));
+  runPlots.push(timePlot($('plot-sigma'), { title: 'σ_B/N (MRP)', t: s.t, lines: three('sigma_BN', 'σ'), intervals, yLabel: 'σ_B/N' }));
+  runPlots.push(timePlot($('plot-omega'), { title: 'ω_B/N in B [rad/s]', t: s.t, lines: three('omega_BN_B', 'ω'), intervals, yLabel: 'rad/s' }));
+  runPlots.push(timePlot($('plot-u'), { title: 'control torque u in B [N m]', t: s.t, lines: three('u_B', 'u'), intervals, yLabel: 'N m' }));
+  runPlots.push(timePlot($('plot-pointing'), { title: 'pointing error [deg]', t: s.t,
+    lines: [{ label: 'principal angle of σ_B/R [deg]', values: s.pointing_error_deg }], intervals,
+    log: $('pointing-log').checked, yLabel: 'deg' }));
+  runPlots.intervals = intervals;
+}
+
+$('run-button').addEventListener('click', run);
+$('pointing-log').addEventListener('change', () => runResult && drawRunPlots(runPlots.intervals));
+$('show-default').addEventListener('click', () => { $('run-scenario').value = state.defaultScenario || ''; state.runName = 'mission.toml'; });
+$('run-scenario-file').addEventListener('change', async (e) => {
+  const f = e.target.files[0];
+  if (!f) return;
+  $('run-scenario').value = await f.text();
+  state.runName = f.name;
+});
+dropTarget($('run-scenario'), async (f) => { $('run-scenario').value = await f.text(); state.runName = f.name; });
+$('download-history').addEventListener('click', () => download('history.csv', runResult.csv, 'text/csv'));
+
+// ---- start ----
+call('version').then(({ out }) => {
+  $('version').textContent = out.version.replace(/^marsatt /, '');
+  state.defaultScenario = out.scenario;
+  setStatus('ready: drop a file');
+  document.body.dataset.ready = 'true';
+});
+// Offline once loaded: the site's files are kept by a service worker (the network first, so a
+// new build is always taken when there is one).
+if ('serviceWorker' in navigator) navigator.serviceWorker.register('sw.js').catch(() => {});

@@ -1,0 +1,196 @@
+// The web page's front: marsatt validate and marsatt run, compiled to WebAssembly. It calls the
+// studies library as the command line does: the page writes the dropped file into the module's
+// in-memory file system under its own name (/in/NAME), and the same readers take it from there.
+// Each call returns one JSON text: the result, or {"error": "marsatt: error: ..."}, the CLI's
+// one-line message.
+#include <emscripten/bind.h>
+
+#include <chrono>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "marsatt/integrators.hpp"
+#include "marsatt/simulation.hpp"
+#include "marsatt/studies/history.hpp"
+#include "marsatt/studies/overrides.hpp"
+#include "marsatt/studies/scenario.hpp"
+#include "marsatt/studies/validate.hpp"
+
+using namespace marsatt;
+using namespace marsatt::studies;
+using json = nlohmann::ordered_json;
+
+namespace {
+
+// A run's samples as the page plots them, and its history CSV (marsatt run --out's bytes).
+struct PageSink final : SampleSink {
+  static constexpr long long kMaxSamples = 2'000'000;  // ~600 MB of CSV and series in the page
+  std::vector<double> t, pointing_error_deg;
+  std::vector<double> x[9];  // sigma_BN 1-3, omega_BN_B 1-3, u_B 1-3
+  std::vector<int> mode;
+  std::string csv = history_csv_header();
+  void begin(long long expected) override {
+    if (expected > kMaxSamples)
+      throw InputError("the run records " + std::to_string(expected) + " samples; the page holds at most " +
+                       std::to_string(kMaxSamples) + " (raise output.every or shorten the run)");
+  }
+  void record(const Sample& s) override {
+    t.push_back(s.t);
+    for (int i = 0; i < 6; ++i) x[i].push_back(s.x[i]);
+    for (int i = 0; i < 3; ++i) x[6 + i].push_back(s.u_B[i]);
+    pointing_error_deg.push_back(s.pointing_error_deg);
+    mode.push_back(static_cast<int>(s.mode));
+    append_history_row(csv, s);
+  }
+};
+
+std::string error_json(const std::exception& e) { return json{{"error", std::string("marsatt: error: ") + e.what()}}.dump(); }
+
+json modes_json() {
+  json m = json::array();
+  for (Mode k : {Mode::sun, Mode::nadir, Mode::gmo}) m.push_back(mode_name(k));
+  return m;
+}
+
+// The last validation, for its CSV (made when it is downloaded, not with every result).
+struct Last {
+  Validation v;
+  Trajectory theirs;
+};
+std::unique_ptr<Last> g_last;
+
+// Scenario: the file at path (in the module's file system), or the built-in mission.
+Scenario scenario_at(const std::string& path) { return path.empty() ? Scenario{} : load_scenario(path); }
+
+}  // namespace
+
+/// marsatt validate THEIRS [SCENARIO] --dt DT [--columns C] [--rate-unit U]: the --json result,
+/// the text report, the comparison CSV (--out) and the per-sample series for the plot.
+std::string validate_file(const std::string& theirs_path, const std::string& scenario_path, double dt_s,
+                          const std::string& columns, const std::string& rate_unit) {
+  try {
+    const Scenario s = scenario_at(scenario_path);
+    ReadOptions ro;
+    if (!columns.empty()) ro.columns = parse_column_map(columns);
+    if (rate_unit != "rad/s" && rate_unit != "deg/s") throw InputError("--rate-unit: rad/s | deg/s, got " + rate_unit);
+    ro.rate_deg_s = rate_unit == "deg/s";
+    const auto start = std::chrono::steady_clock::now();
+    const Trajectory theirs = read_trajectory(theirs_path, ro, s);
+    const Validation v = validate(s, theirs, dt_s);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    json series;
+    series["t"] = theirs.t;
+    series["attitude_error"] = v.attitude_error;
+    series["truncation"] = v.truncation;
+    series["best_residual"] = v.best_residual;  // empty when no slip was fitted
+    json intervals = json::array();
+    for (const Interval& in : v.intervals) intervals.push_back({{"t0", in.t0}, {"t1", in.t1}, {"mode", in.mode}});
+    json out;
+    out["json"] = validation_json(v);
+    out["verdict_text"] = v.verdict_text();
+    out["diagnosis_text"] = v.diagnosis_text();
+    out["source"] = theirs.source;
+    out["samples"] = theirs.t.size();
+    out["text"] = validation_text(v, theirs);
+    out["series"] = std::move(series);
+    out["intervals"] = std::move(intervals);
+    out["tolerance_rad"] = v.tolerance_rad;
+    out["wall_s"] = wall;
+    g_last = std::make_unique<Last>(Last{v, theirs});
+    return out.dump();
+  } catch (const std::exception& e) {
+    g_last.reset();
+    return error_json(e);
+  }
+}
+
+/// The last validation's comparison CSV (marsatt validate --out's bytes); empty when there is none.
+std::string last_validation_csv() { return g_last ? validation_csv(g_last->v, g_last->theirs) : std::string(); }
+
+/// Runs a validation that finds a slip (the built-in mission to 3300 s, its sun, nadir and GMO
+/// modes, with the orbit rates from mu), so that the browser has compiled the hot code to its
+/// optimised tier before the first file arrives. Returns the verdict (modelling).
+std::string warm_up() {
+  Scenario s;
+  s.final_time_s = 3300.0;
+  Scenario slip = s;
+  slip.orbit_rates = "from_mu";
+  const SimulationConfig cfg = slip.simulation();
+  const RigidBody body(cfg.inertia_B);
+  auto integ = make_integrator(slip.integrator_config(), body);
+  const Recording r = simulate_recorded(cfg, *integ);
+  std::vector<double> t;
+  std::vector<Vec3> sigma, omega;
+  for (const Sample& x : r.samples) {
+    t.push_back(x.t);
+    sigma.emplace_back(x.x.head<3>());
+    omega.emplace_back(x.x.tail<3>());
+  }
+  return validate(s, trajectory_from_arrays(t, sigma, omega, s, "warm-up"), 1.0).verdict;
+}
+
+/// marsatt run [SCENARIO] [--integrator K] [--method M] [--dt DT] --out: the run's series, its
+/// mode timeline, its final sample and the history CSV.
+std::string run_scenario(const std::string& scenario_path, const std::string& integrator, const std::string& method,
+                         double dt_s) {
+  try {
+    Scenario s = scenario_at(scenario_path);
+    Overrides o;
+    o.integrator = integrator;
+    o.method = method;
+    if (dt_s > 0.0) o.dt = dt_s;
+    o.apply(s);
+    const SimulationConfig cfg = s.simulation();
+    const IntegratorConfig ic = s.integrator_config();
+    const RigidBody body(cfg.inertia_B);
+    auto integ = make_integrator(ic, body);
+    PageSink sink;
+    const auto start = std::chrono::steady_clock::now();
+    const SimulationResult r = simulate(cfg, *integ, &sink);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    json out;
+    out["label"] = ic.label();
+    out["timing"] = s.timing;
+    out["final_time_s"] = cfg.final_time_s;
+    json switches = json::array();
+    for (const ModeSwitch& m : r.mode_switches) switches.push_back({{"t", m.t}, {"mode", mode_name(m.mode)}});
+    out["mode_switches"] = std::move(switches);
+    out["modes"] = modes_json();
+    const Sample& b = r.last;
+    out["final"] = {{"t", b.t},
+                    {"mode", mode_name(b.mode)},
+                    {"sigma_BN", {b.x[0], b.x[1], b.x[2]}},
+                    {"omega_BN_B", {b.x[3], b.x[4], b.x[5]}},
+                    {"pointing_error_deg", b.pointing_error_deg}};
+    out["stats"] = {{"steps", r.stats.steps}, {"rhs_evals", r.stats.rhs_evals}, {"mrp_switches", r.stats.mrp_switches}};
+    out["wall_s"] = wall;
+    json series;
+    series["t"] = sink.t;
+    const char* names[] = {"sigma_BN_1", "sigma_BN_2", "sigma_BN_3", "omega_BN_B_1", "omega_BN_B_2",
+                           "omega_BN_B_3", "u_B_1", "u_B_2", "u_B_3"};
+    for (int i = 0; i < 9; ++i) series[names[i]] = sink.x[i];
+    series["pointing_error_deg"] = sink.pointing_error_deg;
+    series["mode"] = sink.mode;
+    out["series"] = std::move(series);
+    out["csv"] = std::move(sink.csv);
+    return out.dump();
+  } catch (const std::exception& e) {
+    return error_json(e);
+  }
+}
+
+std::string version() { return "marsatt " MARSATT_VERSION; }
+
+/// The built-in mission as a scenario file (marsatt scenario --dump's text), for the page to show.
+std::string default_scenario() { return dump_scenario(Scenario{}); }
+
+EMSCRIPTEN_BINDINGS(marsatt) {
+  emscripten::function("validate", &validate_file);
+  emscripten::function("run", &run_scenario);
+  emscripten::function("version", &version);
+  emscripten::function("default_scenario", &default_scenario);
+  emscripten::function("last_validation_csv", &last_validation_csv);
+  emscripten::function("warm_up", &warm_up);
+}

@@ -1,0 +1,206 @@
+// The web page in a real browser: Playwright drives Debian's chromium, headless, against the site
+// served from 127.0.0.1 by a server this test starts and stops. Every result is held against the
+// native command line's on the same files.
+//   MARSATT_SITE=build-web/site MARSATT_CLI=build/apps/marsatt node --test web/tests/
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync, spawnSync } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { launch, openSite, serve, validateOnPage as dropFile } from './harness.mjs';
+
+const site = path.resolve(process.env.MARSATT_SITE || 'build-web/site');
+const cli = path.resolve(process.env.MARSATT_CLI || 'build/apps/marsatt');
+const shots = path.resolve(process.env.MARSATT_SHOTS || path.join(site, '..'));
+const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'marsatt-web-'));
+
+let server, browser, page, base, outside, errors;
+
+// The command line, run in the test's folder (so that it names files as the page does).
+function marsatt(...args) { return execFileSync(cli, args, { cwd: tmp, encoding: 'utf8', stdio: ['ignore', 'pipe', 'pipe'] }); }
+function marsattFails(...args) {
+  const r = spawnSync(cli, args, { cwd: tmp, encoding: 'utf8' });
+  assert.notEqual(r.status, 0, 'the CLI accepted ' + args.join(' '));
+  return r.stderr.trim();
+}
+function write(name, text) { fs.writeFileSync(path.join(tmp, name), text); return path.join(tmp, name); }
+
+before(async () => {
+  assert.ok(fs.existsSync(path.join(site, 'index.html')), `no site in ${site} (scripts/web builds it)`);
+  assert.ok(fs.existsSync(cli), `no native CLI at ${cli}`);
+  server = await serve(site);
+  base = server.base;
+  browser = await launch();
+  ({ page, outside, errors } = await openSite(browser, base));
+
+  // The files: marsatt's own RK4 output, and a trajectory with a known slip (the GMO rate by a
+  // backward difference at h = 0.01 s).
+  marsatt('run', '--out', 'mine.csv', '--quiet');
+  write('fd.toml', '[control]\ngmo_rate = "backward"\ngmo_rate_h_s = 0.01\n');
+  marsatt('run', 'fd.toml', '--out', 'fd.csv', '--quiet');
+});
+
+after(async () => {
+  // No request left the site, and the page threw nothing.
+  assert.deepEqual(outside, []);
+  assert.deepEqual(errors, []);
+  await browser?.close();
+  await server?.close();
+  fs.rmSync(tmp, { recursive: true, force: true });
+});
+
+const validateOnPage = (file) => dropFile(page, path.join(tmp, file));
+const pageResult = () => page.evaluate(() => ({
+  verdict: document.getElementById('verdict').dataset.verdict,
+  verdictText: document.getElementById('verdict').textContent,
+  diagnosis: document.getElementById('diagnosis').textContent,
+  report: document.getElementById('report').textContent,
+  rows: [...document.querySelectorAll('#intervals tbody tr')].map((tr) => [...tr.cells].map((c) => c.textContent)),
+  error: document.getElementById('error').hidden ? null : document.getElementById('error').textContent,
+  resultShown: !document.getElementById('result').hidden,
+}));
+
+// C's %.3g, written out here (the CLI's printed digits), for the table's cells.
+function g3(x) {
+  if (x === 0) return '0';
+  const e = Math.floor(Math.log10(Math.abs(Number(x.toPrecision(3)))));
+  if (e < -4 || e >= 3) {
+    const [m, ex] = x.toExponential(2).split('e');
+    const n = Number(ex);
+    return m.replace(/\.?0+$/, '') + 'e' + (n < 0 ? '-' : '+') + String(Math.abs(n)).padStart(2, '0');
+  }
+  return x.toFixed(2 - e).replace(/(\.\d*?)0+$/, '$1').replace(/\.$/, '');
+}
+
+// The page's report against the CLI's, to the printed digit: the same text with every number as
+// the CLI prints it, except differences both at or below the validation's tolerance (its own floor
+// for roundoff: below it two RK4 runs are the same run). Those are rounding: the page's libm (musl,
+// in WebAssembly) is not the CLI's (glibc), so a difference of 0 natively can be 5e-16 here.
+const NUMBER = /[-+]?(?:\d+\.?\d*|\.\d+)(?:e[-+]?\d+)?/g;
+function sameReport(got, want, tolerance) {
+  // words with their spacing collapsed: the CLI pads numbers to align its columns
+  const words = (t) => t.split(NUMBER).map((w) => w.replace(/\s+/g, ' ')), numbers = (t) => t.match(NUMBER) || [];
+  const wa = words(got), wb = words(want);
+  const k = wa.findIndex((w, i) => w !== wb[i]);
+  assert.ok(k < 0 && wa.length === wb.length, `the reports differ in their words: "${wa[k]}" on the page, "${wb[k]}" from the CLI`);
+  const a = numbers(got), b = numbers(want);
+  assert.equal(a.length, b.length);
+  const lines = want.split('\n');
+  a.forEach((x, i) => {
+    if (x === b[i]) return;
+    const where = lines.find((l) => l.includes(b[i])) || '';
+    assert.ok(Math.abs(Number(x)) <= tolerance && Math.abs(Number(b[i])) <= tolerance,
+      `${x} on the page, ${b[i]} from the CLI, in: ${where.trim()}`);
+  });
+}
+function sameJson(got, want, tolerance, where = 'json') {
+  if (typeof want === 'number') {
+    if (g3(got) !== g3(want))
+      assert.ok(Math.abs(got) <= tolerance && Math.abs(want) <= tolerance, `${where}: ${got} on the page, ${want} from the CLI`);
+  } else if (want && typeof want === 'object') {
+    assert.deepEqual(Object.keys(got), Object.keys(want), where);
+    for (const k of Object.keys(want)) sameJson(got[k], want[k], tolerance, where + '.' + k);
+  } else assert.equal(got, want, where);
+}
+
+test('marsatt\'s own RK4 output is consistent, as the CLI says', async () => {
+  await validateOnPage('mine.csv');
+  const r = await pageResult();
+  const cliJson = JSON.parse(marsatt('validate', 'mine.csv', '--json'));
+  assert.equal(cliJson.verdict, 'consistent');
+  assert.equal(r.verdict, 'consistent');
+  sameReport(r.report, marsatt('validate', 'mine.csv'), cliJson.tolerance_rad);
+});
+
+test('a known slip is diagnosed with the CLI\'s numbers, to the printed digit', async () => {
+  await validateOnPage('fd.csv');
+  const r = await pageResult();
+  const cli = JSON.parse(marsatt('validate', 'fd.csv', '--json'));
+  assert.equal(cli.best_variant, 'gmo-backward-fd');
+  // The whole text report, every number as printed (3 significant digits), is the CLI's.
+  sameReport(r.report, marsatt('validate', 'fd.csv'), cli.tolerance_rad);
+  assert.equal(r.verdict, 'modelling');
+  assert.match(r.diagnosis, /gmo-backward-fd \(h = 0\.01 s\)/);
+  // The per-interval table: each cell is the CLI's JSON value printed as the CLI prints it.
+  assert.equal(r.rows.length, cli.intervals.length);
+  cli.intervals.forEach((iv, k) => {
+    const want = [String(k + 1), iv.t0.toFixed(0), iv.t1.toFixed(0), iv.mode, g3(iv.max_attitude_error_rad),
+      String(iv.max_at_s), g3(iv.max_rk4_difference_rad), g3(iv.max_residual_rad)];
+    sameReport(r.rows[k].join(' '), want.join(' '), cli.tolerance_rad);
+  });
+  // The downloaded --json holds the same keys and, to the printed digit, the same numbers.
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#download-json')]);
+  const got = JSON.parse(fs.readFileSync(await download.path(), 'utf8'));
+  sameJson(got, cli, cli.tolerance_rad);
+  await page.screenshot({ path: path.join(shots, 'validate.png'), fullPage: false });
+});
+
+test('the comparison CSV download has the CLI\'s columns and rows', async () => {
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#download-csv')]);
+  const got = fs.readFileSync(await download.path(), 'utf8').trim().split('\n');
+  marsatt('validate', 'fd.csv', '--out', 'cmp.csv');
+  const want = fs.readFileSync(path.join(tmp, 'cmp.csv'), 'utf8').trim().split('\n');
+  assert.equal(got[0], want[0]);
+  assert.equal(got.length, want.length);
+});
+
+test('the plot draws: its canvas holds the lines\' colours', async () => {
+  const inked = await page.evaluate(() => {
+    const c = document.querySelector('#validate-plot canvas');
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      // a strongly coloured, opaque pixel: a line (the mode shading is pale)
+      const [r, g, b, a] = [d[i], d[i + 1], d[i + 2], d[i + 3]];
+      if (a > 200 && Math.max(r, g, b) - Math.min(r, g, b) > 90) n++;
+    }
+    return { n, w: c.width, h: c.height };
+  });
+  assert.ok(inked.w > 300 && inked.h > 200, 'canvas size ' + JSON.stringify(inked));
+  assert.ok(inked.n > 500, `only ${inked.n} line pixels on the canvas`);
+});
+
+test('a malformed file shows the CLI\'s one-line error and no result', async () => {
+  write('broken.csv', 't,sigma_BN_1,sigma_BN_2,sigma_BN_3\n0,0.3,-0.4,0.5\n1,0.3,abc,0.5\n');
+  const cliError = marsattFails('validate', 'broken.csv');
+  await validateOnPage('broken.csv');
+  const r = await pageResult();
+  assert.equal(r.error, cliError);
+  assert.ok(!r.resultShown);
+  assert.equal(cliError.split('\n').length, 1);
+});
+
+test('a scenario run\'s final state is marsatt run\'s', async () => {
+  const scenario = '[integrator]\nkind = "erk"\nmethod = "fehlberg8"\ndt_s = 0.5\n\n[simulation]\nfinal_time_s = 2000.0\n';
+  write('pasted.toml', scenario);
+  for (const [toml, integrator, cliArgs] of [['', 'rk4', []], [scenario, '', ['pasted.toml']], ['', 'splitting', []]]) {
+    await page.click('.tab[data-tab="run"]');
+    await page.fill('#run-scenario', toml);
+    await page.selectOption('#run-integrator', integrator);
+    await page.evaluate(() => { document.getElementById('run-result').hidden = true; });
+    await page.click('#run-button');
+    await page.waitForSelector('#run-result:not([hidden]), #run-error:not([hidden])', { timeout: 60000 });
+    assert.equal(await page.isHidden('#run-error'), true, await page.textContent('#run-error'));
+    const finalRows = await page.$$eval('#run-final tr', (trs) => Object.fromEntries(trs.map((tr) => [tr.cells[0].textContent, tr.cells[1].textContent])));
+    const args = [...cliArgs, ...(integrator ? ['--integrator', integrator] : [])];
+    const text = marsatt('run', ...args);
+    const sigma = text.match(/sigma_BN += (\(.*\))/)[1], omega = text.match(/omega_BN_B = (\(.*\)) rad\/s/)[1];
+    assert.equal(finalRows['σ_B/N'], sigma, `sigma_BN, ${integrator || 'pasted'}`);
+    assert.equal(finalRows['ω_B/N [rad/s]'], omega, `omega_BN_B, ${integrator || 'pasted'}`);
+    // and the history CSV's last row, every digit
+    const [download] = await Promise.all([page.waitForEvent('download'), page.click('#download-history')]);
+    const got = fs.readFileSync(await download.path(), 'utf8').trim().split('\n');
+    marsatt('run', ...args, '--out', 'run.csv', '--quiet');
+    const want = fs.readFileSync(path.join(tmp, 'run.csv'), 'utf8').trim().split('\n');
+    assert.equal(got.length, want.length);
+    // every column of the last row, to 1e-11 of that column's largest magnitude in the run: the
+    // libm's last-bit differences (see sameReport), carried through the run's 6500 steps
+    const cols = (line) => line.split(','), last = cols(got[got.length - 1]), ref = cols(want[want.length - 1]);
+    const scale = ref.map((_, c) => Math.max(...want.slice(1).map((l) => Math.abs(Number(cols(l)[c])) || 0)));
+    ref.forEach((x, c) => {
+      if (c === 1) assert.equal(last[c], x, 'mode');
+      else assert.ok(Math.abs(Number(last[c]) - Number(x)) <= 1e-11 * scale[c], `${cols(want[0])[c]}: ${last[c]} vs ${x}`);
+    });
+  }
+});

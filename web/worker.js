@@ -1,0 +1,43 @@
+// The page's worker: marsatt's WebAssembly module, off the page's thread so that the page stays
+// responsive while a validation runs. A file is written into the module's in-memory file system
+// under its own name, and marsatt reads it from there as the command line reads it from disk.
+import createMarsatt from './marsatt.js';
+
+const ready = createMarsatt();
+// The first validation would run mostly on the browser's baseline compiler; one at start-up has
+// the hot code optimised before a file arrives (a message meanwhile waits for it).
+const warm = ready.then((m) => m.warm_up());
+
+function put(m, file) {
+  if (!file) return '';
+  // Its own name only (no folders): the messages then name it as `marsatt validate NAME` does.
+  const name = file.name.split(/[\\/]/).pop() || 'file';
+  m.FS.writeFile('/in/' + name, new Uint8Array(file.bytes));
+  return name;
+}
+
+self.onmessage = async (event) => {
+  const { id, cmd, args } = event.data;
+  const m = await ready;
+  if (cmd !== 'version') await warm;
+  let text;
+  try {
+    try { m.FS.mkdir('/in'); } catch (e) { /* it exists */ }
+    m.FS.chdir('/in');
+    const start = performance.now();
+    if (cmd === 'version') text = JSON.stringify({ version: m.version(), scenario: m.default_scenario() });
+    else if (cmd === 'validate') {
+      const theirs = put(m, args.theirs), scenario = put(m, args.scenario);
+      text = m.validate(theirs, scenario, args.dt, args.columns, args.rateUnit);
+    } else if (cmd === 'validation_csv') {
+      text = JSON.stringify({ csv: m.last_validation_csv() });
+    } else if (cmd === 'run') {
+      const scenario = put(m, args.scenario);
+      text = m.run(scenario, args.integrator, args.method, args.dt);
+    } else text = JSON.stringify({ error: 'marsatt: error: unknown command ' + cmd });
+    for (const f of m.FS.readdir('/in')) if (f !== '.' && f !== '..') m.FS.unlink('/in/' + f);
+    self.postMessage({ id, text, ms: performance.now() - start });
+  } catch (e) {
+    self.postMessage({ id, text: JSON.stringify({ error: 'marsatt: error: ' + (e && e.message ? e.message : String(e)) }) });
+  }
+};
