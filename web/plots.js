@@ -51,8 +51,9 @@ export function timePlot(el, { title, t, lines, intervals = [], log = false, yLa
   const opts = {
     title, width, height: 300,
     scales: { x: { time: false }, y: log ? { distr: 3 } : {} },
-    axes: [{ label: 't [s]' }, { label: yLabel + (log ? ' (log; zero drawn at ' + fmtG(LOG_FLOOR) + ')' : ''), size: 70,
-      values: (u, vals) => vals.map((v) => fmtG(v, 3)) }],
+    // a log axis labels its decades only (uPlot ticks every 1..9 of each)
+    axes: [{ label: 't [s]' }, { label: yLabel, size: 70,
+      values: (u, vals) => vals.map((v) => (!log || Math.abs(Math.log10(v) - Math.round(Math.log10(v))) < 1e-9 ? fmtG(v, 3) : '')) }],
     series: [{ label: 't [s]', value: (u, v) => (v == null ? '' : fmtG(v, 6)) },
       ...lines.map((l, i) => ({ label: l.label, stroke: LINE_COLORS[i % LINE_COLORS.length], width: 1.5,
         value: (u, v) => (v == null ? '' : fmtG(v, 4)) }))],

@@ -133,7 +133,10 @@ test('a known slip is diagnosed with the CLI\'s numbers, to the printed digit', 
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('#download-json')]);
   const got = JSON.parse(fs.readFileSync(await download.path(), 'utf8'));
   sameJson(got, cli, cli.tolerance_rad);
-  await page.screenshot({ path: path.join(shots, 'validate.png'), fullPage: false });
+  // the README's picture: the drop zone down to the plot
+  const top = (await page.locator('#drop').boundingBox()).y - 10, plot = await page.locator('#validate-plot').boundingBox();
+  await page.screenshot({ path: path.join(shots, 'validate.png'), fullPage: true,
+    clip: { x: 0, y: top, width: 1200, height: plot.y + plot.height - top + 10 } });
 });
 
 test('the comparison CSV download has the CLI\'s columns and rows', async () => {
