@@ -1,6 +1,7 @@
 // The web page's validation time beside the native CLI's, on the same files in one run, rounds
 // alternating: the CLI's whole process (`marsatt validate FILE --json`, its two threads) and the
-// page's time from the drop to the result shown (one worker, one thread), in headless chromium.
+// page's time from the drop to the result shown (one worker, one thread), in headless chromium;
+// and the CLI held to one core (taskset -c 0), to compare the WebAssembly with native code.
 // Also what the page loads (each file gzip -9), its time to be ready, and a fresh page's first
 // result. Prints JSON.
 //   node benchmarks/web_speed.mjs SITE CLI ROUNDS LABEL=FILE...
@@ -50,12 +51,15 @@ for (let r = 0; r < rounds; ++r) {
 const results = [];
 for (const c of cases) {
   const cut = c.lastIndexOf('='), label = c.slice(0, cut), file = c.slice(cut + 1);  // labels hold '='
-  const cliMs = [], pageMs = [], moduleMs = [];
+  const cliMs = [], oneCoreMs = [], pageMs = [], moduleMs = [];
   let verdict = '';
   for (let r = 0; r < rounds; ++r) {
     let t0 = performance.now();
     const out = execFileSync(cli, ['validate', file, '--json'], { encoding: 'utf8' });
     cliMs.push(performance.now() - t0);
+    t0 = performance.now();  // the CLI held to one core (its two threads share it), as the page is
+    execFileSync('taskset', ['-c', '0', cli, 'validate', file, '--json'], { encoding: 'utf8' });
+    oneCoreMs.push(performance.now() - t0);
     await validateOnPage(page, file);
     pageMs.push(Number(await page.getAttribute('#timing', 'data-page-ms')));
     moduleMs.push(Number(await page.getAttribute('#timing', 'data-ms')));
@@ -64,7 +68,7 @@ for (const c of cases) {
     const onPage = await page.getAttribute('#verdict', 'data-verdict');
     if (onPage !== j.verdict) throw new Error(`${label}: the page says ${onPage}, the CLI ${j.verdict}`);
   }
-  results.push({ label, cli_s: median(cliMs) / 1e3, page_s: median(pageMs) / 1e3, module_s: median(moduleMs) / 1e3, verdict });
+  results.push({ label, cli_s: median(cliMs) / 1e3, cli_one_core_s: median(oneCoreMs) / 1e3, page_s: median(pageMs) / 1e3, module_s: median(moduleMs) / 1e3, verdict });
 }
 await browser.close();
 await server.close();

@@ -33,10 +33,11 @@ print(sys.argv[3])
 print(f"# native build: {sys.argv[4]}; the page: WebAssembly (emscripten, -O3), headless chromium {r['chromium']}, one worker")
 print(f"# the page loads {r['site']['gz'] / 1e6:.2f} MB compressed (gzip -9; {r['site']['raw'] / 1e6:.2f} MB raw) and is ready {r['load_s']:.2f} s after it is opened")
 print(f"# a fresh page's first result, the last file below dropped as soon as the page is ready: {r['first_s']:.2f} s after the drop")
-print("# CLI: its whole process; page: from the drop to the result shown; module: marsatt's validate in it")
-print(f"{'trajectory (6501 samples)':<66} {'CLI [s]':>8} {'page [s]':>9} {'module [s]':>10} {'page/CLI':>9}  verdict")
+print("# CLI: its whole process (1 core: taskset -c 0); page: from the drop to the result shown; module: marsatt's validate in it")
+print(f"{'trajectory (6501 samples)':<66} {'CLI [s]':>8} {'1 core':>7} {'page [s]':>9} {'module':>7} {'page/CLI':>9} {'module/1 core':>14}  verdict")
 for c in r["results"]:
-    print(f"{c['label']:<66} {c['cli_s']:8.3f} {c['page_s']:9.3f} {c['module_s']:10.3f} {c['page_s'] / c['cli_s']:9.2f}  {c['verdict']}")
+    print(f"{c['label']:<66} {c['cli_s']:8.3f} {c['cli_one_core_s']:7.3f} {c['page_s']:9.3f} {c['module_s']:7.3f} "
+          f"{c['page_s'] / c['cli_s']:9.2f} {c['module_s'] / c['cli_one_core_s']:14.2f}  {c['verdict']}")
 PY
 cat "$tmp/table"
 mkdir -p "$(dirname "$out")"

@@ -28,5 +28,5 @@ endif()
 # Exceptions carry the studies' one-line errors to the page: WebAssembly's own (every browser of
 # 2022 on), not emscripten's JavaScript emulation, which routes every call that may throw through
 # JavaScript and made a validation 2.4x slower than native.
-add_compile_options(-fwasm-exceptions)
-add_link_options(-fwasm-exceptions)
+add_compile_options(-fwasm-exceptions -flto)
+add_link_options(-fwasm-exceptions -flto)

@@ -96,6 +96,7 @@ function renderValidation(out, ms) {
   $('report').textContent = out.text;
   $('timing').textContent = `validated ${out.samples} samples in ${Math.round(ms)} ms`;
   $('timing').dataset.ms = String(ms);
+  $('timing').dataset.validateMs = String(out.wall_s * 1e3);  // marsatt's reading and validate alone
   const residuals = out.series.best_residual.length > 0;
   const rows = j.intervals.map((iv, k) => {
     const tr = document.createElement('tr');

@@ -5,7 +5,8 @@ import createMarsatt from './marsatt.js';
 
 const ready = createMarsatt();
 // The first validation would run mostly on the browser's baseline compiler; one at start-up has
-// the hot code optimised before a file arrives (a message meanwhile waits for it).
+// the hot code optimised before a file arrives. Every message waits for it: the page says it is
+// ready when its first answer comes.
 const warm = ready.then((m) => m.warm_up());
 
 function put(m, file) {
@@ -19,7 +20,7 @@ function put(m, file) {
 self.onmessage = async (event) => {
   const { id, cmd, args } = event.data;
   const m = await ready;
-  if (cmd !== 'version') await warm;
+  await warm;
   let text;
   try {
     try { m.FS.mkdir('/in'); } catch (e) { /* it exists */ }
