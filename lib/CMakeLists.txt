@@ -67,6 +67,15 @@ endif()
 set_source_files_properties(src/sensitivity.cpp src/sensitivity/dual_rk4.cpp src/sensitivity/dual_erk.cpp
                             src/sensitivity/dual_split.cpp src/sensitivity/cvodes.cpp
                             PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+# One dual run per integrator, for the baseline only (no AVX2 clone, no AVX-512 width): the same
+# results (the clones give the baseline's bits) in about a third of the compile time. For builds
+# that are compiled again and again: scripts/mutants' scratch trees.
+option(MARSATT_ONE_DUAL "Compile the sensitivities' dual runs for the baseline only" OFF)
+if(MARSATT_ONE_DUAL)
+  set_source_files_properties(src/sensitivity.cpp src/sensitivity/dual_rk4.cpp src/sensitivity/dual_erk.cpp
+                              src/sensitivity/dual_split.cpp src/sensitivity/cvodes.cpp
+                              PROPERTIES COMPILE_DEFINITIONS MARSATT_ONE_DUAL)
+endif()
 
 # The studies library (marsatt::studies): scenario files, the capstone's tasks, compare, sweep
 # and validate, above the core. It parses text and reads and writes the files it is handed; it

@@ -167,7 +167,11 @@ test('the plot draws: its canvas holds the lines\' colours', async () => {
 test('a malformed file shows the CLI\'s one-line error and no result', async () => {
   write('broken.csv', 't,sigma_BN_1,sigma_BN_2,sigma_BN_3\n0,0.3,-0.4,0.5\n1,0.3,abc,0.5\n');
   const cliError = marsattFails('validate', 'broken.csv');
-  await validateOnPage('broken.csv');
+  // dropped over a good result (the slip's, above): the error replaces it
+  await page.click('.tab[data-tab="validate"]');
+  assert.ok(await page.isVisible('#result'), 'no earlier result on the page');
+  await page.setInputFiles('#theirs', path.join(tmp, 'broken.csv'));
+  await page.waitForSelector('#error:not([hidden])', { timeout: 60000 });
   const r = await pageResult();
   assert.equal(r.error, cliError);
   assert.ok(!r.resultShown);

@@ -384,7 +384,9 @@ std::vector<CheckpointT<D>> run_cvodes(const SimulationConfig& cfg, const CvodeS
 // GCC's target_clones picks a clone at load time, target compiles for one instruction set; flatten
 // inlines the whole run into it, so that the dual's chunks stay in registers across operations.
 // -ffp-contract=off (lib/CMakeLists.txt) keeps every variant's results the baseline's bits.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+// MARSATT_ONE_DUAL (lib/CMakeLists.txt) keeps the baseline alone.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) && \
+    !defined(MARSATT_ONE_DUAL)
 #define MARSATT_DUAL_AVX2 __attribute__((target_clones("arch=x86-64-v3", "default"), flatten))
 #define MARSATT_DUAL_AVX512 __attribute__((target("arch=x86-64-v4"), flatten))
 #define MARSATT_HAS_WIDE_DUAL 1
