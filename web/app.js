@@ -7,10 +7,12 @@ const worker = new Worker('worker.js', { type: 'module' });
 let nextId = 0;
 const pending = new Map();
 worker.onmessage = (e) => {
-  const { id, text, ms } = e.data;
+  const { id, text, ms, series } = e.data;
   const done = pending.get(id);
   pending.delete(id);
-  done({ out: JSON.parse(text), ms });
+  const out = JSON.parse(text);
+  if (series && !out.error) out.series = series;
+  done({ out, ms });
 };
 worker.onerror = (e) => setStatus('marsatt: error: the WebAssembly module failed to load (' + (e.message || 'unknown') + ')');
 function call(cmd, args = {}) {

@@ -4,6 +4,7 @@
 // Each call returns one JSON text: the result, or {"error": "marsatt: error: ..."}, the CLI's
 // one-line message.
 #include <emscripten/bind.h>
+#include <emscripten/val.h>
 
 #include <chrono>
 #include <memory>
@@ -67,7 +68,7 @@ Scenario scenario_at(const std::string& path) { return path.empty() ? Scenario{}
 }  // namespace
 
 /// marsatt validate THEIRS [SCENARIO] --dt DT [--columns C] [--rate-unit U]: the --json result,
-/// the text report, the comparison CSV (--out) and the per-sample series for the plot.
+/// the text report and the mode intervals (the plot's series: last_validation_series).
 std::string validate_file(const std::string& theirs_path, const std::string& scenario_path, double dt_s,
                           const std::string& columns, const std::string& rate_unit) {
   try {
@@ -80,11 +81,6 @@ std::string validate_file(const std::string& theirs_path, const std::string& sce
     const Trajectory theirs = read_trajectory(theirs_path, ro, s);
     const Validation v = validate(s, theirs, dt_s);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    json series;
-    series["t"] = theirs.t;
-    series["attitude_error"] = v.attitude_error;
-    series["truncation"] = v.truncation;
-    series["best_residual"] = v.best_residual;  // empty when no slip was fitted
     json intervals = json::array();
     for (const Interval& in : v.intervals) intervals.push_back({{"t0", in.t0}, {"t1", in.t1}, {"mode", in.mode}});
     json out;
@@ -94,7 +90,6 @@ std::string validate_file(const std::string& theirs_path, const std::string& sce
     out["source"] = theirs.source;
     out["samples"] = theirs.t.size();
     out["text"] = validation_text(v, theirs);
-    out["series"] = std::move(series);
     out["intervals"] = std::move(intervals);
     out["tolerance_rad"] = v.tolerance_rad;
     out["wall_s"] = wall;
@@ -104,6 +99,21 @@ std::string validate_file(const std::string& theirs_path, const std::string& sce
     g_last.reset();
     return error_json(e);
   }
+}
+
+/// A per-sample series of the last validation, for the plot, as a Float64Array of its own (a
+/// copy: a view into the module's memory would move when that grows). t, attitude_error,
+/// truncation or best_residual (empty when no slip was fitted); empty when there is none.
+emscripten::val last_validation_series(const std::string& name) {
+  static const std::vector<double> none;
+  const std::vector<double>* v = &none;
+  if (g_last) {
+    if (name == "t") v = &g_last->theirs.t;
+    if (name == "attitude_error") v = &g_last->v.attitude_error;
+    if (name == "truncation") v = &g_last->v.truncation;
+    if (name == "best_residual") v = &g_last->v.best_residual;
+  }
+  return emscripten::val::global("Float64Array").new_(emscripten::typed_memory_view(v->size(), v->data()));
 }
 
 /// The last validation's comparison CSV (marsatt validate --out's bytes); empty when there is none.
@@ -192,5 +202,6 @@ EMSCRIPTEN_BINDINGS(marsatt) {
   emscripten::function("version", &version);
   emscripten::function("default_scenario", &default_scenario);
   emscripten::function("last_validation_csv", &last_validation_csv);
+  emscripten::function("last_validation_series", &last_validation_series);
   emscripten::function("warm_up", &warm_up);
 }

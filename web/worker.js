@@ -21,7 +21,7 @@ self.onmessage = async (event) => {
   const { id, cmd, args } = event.data;
   const m = await ready;
   await warm;
-  let text;
+  let text, series = null;
   try {
     try { m.FS.mkdir('/in'); } catch (e) { /* it exists */ }
     m.FS.chdir('/in');
@@ -30,6 +30,9 @@ self.onmessage = async (event) => {
     else if (cmd === 'validate') {
       const theirs = put(m, args.theirs), scenario = put(m, args.scenario);
       text = m.validate(theirs, scenario, args.dt, args.columns, args.rateUnit);
+      // the plot's series as arrays of doubles, moved to the page (not printed into the JSON)
+      series = {};
+      for (const k of ['t', 'attitude_error', 'truncation', 'best_residual']) series[k] = m.last_validation_series(k);
     } else if (cmd === 'validation_csv') {
       text = JSON.stringify({ csv: m.last_validation_csv() });
     } else if (cmd === 'run') {
@@ -37,7 +40,8 @@ self.onmessage = async (event) => {
       text = m.run(scenario, args.integrator, args.method, args.dt);
     } else text = JSON.stringify({ error: 'marsatt: error: unknown command ' + cmd });
     for (const f of m.FS.readdir('/in')) if (f !== '.' && f !== '..') m.FS.unlink('/in/' + f);
-    self.postMessage({ id, text, ms: performance.now() - start });
+    const ms = performance.now() - start;
+    self.postMessage({ id, text, ms, series }, series ? Object.values(series).map((a) => a.buffer) : []);
   } catch (e) {
     self.postMessage({ id, text: JSON.stringify({ error: 'marsatt: error: ' + (e && e.message ? e.message : String(e)) }) });
   }
