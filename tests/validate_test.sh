@@ -194,6 +194,13 @@ expect_error "time backwards" ":4: t = 1 s does not come after the previous samp
 expect_error "non-finite" ":3: sigma_BN_1 = nan is not finite" validate "$tmp/nan.csv" --out "$tmp/out.csv"
 expect_error "not a number" ':2: sigma_BN_2 = "x" is not a number' validate "$tmp/text.csv" --out "$tmp/out.csv"
 expect_error "missing file" "cannot read the trajectory file" validate "$tmp/nope.csv" --out "$tmp/out.csv"
+# the course's problem is sampled control: a scenario with another timing is refused (stagewise
+# control is one of the slips validate tries, not a problem it checks against)
+printf 't,sigma_BN_1,sigma_BN_2,sigma_BN_3\n0,0.3,-0.4,0.5\n1,0.3,-0.4,0.5\n' > "$tmp/two.csv"
+for timing in stagewise continuous; do
+  printf '[control]\ntiming = "%s"\n' "$timing" > "$tmp/$timing.toml"
+  expect_error "$timing control" 'control.timing must be "sampled"' validate "$tmp/two.csv" "$tmp/$timing.toml" --out "$tmp/out.csv"
+done
 expect_error "bad --columns" '--columns: "s1" is not NAME=THEIRS' validate "$tmp/mine.csv" --columns s1 --out "$tmp/out.csv"
 expect_error "unknown --columns name" '--columns: "sigma" is not one of' validate "$tmp/mine.csv" --columns sigma=s --out "$tmp/out.csv"
 expect_error "bad rate unit" "rate-unit" validate "$tmp/mine.csv" --rate-unit rpm --out "$tmp/out.csv"
