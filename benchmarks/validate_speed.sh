@@ -14,13 +14,11 @@ out=${2:-docs/results/validate_speed.txt}
 rounds=${3:-5}
 bin=$build/apps/marsatt
 [ -x "$bin" ] || { echo "benchmarks/validate_speed.sh: $bin is not built (scripts/dev build)" >&2; exit 2; }
-python=/usr/bin/python3
-"$python" -c "import numpy" 2> /dev/null || { echo "benchmarks/validate_speed.sh: $python has no NumPy" >&2; exit 2; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 # shellcheck source=benchmarks/validate_cases.sh
 source benchmarks/validate_cases.sh
-make_validate_cases "$python" "$tmp"
+make_validate_cases "$tmp"
 {
   echo "# marsatt validate wall time: benchmarks/validate_speed.sh ($(date -u +%Y-%m-%d)), median of $rounds runs each"
   machine_line

@@ -15,13 +15,11 @@ rounds=${4:-5}
 bin=$build/apps/marsatt
 [ -x "$bin" ] || { echo "benchmarks/web_speed.sh: $bin is not built (scripts/dev build)" >&2; exit 2; }
 [ -f "$site/index.html" ] || { echo "benchmarks/web_speed.sh: no site in $site (scripts/web)" >&2; exit 2; }
-python=/usr/bin/python3
-"$python" -c "import numpy" 2> /dev/null || { echo "benchmarks/web_speed.sh: $python has no NumPy" >&2; exit 2; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 # shellcheck source=benchmarks/validate_cases.sh
 source benchmarks/validate_cases.sh
-make_validate_cases "$python" "$tmp"
+make_validate_cases "$tmp"
 args=()
 for k in "${!cases[@]}"; do args+=("${cases[$k]%%|*}=$tmp/$k.csv"); done
 node benchmarks/web_speed.mjs "$site" "$bin" "$rounds" "${args[@]}" > "$tmp/result.json"
