@@ -4,11 +4,11 @@
 # headers) never comes before emscripten's.
 set(MARSATT_HOST_INCLUDE /usr/include CACHE PATH "where the host's header-only packages are")
 set(marsatt_web_include ${CMAKE_BINARY_DIR}/host-include)
+file(MAKE_DIRECTORY ${marsatt_web_include})
 foreach(dir boost nlohmann toml++ fmt)
   if(NOT EXISTS ${MARSATT_HOST_INCLUDE}/${dir})
     message(FATAL_ERROR "marsatt web: ${MARSATT_HOST_INCLUDE}/${dir} is missing (scripts/web installs it)")
   endif()
-  file(MAKE_DIRECTORY ${marsatt_web_include})
   file(CREATE_LINK ${MARSATT_HOST_INCLUDE}/${dir} ${marsatt_web_include}/${dir} SYMBOLIC)
 endforeach()
 add_library(Eigen3::Eigen INTERFACE IMPORTED)

@@ -19,16 +19,9 @@ function call(cmd, args = {}) {
   return new Promise((resolve) => {
     const id = nextId++;
     pending.set(id, resolve);
-    // The files' bytes are moved to the worker, not copied.
-    const transfer = Object.values(args).filter((a) => a && a.bytes instanceof ArrayBuffer).map((a) => a.bytes.slice(0));
-    worker.postMessage({ id, cmd, args: withCopies(args, transfer) }, transfer);
+    // The files' bytes are copied to the worker: the page keeps its own, to validate again.
+    worker.postMessage({ id, cmd, args });
   });
-}
-function withCopies(args, transfer) {
-  const copy = { ...args };
-  let k = 0;
-  for (const [key, a] of Object.entries(args)) if (a && a.bytes instanceof ArrayBuffer) copy[key] = { name: a.name, bytes: transfer[k++] };
-  return copy;
 }
 
 function setStatus(text) { $('status').textContent = text; }
@@ -91,7 +84,7 @@ async function validate(t0 = performance.now()) {
 }
 
 function renderValidation(out, ms) {
-  const j = JSON.parse(out.json);
+  const j = out.parsed = JSON.parse(out.json);  // the --json document: the table's and the plot's intervals
   $('verdict').textContent = out.verdict_text;
   $('verdict').dataset.verdict = j.verdict;
   $('diagnosis').textContent = out.diagnosis_text;
@@ -123,7 +116,7 @@ function drawValidationPlot() {
   ];
   if (s.best_residual.length) lines.push({ label: 'theirs − RK4 with the diagnosed slips [rad]', values: s.best_residual });
   if (validatePlot) validatePlot.destroy();
-  validatePlot = timePlot($('validate-plot'), { title: out.source, t: s.t, lines, intervals: out.intervals,
+  validatePlot = timePlot($('validate-plot'), { title: out.source, t: s.t, lines, intervals: out.parsed.intervals,
     log: $('validate-log').checked, yLabel: 'attitude difference [rad]' });
 }
 

@@ -30,7 +30,6 @@ struct PageSink final : SampleSink {
   static constexpr long long kMaxSamples = 2'000'000;  // ~600 MB of CSV and series in the page
   std::vector<double> t, pointing_error_deg;
   std::vector<double> x[9];  // sigma_BN 1-3, omega_BN_B 1-3, u_B 1-3
-  std::vector<int> mode;
   std::string csv = history_csv_header();
   void begin(long long expected) override {
     if (expected > kMaxSamples)
@@ -42,18 +41,11 @@ struct PageSink final : SampleSink {
     for (int i = 0; i < 6; ++i) x[i].push_back(s.x[i]);
     for (int i = 0; i < 3; ++i) x[6 + i].push_back(s.u_B[i]);
     pointing_error_deg.push_back(s.pointing_error_deg);
-    mode.push_back(static_cast<int>(s.mode));
     append_history_row(csv, s);
   }
 };
 
 std::string error_json(const std::exception& e) { return json{{"error", std::string("marsatt: error: ") + e.what()}}.dump(); }
-
-json modes_json() {
-  json m = json::array();
-  for (Mode k : {Mode::sun, Mode::nadir, Mode::gmo}) m.push_back(mode_name(k));
-  return m;
-}
 
 // The last validation, for its CSV (made when it is downloaded, not with every result).
 struct Last {
@@ -68,7 +60,7 @@ Scenario scenario_at(const std::string& path) { return path.empty() ? Scenario{}
 }  // namespace
 
 /// marsatt validate THEIRS [SCENARIO] --dt DT [--columns C] [--rate-unit U]: the --json result,
-/// the text report and the mode intervals (the plot's series: last_validation_series).
+/// the text report and the verdict's lines (the plot's series: last_validation_series).
 std::string validate_file(const std::string& theirs_path, const std::string& scenario_path, double dt_s,
                           const std::string& columns, const std::string& rate_unit) {
   try {
@@ -78,11 +70,9 @@ std::string validate_file(const std::string& theirs_path, const std::string& sce
     if (rate_unit != "rad/s" && rate_unit != "deg/s") throw InputError("--rate-unit: rad/s | deg/s, got " + rate_unit);
     ro.rate_deg_s = rate_unit == "deg/s";
     const auto start = std::chrono::steady_clock::now();
-    const Trajectory theirs = read_trajectory(theirs_path, ro, s);
-    const Validation v = validate(s, theirs, dt_s);
+    Trajectory theirs = read_trajectory(theirs_path, ro, s);
+    Validation v = validate(s, theirs, dt_s);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    json intervals = json::array();
-    for (const Interval& in : v.intervals) intervals.push_back({{"t0", in.t0}, {"t1", in.t1}, {"mode", in.mode}});
     json out;
     out["json"] = validation_json(v);
     out["verdict_text"] = v.verdict_text();
@@ -90,10 +80,8 @@ std::string validate_file(const std::string& theirs_path, const std::string& sce
     out["source"] = theirs.source;
     out["samples"] = theirs.t.size();
     out["text"] = validation_text(v, theirs);
-    out["intervals"] = std::move(intervals);
-    out["tolerance_rad"] = v.tolerance_rad;
     out["wall_s"] = wall;
-    g_last = std::make_unique<Last>(Last{v, theirs});
+    g_last = std::make_unique<Last>(Last{std::move(v), std::move(theirs)});
     return out.dump();
   } catch (const std::exception& e) {
     g_last.reset();
@@ -167,7 +155,6 @@ std::string run_scenario(const std::string& scenario_path, const std::string& in
     json switches = json::array();
     for (const ModeSwitch& m : r.mode_switches) switches.push_back({{"t", m.t}, {"mode", mode_name(m.mode)}});
     out["mode_switches"] = std::move(switches);
-    out["modes"] = modes_json();
     const Sample& b = r.last;
     out["final"] = {{"t", b.t},
                     {"mode", mode_name(b.mode)},
@@ -182,7 +169,6 @@ std::string run_scenario(const std::string& scenario_path, const std::string& in
                            "omega_BN_B_3", "u_B_1", "u_B_2", "u_B_3"};
     for (int i = 0; i < 9; ++i) series[names[i]] = sink.x[i];
     series["pointing_error_deg"] = sink.pointing_error_deg;
-    series["mode"] = sink.mode;
     out["series"] = std::move(series);
     out["csv"] = std::move(sink.csv);
     return out.dump();
