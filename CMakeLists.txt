@@ -55,6 +55,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)  # its headers only: the implementation is compiled into marsatt::studies
 find_package(fmt REQUIRED)
 find_package(Boost 1.74 REQUIRED)
+find_package(xsimd 8 REQUIRED)  # the batch engine's SIMD lanes (lib/src/batch), header-only
 find_package(Threads REQUIRED)
 if(MARSATT_WITH_MPI)
   find_package(MPI COMPONENTS CXX)

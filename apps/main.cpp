@@ -168,6 +168,8 @@ struct SweepOptions {
   std::string spec, out, png, truth;
   std::optional<double> truth_dt, truth_rtol;
   int threads = 0;
+  std::string engine = "batch";
+  int lanes = 0;
   bool quiet = false, example = false, lincov = false, json = false;
 };
 
@@ -244,6 +246,7 @@ int cmd_sweep(const Cluster& cluster, const SweepOptions& o) {
   } else if (o.truth_dt || o.truth_rtol) {
     throw InputError(std::string(o.truth_dt ? "--truth-dt" : "--truth-rtol") + ": applies with --truth only");
   }
+  const Engine engine = parse_engine(o.engine, o.lanes);
   std::optional<AtomicFile> csv;  // opened now: a bad path fails before the run, not after it
   if (root && !o.out.empty()) csv.emplace(o.out);
   if (root && !o.png.empty()) require_gnuplot(o.png);
@@ -266,7 +269,8 @@ int cmd_sweep(const Cluster& cluster, const SweepOptions& o) {
   std::string failure;
   try {
     // each case packed as it finishes (in any order: rank 0 sorts them by index)
-    run_cases_into(spec, truth, mine, threads, [&](std::size_t, CaseResult&& r) { pack(r, packed); }, progress);
+    run_cases_into(spec, truth, mine, threads, [&](std::size_t, CaseResult&& r) { pack(r, packed); }, progress,
+                   engine);
   } catch (const CaseError& e) {
     packed = {e.input_error ? 1.0 : 2.0, static_cast<double>(e.index)};
     failure = e.what();
@@ -317,9 +321,9 @@ int cmd_sweep(const Cluster& cluster, const SweepOptions& o) {
                                  spec.points.size() == 1 ? "" : "s", spec.cases,
                                  with_truth ? ", against the truth " + o.truth : "");
   text += sweep_summary(spec, results, with_truth);
-  text += fmt::format("{} cases in {:.3f} s wall ({:.0f} cases/s) on {} thread{} x {} rank{}\n", results.size(), wall,
-                      static_cast<double>(results.size()) / wall, threads, threads == 1 ? "" : "s", cluster.size(),
-                      cluster.size() == 1 ? "" : "s");
+  text += fmt::format("{} cases in {:.3f} s wall ({:.0f} cases/s) on {} thread{} x {} rank{}, {} engine\n", results.size(),
+                      wall, static_cast<double>(results.size()) / wall, threads, threads == 1 ? "" : "s", cluster.size(),
+                      cluster.size() == 1 ? "" : "s", engine_name(engine));
   if (csv) text += fmt::format("wrote {} ({} rows)\n", o.out, results.size());
   if (!o.png.empty()) text += fmt::format("wrote {}\n", o.png);
   std::fputs(text.c_str(), summary_stream());
@@ -405,6 +409,11 @@ int main(int argc, char** argv) {
   sw->add_option("--threads", sw_o.threads, "threads per process (default: all cores, shared among the ranks on a machine)")
       ->check(at_least_zero());
   sw->add_option("--plot", sw_o.png, "draw the error distribution per grid point (PNG, gnuplot)");
+  sw->add_option("--engine", sw_o.engine,
+                 "batch (default: rk4 and erk cases in SIMD lanes, W at a time) | scalar (one case at a time); the same "
+                 "bits either way")
+      ->check(CLI::IsMember({"scalar", "batch"}));
+  sw->add_option("--lanes", sw_o.lanes, "cases per batch: 8 (AVX-512), 4 (AVX2), 2 (SSE2, NEON); default the widest this machine has");
   sw->add_flag("--quiet", sw_o.quiet, "print no summary or progress");
   sw->add_flag("--lincov", sw_o.lincov,
                "the linear covariance of each grid point (exact sensitivities x the normal dispersions) beside the Monte "

@@ -53,6 +53,11 @@ target_include_directories(marsatt PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOUR
                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # Boost is header-only and used inside src/ only: it stays out of the installed package.
 target_link_libraries(marsatt PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:Boost::headers> fmt::fmt-header-only)
+# Eigen's own SIMD off everywhere marsatt is used: Eigen sums a double 3-vector by SSE2 packets,
+# (t0 + t1) + t2, and any other number type by its unroller, t0 + (t1 + t2). With it off, double and
+# the batch engine's SIMD lanes (lib/src/batch) evaluate every expression in the same order, so the
+# two engines give the same bits; GCC's own vectoriser never reorders a sum (no -ffast-math).
+target_compile_definitions(marsatt PUBLIC EIGEN_DONT_VECTORIZE)
 set_target_properties(marsatt PROPERTIES EXPORT_NAME marsatt)
 # Only src/integrators and src/sensitivity see SUNDIALS (the adapters); the rest of the library
 # is plain C++ and Eigen.
@@ -61,6 +66,26 @@ if(MARSATT_WEB)
   target_compile_definitions(marsatt PUBLIC MARSATT_NO_SUNDIALS)
 else()
   target_link_libraries(marsatt PRIVATE SUNDIALS::cvodes_static SUNDIALS::arkode_static SUNDIALS::nvecserial_static)
+endif()
+# The batch engine (src/batch): one kernel per instruction set, each source compiled for its own
+# set alone, with no contraction into FMAs so that every width gives the scalar run's bits.
+# xsimd is header-only: the programs load no library more for it.
+if(NOT MARSATT_WEB)
+  target_sources(marsatt PRIVATE src/batch/batch.cpp)
+  # its headers only: the CMake target would also link xtl, which the kernels do not use
+  target_include_directories(marsatt PRIVATE $<TARGET_PROPERTY:xsimd,INTERFACE_INCLUDE_DIRECTORIES>)
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+    target_sources(marsatt PRIVATE src/batch/kernel_sse2.cpp src/batch/kernel_avx2.cpp src/batch/kernel_avx512f.cpp)
+    target_compile_definitions(marsatt PRIVATE MARSATT_BATCH_X86=1)
+    set_source_files_properties(src/batch/kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
+    set_source_files_properties(src/batch/kernel_avx512f.cpp PROPERTIES COMPILE_OPTIONS
+                                "-mavx512f;-mavx512dq;-mavx512cd;-mavx512bw;-mavx512vl;-ffp-contract=off")
+    set_source_files_properties(src/batch/kernel_sse2.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+  elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
+    target_sources(marsatt PRIVATE src/batch/kernel_neon64.cpp)
+    target_compile_definitions(marsatt PRIVATE MARSATT_BATCH_NEON=1)
+    set_source_files_properties(src/batch/kernel_neon64.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+  endif()
 endif()
 # The sensitivities' dual runs are cloned for AVX2 and AVX-512 (src/sensitivity/loop.hpp): no
 # contraction into FMAs, so that every clone gives the baseline's bits.

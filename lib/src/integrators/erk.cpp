@@ -54,6 +54,18 @@ void ErkSettings::validate() const {
     throw InvalidSetting("erk.dt_s", "erk step dt must be a finite number > 0, got " + std::to_string(dt_s));
 }
 
+ButcherTable scaled_by(const ButcherTable& t, double h) {
+  ButcherTable s = t;
+  for (int i = 0; i < t.stages; ++i) {
+    s.b[i] *= h;
+    s.c[i] *= h;
+    for (int j = 0; j < t.stages; ++j) s.A[i][j] *= h;
+  }
+  return s;
+}
+
+void no_erk_kernel(int stages) { throw std::logic_error("erk: no kernel for " + std::to_string(stages) + " stages"); }
+
 ErkIntegrator::ErkIntegrator(const RigidBody& body, const ErkSettings& settings)
     : FixedStepIntegrator(body, settings.dt_s, settings.switch_mrp),
       settings_(settings),
@@ -84,7 +96,7 @@ void ErkIntegrator::advance(double t_end) {
     case 7: kernel(std::integral_constant<int, 7>{}); break;
     case 8: kernel(std::integral_constant<int, 8>{}); break;
     case 13: kernel(std::integral_constant<int, 13>{}); break;
-    default: throw std::logic_error("erk: no kernel for " + std::to_string(table_.stages) + " stages");
+    default: no_erk_kernel(table_.stages);
   }
 }
 

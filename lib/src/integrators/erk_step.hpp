@@ -28,15 +28,11 @@ X erk_step(const ButcherTable& scaled, const F& f, double t, const X& x) {
   return out;
 }
 
-/// The table with h folded into b, c and A.
-inline ButcherTable scaled_by(const ButcherTable& t, double h) {
-  ButcherTable s = t;
-  for (int i = 0; i < t.stages; ++i) {
-    s.b[i] *= h;
-    s.c[i] *= h;
-    for (int j = 0; j < t.stages; ++j) s.A[i][j] *= h;
-  }
-  return s;
-}
+/// The table with h folded into b, c and A (erk.cpp: out of line, so that no source built for
+/// another instruction set compiles a copy of its own; src/batch/kernel.hpp).
+ButcherTable scaled_by(const ButcherTable& t, double h);
+
+/// Throws std::logic_error: no erk kernel for this stage count.
+[[noreturn]] void no_erk_kernel(int stages);
 
 }  // namespace marsatt

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "../integrators/erk_step.hpp"
+#include "../integrators/rk_stepper.hpp"
 #include "../integrators/splitting_steps.hpp"
 #include "marsatt/dual.hpp"
 #include "marsatt/equations.hpp"
@@ -33,13 +34,10 @@ using D = Dual<kSensitivityInputs, 4>;
 using DWide = Dual<kSensitivityInputs, 8>;
 
 // Where each input sits in the dual's derivative vector.
-constexpr int kTheta = 0, kOmega = 3, kInertia = 6, kMisalignment = 9, kK = 12, kP = 13;
+using marsatt::Body;
+using marsatt::RkStepper;
 
-template <class T>
-struct Body {
-  Mat3T<T> inertia, inertia_inv;
-  bool diagonal = false;
-};
+constexpr int kTheta = 0, kOmega = 3, kInertia = 6, kMisalignment = 9, kK = 12, kP = 13;
 
 // A run's parameters in the number type T: the initial state, the body and the gains.
 template <class T>
@@ -47,88 +45,6 @@ struct Params {
   StateT<T> x0;
   Body<T> body;
   T K, P;
-};
-
-// rk4 and erk with the fixed-step loop's conventions (fixed_step_impl.hpp): the input held over
-// each step, the last step clipped, the MRP switch after each full step.
-// Erk picks the scheme at compile time, so that rk4's and erk's dual runs are separate
-// translation units (dual_rk4.cpp, dual_erk.cpp).
-template <class T, bool Erk>
-class RkStepper {
- public:
-  RkStepper(const IntegratorConfig& ic, const Body<T>& body) : body_(body) {
-    if constexpr (!Erk) {
-      dt_ = ic.rk4.dt_s;
-      switch_mrp_ = ic.rk4.switch_mrp;
-    } else {
-      dt_ = ic.erk.dt_s;
-      switch_mrp_ = ic.erk.switch_mrp;
-      table_ = load_butcher_table(ic.erk.method);
-    }
-  }
-  static constexpr bool takes_law = true;
-  void reset(const StateT<T>& x0) {
-    x_ = x0;
-    t_ = 0.0;
-  }
-  const StateT<T>& state() const { return x_; }
-
-  /// Sampled control: u held from t0 to t_end.
-  void advance(const Vec3T<T>& u, double t0, double t_end) {
-    const auto f = [this, &u](double, const StateT<T>& y) {
-      return eq::rigid_body_rate<T>(body_.inertia, body_.inertia_inv, body_.diagonal, y, u);
-    };
-    steps(f, t0, t_end, [](double, const StateT<T>&) {});
-  }
-  /// Continuous control (FixedStepIntegrator with a law): u = law.torque(t, x) at every stage,
-  /// the law updated after each step, from the stepper's time to t_end.
-  template <class Law>
-  void advance_law(Law& law, double t_end) {
-    const auto f = [this, &law](double t, const StateT<T>& y) {
-      return eq::rigid_body_rate<T>(body_.inertia, body_.inertia_inv, body_.diagonal, y, law.torque(t, y));
-    };
-    steps(f, t_, t_end, [&law](double t, const StateT<T>& x) { law.update(t, x); });
-    t_ = std::max(t_, t_end);
-  }
-  double time() const { return t_; }
-
- private:
-  template <class F, class After>
-  void steps(const F& f, double t0, double t_end, const After& after_step) {
-    const StepPlan plan = StepPlan::of(t_end - t0, dt_);
-    double t = t0;
-    for (long long k = 0; k < plan.steps(); ++k) {
-      const double h = plan.h(k, dt_);
-      if constexpr (!Erk) {
-        x_ = rk4_step(f, t, x_, h);
-      } else {
-        if (h != scaled_h_) {
-          scaled_ = scaled_by(table_, h);
-          scaled_h_ = h;
-        }
-        switch (table_.stages) {
-          case 7: x_ = erk_step<7>(scaled_, f, t, x_); break;
-          case 8: x_ = erk_step<8>(scaled_, f, t, x_); break;
-          case 13: x_ = erk_step<13>(scaled_, f, t, x_); break;
-          default: throw std::logic_error("sensitivity: no erk kernel for " + std::to_string(table_.stages) + " stages");
-        }
-      }
-      t = plan.end_of(k, t0, dt_, t_end);
-      if (switch_mrp_ && eq::beyond_short_set<T>(x_.template head<3>()))
-        x_.template head<3>() = eq::mrp_shadow<T>(x_.template head<3>());
-      after_step(t, x_);
-    }
-    t_ = t;
-  }
-
- private:
-  const Body<T>& body_;
-  double dt_ = 1.0;
-  bool switch_mrp_ = true;
-  ButcherTable table_, scaled_;
-  double scaled_h_ = 0.0;
-  StateT<T> x_;
-  double t_ = 0.0;
 };
 
 // splitting lp2 and lp4 as SplittingIntegrator::advance runs them in a sampled loop: the

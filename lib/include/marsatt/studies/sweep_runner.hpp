@@ -46,6 +46,19 @@ class CaseError : public std::runtime_error {
   bool input_error;
 };
 
+/// How the cases run: one at a time (scalar), or W at a time in the SIMD lanes of the batch
+/// engine (marsatt/batch.hpp), which gives the same bits. A case the batch engine does not take
+/// (continuous control, cvode, arkode, splitting, a slip) runs scalar within a batch sweep.
+struct Engine {
+  enum class Kind { scalar, batch };
+  Kind kind = Kind::batch;
+  int width = 0;  ///< lanes per batch: 0 for the widest this machine has
+};
+/// `--engine NAME` and `--lanes W` (0: the widest), checked: one InputError line.
+Engine parse_engine(const std::string& name, int width);
+/// "scalar", or "batch (8 lanes, avx512f)".
+std::string engine_name(const Engine& e);
+
 /// Where the runner hands each finished case: `position` is its place in `indices`. Called from
 /// the worker threads one call at a time (the runner serializes them), in the order the cases
 /// finish; an exception from the sink fails that case.
@@ -55,12 +68,14 @@ using CaseSink = std::function<void(std::size_t position, CaseResult&& result)>;
 /// from this thread with the number done, now and then. A failing case stops the run (the cases
 /// running finish; no new one starts); the lowest failing index is thrown as a CaseError.
 void run_cases_into(const SweepSpec& spec, const std::optional<TruthSpec>& truth, const std::vector<long long>& indices,
-                    int threads, const CaseSink& sink, const std::function<void(long long done)>& progress = {});
+                    int threads, const CaseSink& sink, const std::function<void(long long done)>& progress = {},
+                    const Engine& engine = {});
 
 /// run_cases_into with every result kept, in the order of `indices`.
 std::vector<CaseResult> run_cases(const SweepSpec& spec, const std::optional<TruthSpec>& truth,
                                   const std::vector<long long>& indices, int threads,
-                                  const std::function<void(long long done)>& progress = {});
+                                  const std::function<void(long long done)>& progress = {},
+                                  const Engine& engine = {});
 
 /// What holding every case's result and its CSV takes on the process that writes them: each
 /// case's CaseResult, its packed numbers (gathered under MPI) and its CSV row at 24 bytes a
