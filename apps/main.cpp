@@ -237,6 +237,7 @@ int cmd_sweep(const Cluster& cluster, const SweepOptions& o) {
   if (o.lincov && (cluster.active() || !o.out.empty() || !o.png.empty() || !o.truth.empty()))
     throw InputError(std::string("sweep: --lincov runs on one process and takes no ") +
                      (cluster.active() ? "MPI ranks" : !o.out.empty() ? "--out" : !o.png.empty() ? "--plot" : "--truth"));
+  const Engine engine = parse_engine(o.engine, o.lanes);
   const SweepSpec spec = load_sweep(o.spec);
   check_sweep_fits(spec);  // before any case runs, not after all have
   std::optional<TruthSpec> truth;
@@ -246,7 +247,6 @@ int cmd_sweep(const Cluster& cluster, const SweepOptions& o) {
   } else if (o.truth_dt || o.truth_rtol) {
     throw InputError(std::string(o.truth_dt ? "--truth-dt" : "--truth-rtol") + ": applies with --truth only");
   }
-  const Engine engine = parse_engine(o.engine, o.lanes);
   std::optional<AtomicFile> csv;  // opened now: a bad path fails before the run, not after it
   if (root && !o.out.empty()) csv.emplace(o.out);
   if (root && !o.png.empty()) require_gnuplot(o.png);

@@ -38,6 +38,9 @@ else()
 endif()
 add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:marsatt_cli>
          ${CMAKE_CURRENT_SOURCE_DIR}/data ${marsatt_sweep_mpi})
+# The batch engine against the scalar one, by cmp (every lane count, thread count, 2 MPI ranks).
+add_test(NAME cli_sweep_engines COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_engines_test.sh $<TARGET_FILE:marsatt_cli>
+         ${marsatt_sweep_mpi})
 # End-to-end tests of `marsatt sensitivity` and `marsatt sweep --lincov`.
 add_test(NAME cli_sensitivity COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sensitivity_test.sh $<TARGET_FILE:marsatt_cli>)
 # AddressSanitizer reserves terabytes of address space: the test's ulimit -v check skips there.
