@@ -14,7 +14,7 @@ function(marsatt_test_program unit)
   target_link_libraries(test_${unit} PRIVATE marsatt_catch_main Catch2::Catch2 ${ARGN})
   catch_discover_tests(test_${unit})
 endfunction()
-foreach(unit kinematics frames dynamics control cvode euler_poinsot erk splitting sensitivity)
+foreach(unit kinematics frames dynamics control cvode euler_poinsot erk splitting sensitivity batch)
   marsatt_test_program(${unit} marsatt)
 endforeach()
 # test_erk holds the generated tables against ARKODE's own
@@ -41,6 +41,14 @@ add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $
 # The batch engine against the scalar one, by cmp (every lane count, thread count, 2 MPI ranks).
 add_test(NAME cli_sweep_engines COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_engines_test.sh $<TARGET_FILE:marsatt_cli>
          ${marsatt_sweep_mpi})
+# No baseline function compiled for the kernels' wider targets (x86-64: objdump from binutils).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set(marsatt_linked $<TARGET_FILE:marsatt_cli> $<TARGET_FILE:test_batch>)
+  if(TARGET marsatt_python)
+    list(APPEND marsatt_linked $<TARGET_FILE:marsatt_python>)
+  endif()
+  add_test(NAME batch_symbols COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/batch_symbols.sh ${marsatt_linked})
+endif()
 # End-to-end tests of `marsatt sensitivity` and `marsatt sweep --lincov`.
 add_test(NAME cli_sensitivity COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sensitivity_test.sh $<TARGET_FILE:marsatt_cli>)
 # AddressSanitizer reserves terabytes of address space: the test's ulimit -v check skips there.
