@@ -21,6 +21,7 @@
 #include "marsatt/studies/sweep_summary.hpp"
 #include "marsatt/studies/tasks.hpp"
 #include "marsatt/studies/validate.hpp"
+#include "marsatt/studies/version.hpp"
 #include "output.hpp"
 #include "reports.hpp"
 
@@ -67,7 +68,7 @@ void add_overrides(CLI::App* cmd, Overrides& o) {
 std::string vec3(const Vec3& v) { return fmt::format("({:+.9f}, {:+.9f}, {:+.9f})", v[0], v[1], v[2]); }
 
 int cmd_run(const Scenario& s, const std::string& label, const std::string& out_csv, const std::string& out_png,
-            bool quiet) {
+            bool quiet, const std::string& csv_prefix = "") {
   const SimulationConfig cfg = s.simulation();
   const IntegratorConfig ic = s.integrator_config();
   if (!out_png.empty()) require_gnuplot(out_png);  // before the run, not after it
@@ -82,7 +83,7 @@ int cmd_run(const Scenario& s, const std::string& label, const std::string& out_
   std::optional<CsvHistoryWriter> csv;
   std::optional<HistoryPlotData> plot_data;
   std::vector<SampleSink*> sinks;
-  if (!out_csv.empty()) sinks.push_back(&csv.emplace(out_csv));
+  if (!out_csv.empty()) sinks.push_back(&csv.emplace(out_csv, csv_prefix));
   if (!out_png.empty()) sinks.push_back(&plot_data.emplace());
   Fanout fanout(sinks);
   const SimulationResult r = simulate(cfg, *integ, sinks.empty() ? nullptr : &fanout, progress);
@@ -170,6 +171,7 @@ struct SweepOptions {
   int threads = 0;
   std::string engine = "batch";
   int lanes = 0;
+  std::string case_id, scenario_out;
   bool quiet = false, example = false, lincov = false, json = false;
 };
 
@@ -223,6 +225,34 @@ int cmd_lincov(const SweepSpec& spec, const SweepOptions& o, int threads) {
   return 0;
 }
 
+// `sweep SPEC --case I`: case I's scenario (--scenario-out, a file `run` accepts) and its run, as
+// `marsatt run` of that scenario makes it (--out, --plot, the summary), each file with the sweep's
+// provenance.
+int cmd_sweep_case(const SweepSpec& spec, const SweepOptions& o) {
+  const long long index = case_index(spec, o.case_id);
+  const Scenario s = dispersed_scenario(spec, index);
+  const std::string label = fmt::format("case {} (grid point {}, case {}) of {}", index, index / spec.cases + 1,
+                                        index % spec.cases, spec.source);
+  const std::string command_case = fmt::format("--case {}", index);
+  std::optional<AtomicFile> toml;
+  if (!o.scenario_out.empty()) {
+    toml.emplace(o.scenario_out);
+    toml->write(sweep_provenance(spec, std::nullopt, command_case + " --scenario-out FILE") + "# " + label + "\n" +
+                dump_scenario(s));
+  }
+  if (o.out.empty() && o.png.empty() && toml) {
+    toml->commit();
+    if (!o.quiet) std::fprintf(summary_stream(), "wrote %s (%s)\n", o.scenario_out.c_str(), label.c_str());
+    return 0;
+  }
+  const int rc = cmd_run(s, label, o.out, o.png, o.quiet, sweep_provenance(spec, std::nullopt, command_case + " --out FILE"));
+  if (toml) {
+    toml->commit();
+    if (!o.quiet) std::fprintf(summary_stream(), "wrote %s\n", o.scenario_out.c_str());
+  }
+  return rc;
+}
+
 // One sweep on this process's share of the cases: rank r of R runs cases r, r + R, ... on its
 // threads; rank 0 gathers them all and writes the same file as a single process would.
 int cmd_sweep(const Cluster& cluster, const SweepOptions& o) {
@@ -238,6 +268,14 @@ int cmd_sweep(const Cluster& cluster, const SweepOptions& o) {
     throw InputError(std::string("sweep: --lincov runs on one process and takes no ") +
                      (cluster.active() ? "MPI ranks" : !o.out.empty() ? "--out" : !o.png.empty() ? "--plot" : "--truth"));
   const Engine engine = parse_engine(o.engine, o.lanes);
+  if (!o.scenario_out.empty() && o.case_id.empty()) throw InputError("sweep: --scenario-out applies with --case only");
+  if (!o.case_id.empty()) {
+    if (o.lincov || !o.truth.empty() || cluster.active())
+      throw InputError(std::string("sweep: --case reruns one case on one process and takes no ") +
+                       (o.lincov ? "--lincov" : !o.truth.empty() ? "--truth" : "MPI ranks"));
+    const SweepSpec spec = load_sweep(o.spec);
+    return cmd_sweep_case(spec, o);
+  }
   const SweepSpec spec = load_sweep(o.spec);
   check_sweep_fits(spec);  // before any case runs, not after all have
   std::optional<TruthSpec> truth;
@@ -305,10 +343,10 @@ int cmd_sweep(const Cluster& cluster, const SweepOptions& o) {
   }
   std::sort(results.begin(), results.end(), [](const CaseResult& a, const CaseResult& b) { return a.index < b.index; });
   const bool with_truth = truth.has_value();
-  if (!o.png.empty()) plot_sweep(spec, results, with_truth, o.png);
+  if (!o.png.empty()) plot_sweep(spec, results, with_truth, o.png, sweep_command(spec, truth));
   if (csv) {
     try {
-      csv->write(sweep_csv(spec, results, with_truth));
+      csv->write(sweep_provenance(spec, truth) + sweep_csv(spec, results, with_truth));
       csv->commit();
     } catch (...) {
       if (!o.png.empty()) remove_output(o.png);
@@ -348,7 +386,7 @@ int main(int argc, char** argv) {
       "high-order Runge-Kutta on SUNDIALS' tables), SUNDIALS cvode and arkode (error-controlled), and\n"
       "splitting (Lie-Poisson, structure-preserving)."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "marsatt 0.1.0");
+  app.set_version_flag("--version", std::string("marsatt ") + studies::version());
 
   Overrides tasks_o, run_o, cmp_o;
   bool json = false;
@@ -413,6 +451,11 @@ int main(int argc, char** argv) {
                  "batch (default: rk4 and erk cases in SIMD lanes, W at a time) | scalar (one case at a time); the same "
                  "bits either way")
       ->check(CLI::IsMember({"scalar", "batch"}));
+  sw->add_option("--case", sw_o.case_id,
+                 "rerun one case: I (its row, 0-based: (grid point - 1) x cases + case) or G:C (grid point G, case C); "
+                 "--out writes its history as `marsatt run` does, --plot its plot")
+      ->type_name("I|G:C");
+  sw->add_option("--scenario-out", sw_o.scenario_out, "with --case: write the case's scenario as a file `marsatt run` accepts");
   sw->add_option("--lanes", sw_o.lanes, "cases per batch: 8 (AVX-512), 4 (AVX2), 2 (SSE2, NEON); default the widest this machine has");
   sw->add_flag("--quiet", sw_o.quiet, "print no summary or progress");
   sw->add_flag("--lincov", sw_o.lincov,

@@ -174,8 +174,8 @@ void AtomicFile::commit() {
   slot_ = -1;
 }
 
-CsvHistoryWriter::CsvHistoryWriter(const std::string& path) : file_(path) {
-  buf_ = history_csv_header();
+CsvHistoryWriter::CsvHistoryWriter(const std::string& path, const std::string& prefix) : file_(path) {
+  buf_ = prefix + history_csv_header();
   buf_.reserve(kFlushBytes + 1024);
 }
 

@@ -73,7 +73,8 @@ class PrivateTemp {
 /// Streams the time history as CSV as the run makes it: memory stays flat, the disk is the limit.
 class CsvHistoryWriter final : public SampleSink {
  public:
-  explicit CsvHistoryWriter(const std::string& path);
+  /// prefix: lines before the header (a sweep case's provenance, as "# " comments)
+  explicit CsvHistoryWriter(const std::string& path, const std::string& prefix = "");
   void record(const Sample& s) override;
   void finish() override;  ///< flushes; the file appears only at commit()
   void commit();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "marsatt/studies/version.hpp"
 #include "output.hpp"
 #include "reports.hpp"
 
@@ -14,7 +15,7 @@ std::string g(double v) { return fmt::format("{:.2g}", v); }
 }  // namespace
 
 void plot_sweep(const SweepSpec& spec, const std::vector<CaseResult>& results, bool with_truth,
-                const std::string& png_path) {
+                const std::string& png_path, const std::string& command) {
   // One empirical distribution function per grid point: the fraction of cases at or below x.
   std::string data;
   const std::size_t n_points = spec.points.size();
@@ -45,11 +46,14 @@ set format x '10^{{%L}}'
 set xlabel '{}'
 set ylabel 'fraction of cases at or below'
 set yrange [0:1.02]
+set bmargin 5
+set label 1 {} at screen 0.01, screen 0.02 font ',8' noenhanced
 plot {}
 )",
                                                 gnuplot_quoted(fmt::format("{}: {} cases per grid point", spec.source, spec.cases)),
                                                 with_truth ? "maximum attitude error against the truth [rad]"
                                                            : "final pointing error [deg]",
+                                                gnuplot_quoted(fmt::format("marsatt {}, seed {}: {}", studies::version(), spec.seed, command)),
                                                 plots);
   run_gnuplot(script, png_path);
 }

@@ -17,8 +17,9 @@ int run_compare(const Scenario& scenario, const IntegratorConfig& first, const I
                 const std::string& label, const std::string& csv_path);
 
 /// The distribution of the error (truth error, else the final pointing error) per grid point.
+/// caption: the command that made it (the version and seed are added)
 void plot_sweep(const SweepSpec& spec, const std::vector<CaseResult>& results, bool with_truth,
-                const std::string& png_path);
+                const std::string& png_path, const std::string& command);
 
 /// Their errors against time, log scale, the mode intervals shaded.
 void plot_validation(const Validation& v, const Trajectory& theirs, const std::string& png_path);

@@ -120,6 +120,7 @@ add_library(marsatt_studies
   studies/validate_report.cpp
   studies/history.cpp
   studies/toml_impl.cpp
+  studies/version.cpp
 )
 if(NOT MARSATT_WEB)
   target_sources(marsatt_studies PRIVATE studies/lincov.cpp)  # the sensitivities' (CVODES) LinCov
@@ -130,6 +131,7 @@ target_include_directories(marsatt_studies PUBLIC $<BUILD_INTERFACE:${CMAKE_CURR
 # implementation is compiled once, in toml_impl.cpp. fmt is header-only too: the CLI loads no
 # shared library beyond the C++ runtime.
 target_compile_definitions(marsatt_studies PUBLIC TOML_HEADER_ONLY=0)
+set_source_files_properties(studies/version.cpp PROPERTIES COMPILE_DEFINITIONS MARSATT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(marsatt_studies PUBLIC marsatt nlohmann_json::nlohmann_json Threads::Threads
                       PRIVATE fmt::fmt-header-only)
 set_target_properties(marsatt_studies PROPERTIES EXPORT_NAME studies)

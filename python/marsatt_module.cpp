@@ -21,6 +21,7 @@
 #include "marsatt/studies/scenario_toml.hpp"
 #include "marsatt/studies/sweep_runner.hpp"
 #include "marsatt/studies/sweep_summary.hpp"
+#include "marsatt/studies/version.hpp"
 #include "marsatt/studies/tasks.hpp"
 #include "marsatt/studies/trajectory.hpp"
 #include "marsatt/studies/validate.hpp"
@@ -338,7 +339,7 @@ py::dict side_dict(const CompareSide& c) {
 
 PYBIND11_MODULE(marsatt, m) {
   m.doc() = "marsatt: a high-accuracy attitude propagator for a nano-satellite in low Mars orbit";
-  m.attr("__version__") = "0.1.0";
+  m.attr("__version__") = studies::version();
   // InputError is a std::runtime_error in C++; to Python it is bad input.
   py::register_exception_translator([](std::exception_ptr p) {
     try {
@@ -492,7 +493,8 @@ PYBIND11_MODULE(marsatt, m) {
   m.def(
       "sweep",
       [](const std::string& spec_path, const py::object& truth, const py::object& truth_dt,
-         const py::object& truth_rtol, int threads) {
+         const py::object& truth_rtol, int threads, const std::string& engine_name, int lanes) {
+        const Engine engine = parse_engine(engine_name, lanes);
         const SweepSpec spec = load_sweep(spec_path);
         check_sweep_fits(spec);
         std::optional<TruthSpec> t;
@@ -508,14 +510,15 @@ PYBIND11_MODULE(marsatt, m) {
         {
           py::gil_scoped_release release;
           const int n = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-          results = run_cases(spec, t, all, n);
+          results = run_cases(spec, t, all, n, {}, engine);
         }
         py::dict d;
-        d["csv"] = sweep_csv(spec, results, t.has_value());
+        const std::string rows = sweep_csv(spec, results, t.has_value());
+        d["csv"] = sweep_provenance(spec, t) + rows;
         d["summary"] = sweep_summary(spec, results, t.has_value());
         // The same table as NumPy columns: a structured array with the CSV's names.
         d["table"] = py::module_::import("numpy").attr("genfromtxt")(
-            py::module_::import("io").attr("StringIO")(d["csv"]), py::arg("delimiter") = ",",
+            py::module_::import("io").attr("StringIO")(rows), py::arg("delimiter") = ",",
             py::arg("names") = true, py::arg("dtype") = py::none(), py::arg("encoding") = "utf-8",
             py::arg("deletechars") = "");
         d["cases"] = spec.cases;
@@ -523,6 +526,7 @@ PYBIND11_MODULE(marsatt, m) {
         return d;
       },
       py::arg("spec"), py::arg("truth") = py::none(), py::arg("truth_dt") = py::none(),
-      py::arg("truth_rtol") = py::none(), py::arg("threads") = 0,
-      "A sweep spec, as `marsatt sweep SPEC --out`: 'csv' is the same file, 'summary' the percentiles");
+      py::arg("truth_rtol") = py::none(), py::arg("threads") = 0, py::arg("engine") = "batch", py::arg("lanes") = 0,
+      "A sweep spec, as `marsatt sweep SPEC --out`: 'csv' is the same file (its provenance comments first), "
+      "'summary' the percentiles; engine 'batch' (SIMD lanes, the default) or 'scalar', the same bits");
 }

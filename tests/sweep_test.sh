@@ -32,11 +32,24 @@ TOML
 "$bin" sweep "$tmp/spec.toml" --threads 1 --out "$tmp/t1.csv" --quiet || fail "sweep --threads 1"
 "$bin" sweep "$tmp/spec.toml" --threads 2 --out "$tmp/t2.csv" > "$tmp/summary" 2> /dev/null || fail "sweep --threads 2"
 cmp -s "$tmp/t1.csv" "$tmp/t2.csv" || fail "1 and 2 threads wrote different files"
-rows=$(($(wc -l < "$tmp/t1.csv") - 1))
+rows=$(($(grep -vc '^#' "$tmp/t1.csv") - 1))
 [ "$rows" -eq 48 ] || fail "sweep wrote $rows rows, expected 2 grid points x 24 cases"
 # the grid order: the first 24 rows are dt = 0.5, the next 24 dt = 0.25, each case 0..23 in order
-awk -F, 'NR > 1 { want_dt = NR <= 25 ? "0.5" : "0.25"; if ($3 != want_dt || $2 != (NR - 2) % 24) bad = 1 } END { exit bad }' \
-  "$tmp/t1.csv" || fail "rows not in grid-point, case order"
+grep -v '^#' "$tmp/t1.csv" |
+  awk -F, 'NR > 1 { want_dt = NR <= 25 ? "0.5" : "0.25"; if ($3 != want_dt || $2 != (NR - 2) % 24) bad = 1 } END { exit bad }' ||
+  fail "rows not in grid-point, case order"
+# the provenance: comment lines before the header, by their definition (sweep_summary.hpp)
+python3 - "$tmp/t1.csv" "$tmp/spec.toml" "$("$bin" --version)" <<'PY' || fail "the CSV's provenance header"
+import sys
+lines = open(sys.argv[1]).read().split("\n")
+spec = open(sys.argv[2]).read().rstrip("\n").split("\n")
+head = [l for l in lines if l.startswith("#")]
+assert lines[:len(head)] == head, "comments after the header"
+want = ["# " + sys.argv[3], "# command: marsatt sweep " + sys.argv[2], "# seed: 3", "# spec: " + sys.argv[2] + ", as read:"]
+want += ["#   " + l if l else "#" for l in spec]
+assert head == want, (head, want)
+assert lines[len(head)].startswith("grid_point,case,"), lines[len(head)]
+PY
 grep -q "grid point 2/2: integrator.dt_s = 0.25: 24 cases" "$tmp/summary" || fail "summary lacks the grid point"
 grep -q "48 cases in .* s wall" "$tmp/summary" || fail "summary lacks the wall time and throughput"
 
@@ -78,13 +91,39 @@ TOML
 "$bin" sweep "$tmp/truth.toml" --truth erk:fehlberg8 --out "$tmp/truth.csv" --quiet || fail "sweep --truth"
 python3 - "$tmp/truth.csv" <<'PY' || fail "truth errors do not fall as RK4's fourth order"
 import csv, sys
-rows = list(csv.DictReader(open(sys.argv[1])))
+rows = list(csv.DictReader(l for l in open(sys.argv[1]) if not l.startswith("#")))
 e = {(r["integrator.dt_s"], r["case"]): float(r["max_attitude_error_rad"]) for r in rows}
 for c in "0123":
     ratio = e[("1", c)] / e[("0.5", c)]
     assert 12 < ratio < 20, (c, ratio)   # 2^4 = 16, within the pre-asymptotic spread
     assert 1e-10 < e[("1", c)] < 1e-5, e[("1", c)]
 PY
+
+# 3b. reruns: --case I writes case I's history, the samples `marsatt run` makes of its scenario
+# (--scenario-out), and the case is the sweep's row I (its final pointing error). Case 2:5 of the
+# spec above: grid point 2 (dt 0.25), a dispersed period, misaligned inertia, dispersed gains.
+"$bin" sweep "$tmp/spec.toml" --case 2:5 --out "$tmp/case.csv" --scenario-out "$tmp/case.toml" --quiet ||
+  fail "sweep --case 2:5"
+"$bin" run "$tmp/case.toml" --out "$tmp/run.csv" --quiet || fail "run of the case's --scenario-out"
+grep -v '^#' "$tmp/case.csv" | cmp -s - "$tmp/run.csv" || fail "--case 2:5 --out: not the samples of run --scenario-out"
+grep -q "^# command: marsatt sweep $tmp/spec.toml --case 29 --out FILE$" "$tmp/case.csv" ||
+  fail "the case's CSV lacks its provenance: $(head -3 "$tmp/case.csv")"
+"$bin" sweep "$tmp/spec.toml" --case 29 --out "$tmp/case29.csv" --quiet || fail "sweep --case 29"
+cmp -s "$tmp/case.csv" "$tmp/case29.csv" || fail "--case 29 and --case 2:5 are not the same case"
+python3 - "$tmp/t1.csv" "$tmp/run.csv" <<'PY' || fail "--case 29 is not row 29 of the sweep"
+import csv, sys
+rows = list(csv.DictReader(l for l in open(sys.argv[1]) if not l.startswith("#")))
+run = list(csv.DictReader(open(sys.argv[2])))
+r = rows[29]
+assert (r["grid_point"], r["case"]) == ("2", "5"), r
+assert float(r["final_pointing_error_deg"]) == float(run[-1]["pointing_error_deg"]), (r["final_pointing_error_deg"], run[-1])
+PY
+expect_error "--case beyond" "--case: 48 is beyond the sweep's 48 cases (0 to 47)" sweep "$tmp/spec.toml" --case 48 --out "$tmp/out.csv"
+expect_error "--case G beyond" "--case: grid point 3 is not one of the sweep's 1 to 2" sweep "$tmp/spec.toml" --case 3:0 --out "$tmp/out.csv"
+expect_error "--case C beyond" "--case: case 24 is beyond the 24 cases of a grid point" sweep "$tmp/spec.toml" --case 1:24 --out "$tmp/out.csv"
+expect_error "--case junk" "--case: expected a case number I or grid point and case G:C, got '-1'" sweep "$tmp/spec.toml" --case -1 --out "$tmp/out.csv"
+expect_error "--case with --truth" "--case reruns one case on one process and takes no --truth" sweep "$tmp/spec.toml" --case 1 --truth erk:fehlberg8 --out "$tmp/out.csv"
+expect_error "--scenario-out without --case" "--scenario-out applies with --case only" sweep "$tmp/spec.toml" --scenario-out "$tmp/out.csv"
 
 # 4. no finished-looking file after an interrupt or a failure
 sed 's/cases = 24/cases = 100000/' "$tmp/spec.toml" > "$tmp/long.toml"

@@ -6,4 +6,3 @@ set_target_properties(marsatt_web PROPERTIES OUTPUT_NAME marsatt SUFFIX ".js")
 target_link_options(marsatt_web PRIVATE --bind -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createMarsatt
                     -sENVIRONMENT=web,worker -sDYNAMIC_EXECUTION=0 -sALLOW_MEMORY_GROWTH=1 -sEXPORTED_RUNTIME_METHODS=FS
                     -sFILESYSTEM=1 -sLLD_REPORT_UNDEFINED --no-entry)
-target_compile_definitions(marsatt_web PRIVATE MARSATT_VERSION="${PROJECT_VERSION}")

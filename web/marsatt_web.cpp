@@ -15,6 +15,7 @@
 #include "marsatt/integrators.hpp"
 #include "marsatt/simulation.hpp"
 #include "marsatt/studies/history.hpp"
+#include "marsatt/studies/version.hpp"
 #include "marsatt/studies/overrides.hpp"
 #include "marsatt/studies/scenario.hpp"
 #include "marsatt/studies/validate.hpp"
@@ -177,7 +178,7 @@ std::string run_scenario(const std::string& scenario_path, const std::string& in
   }
 }
 
-std::string version() { return "marsatt " MARSATT_VERSION; }
+std::string version() { return std::string("marsatt ") + studies::version(); }
 
 /// The built-in mission as a scenario file (marsatt scenario --dump's text), for the page to show.
 std::string default_scenario() { return dump_scenario(Scenario{}); }

@@ -148,6 +148,7 @@ SweepSpec parse_sweep(const std::string& text, const std::string& name) {
 
   SweepSpec spec;
   spec.source = name;
+  spec.text = text;
   const toml::table* grid = nullptr;
   for (const auto& [k, v] : sweep) {
     const std::string key(k.str());
@@ -268,6 +269,33 @@ inertia_misalignment_sigma_deg = 0.5       # principal axes turned by a normal r
 [sweep.grid]
 "integrator.dt_s" = [0.25, 0.5, 1.0]
 )";
+}
+
+long long case_index(const SweepSpec& spec, const std::string& text) {
+  auto whole = [&](const std::string& t, long long& v) {
+    if (t.empty() || t.size() > 18 || !std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; }))
+      return false;
+    v = std::stoll(t);
+    return true;
+  };
+  const std::size_t colon = text.find(':');
+  long long g = 0, c = 0;
+  if (colon == std::string::npos) {
+    if (!whole(text, c))
+      throw InputError("--case: expected a case number I or grid point and case G:C, got '" + text + "'");
+    if (c >= spec.total_cases())
+      throw InputError(fmt::format("--case: {} is beyond the sweep's {} cases (0 to {})", c, spec.total_cases(),
+                                   spec.total_cases() - 1));
+    return c;
+  }
+  if (!whole(text.substr(0, colon), g) || !whole(text.substr(colon + 1), c))
+    throw InputError("--case: expected a case number I or grid point and case G:C, got '" + text + "'");
+  if (g < 1 || g > static_cast<long long>(spec.points.size()))
+    throw InputError(fmt::format("--case: grid point {} is not one of the sweep's 1 to {}", g, spec.points.size()));
+  if (c >= spec.cases)
+    throw InputError(fmt::format("--case: case {} is beyond the {} cases of a grid point (0 to {})", c, spec.cases,
+                                 spec.cases - 1));
+  return (g - 1) * spec.cases + c;
 }
 
 Scenario dispersed_scenario(const SweepSpec& spec, long long index) {

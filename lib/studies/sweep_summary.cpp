@@ -4,8 +4,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <string_view>
 #include <iterator>
+
+#include "marsatt/studies/version.hpp"
 
 namespace marsatt::studies {
 
@@ -26,6 +30,48 @@ std::size_t max_intervals(const std::vector<CaseResult>& rs) {
 }
 
 }  // namespace
+
+namespace {
+
+// A word as a POSIX shell reads it back: as it is when it holds only safe characters, else in
+// single quotes (a quote inside as '\'').
+std::string shell_word(const std::string& w) {
+  const bool plain = !w.empty() && std::all_of(w.begin(), w.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || std::string_view("_./:=@%+,-").find(c) != std::string_view::npos;
+  });
+  if (plain) return w;
+  std::string q = "'";
+  for (char c : w) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+}  // namespace
+
+std::string sweep_command(const SweepSpec& spec, const std::optional<TruthSpec>& truth, const std::string& extra) {
+  std::string c = "marsatt sweep " + shell_word(spec.source);
+  if (truth) {
+    c += " --truth " + shell_word(truth->integrator);
+    if (truth->dt_s) c += fmt::format(" --truth-dt {}", *truth->dt_s);
+    if (truth->rtol) c += fmt::format(" --truth-rtol {}", *truth->rtol);
+  }
+  if (!extra.empty()) c += " " + extra;
+  return c;
+}
+
+std::string sweep_provenance(const SweepSpec& spec, const std::optional<TruthSpec>& truth, const std::string& extra) {
+  std::string h = fmt::format("# marsatt {}\n# command: {}\n# seed: {}\n# spec: {}, as read:\n", version(),
+                              sweep_command(spec, truth, extra), spec.seed, spec.source);
+  std::size_t start = 0;
+  while (start < spec.text.size()) {
+    std::size_t end = spec.text.find('\n', start);
+    if (end == std::string::npos) end = spec.text.size();
+    std::string line = spec.text.substr(start, end - start);
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    h += line.empty() ? "#\n" : "#   " + line + "\n";
+    start = end + 1;
+  }
+  return h;
+}
 
 std::string sweep_csv(const SweepSpec& spec, const std::vector<CaseResult>& results, bool with_truth) {
   const std::size_t n_ends = max_intervals(results);

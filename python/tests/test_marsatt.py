@@ -294,7 +294,12 @@ def test_sweep_table_columns_are_the_csv_columns(tmp_path):
     spec.write_text('[simulation]\nfinal_time_s = 300.0\n[sweep]\ncases = 4\n[sweep.dispersion]\n'
                     'omega_BN_B0_sigma_deg_s = 0.3\n[sweep.grid]\n"integrator.dt_s" = [0.5, 1.0]\n')
     s = marsatt.sweep(str(spec), threads=2)
-    rows = list(csv.DictReader(io.StringIO(s["csv"])))
+    lines = io.StringIO(s["csv"]).readlines()
+    comments = [l for l in lines if l.startswith("#")]
+    assert lines[:len(comments)] == comments  # the provenance first, then the table
+    assert comments[0] == f"# marsatt {marsatt.__version__}\n"
+    assert comments[1] == f"# command: marsatt sweep {spec}\n"
+    rows = list(csv.DictReader(lines[len(comments):]))
     t = s["table"]
     assert list(t.dtype.names) == list(rows[0].keys())
     assert len(t) == len(rows) == 8

@@ -35,6 +35,7 @@ struct GridAxis {
 
 struct SweepSpec {
   std::string source;
+  std::string text;  ///< the spec file as read (for the outputs' provenance)
   long long cases = 100;  ///< dispersed cases per grid point
   std::uint64_t seed = 1;
   Dispersion dispersion;
@@ -49,6 +50,10 @@ SweepSpec load_sweep(const std::string& path);
 SweepSpec parse_sweep(const std::string& text, const std::string& name);
 /// A commented example spec (`marsatt sweep --example`); it parses.
 std::string example_sweep();
+
+/// A case named on the command line (`--case`): "I", its 0-based index (its CSV row: (grid point -
+/// 1) x cases + case), or "G:C", grid point G (1-based) and case C (0-based). InputError if not.
+long long case_index(const SweepSpec& spec, const std::string& text);
 
 /// The scenario of case `index` with its dispersion applied, and what it drew.
 Scenario dispersed_scenario(const SweepSpec& spec, long long index);
