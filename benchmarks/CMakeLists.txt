@@ -12,7 +12,8 @@ if(MARSATT_BUILD_TESTS)
 endif()
 
 # The studies: each writes CSV, a PNG and a Markdown fragment into docs/results (--out DIR).
-foreach(study conservation work_precision reference_rate exact_solution sensitivity_cost lincov_study dual_speed)
+foreach(study conservation work_precision reference_rate exact_solution sensitivity_cost lincov_study dual_speed
+              batch_speed accuracy_atlas)
   add_executable(study_${study} ${study}.cpp)
   target_link_libraries(study_${study} PRIVATE marsatt_studies fmt::fmt-header-only)
   target_compile_definitions(study_${study} PRIVATE MARSATT_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
@@ -32,6 +33,11 @@ if(MARSATT_BUILD_TESTS)
                                         ${CMAKE_CURRENT_BINARY_DIR}/quick)
     set_tests_properties(study_sensitivity_cost_quick study_lincov_study_quick PROPERTIES FIXTURES_SETUP studycsv)
     set_tests_properties(study_columns PROPERTIES FIXTURES_REQUIRED "quickdir;studycsv")
+    # The atlas's rk4 cases and 3-sigma per step, recomputed by an independent NumPy RK4
+    add_test(NAME study_atlas_independent COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/independent/atlas_rk4.py
+                                                  ${CMAKE_CURRENT_BINARY_DIR}/quick)
+    set_tests_properties(study_accuracy_atlas_quick PROPERTIES FIXTURES_SETUP atlascsv)
+    set_tests_properties(study_atlas_independent PROPERTIES FIXTURES_REQUIRED "quickdir;atlascsv")
   endif()
 endif()
 

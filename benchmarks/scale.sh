@@ -5,9 +5,10 @@
 #      it, median of 21 fresh processes;
 #   2. peak memory (max RSS) of a 1e6 s run writing its CSV, against a 1e4 s one: flat means
 #      the samples stream to disk;
-#   3. sweep throughput: 1 and 2 threads, interleaved, median of 5 each;
+#   3. sweep throughput: the scalar and batch engines on 1 and 2 threads, interleaved, median of 5 each;
 #   4. a 1000-case RK4 mission sweep on every core;
-#   5. 2 MPI ranks against 2 threads (when built with MPI), interleaved, median of 5 each.
+#   5. 2 MPI ranks against 2 threads (when built with MPI), interleaved, median of 5 each;
+#   6. a 1e6-case RK4 mission sweep on every core with its CSV: the whole process's time and memory.
 #   benchmarks/scale.sh [BUILD_DIR] [OUT_FILE]
 set -euo pipefail
 build=${1:-build}
@@ -44,12 +45,16 @@ inertia_rel_sigma = 0.05
 TOML
 wall() { sed -n 's/.* cases in \([0-9.]*\) s wall.*/\1/p'; }
 for _ in 1 2 3 4 5; do
-  for t in 1 2; do "$bin" sweep "$tmp/sweep.toml" --threads "$t" 2> /dev/null | wall >> "$tmp/threads$t"; done
+  for e in scalar batch; do
+    for t in 1 2; do "$bin" sweep "$tmp/sweep.toml" --engine "$e" --threads "$t" 2> /dev/null | wall >> "$tmp/$e$t"; done
+  done
 done
-t1=$(median < "$tmp/threads1")
-t2=$(median < "$tmp/threads2")
-log "3. 1000-case RK4 mission sweep: 1 thread $t1 s, 2 threads $t2 s: speed-up $(awk -v a="$t1" -v b="$t2" 'BEGIN { printf "%.2f", a / b }')x (median of 5, interleaved)"
-log "4. 1000-case RK4 mission sweep on $(nproc) cores: $t2 s wall"
+ratio() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.2f", a / b }'; }
+s1=$(median < "$tmp/scalar1") s2=$(median < "$tmp/scalar2") b1=$(median < "$tmp/batch1") b2=$(median < "$tmp/batch2")
+log "3. 1000-case RK4 mission sweep (median of 5, interleaved):"
+log "   scalar engine: 1 thread $s1 s, 2 threads $s2 s: speed-up $(ratio "$s1" "$s2")x"
+log "   batch engine:  1 thread $b1 s, 2 threads $b2 s: speed-up $(ratio "$b1" "$b2")x; $(ratio "$s1" "$b1")x the scalar engine per core"
+log "4. 1000-case RK4 mission sweep on $(nproc) cores: $b2 s wall (batch engine), $s2 s (scalar)"
 
 if [ -x "$build/apps/marsatt-mpi" ] && command -v mpirun > /dev/null; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
@@ -63,4 +68,9 @@ if [ -x "$build/apps/marsatt-mpi" ] && command -v mpirun > /dev/null; then
 else
   log "5. MPI: not built with MPI or no mpirun; skipped"
 fi
+sed 's/cases = 1000$/cases = 1000000/' "$tmp/sweep.toml" > "$tmp/million.toml"
+/usr/bin/time -f "%e %M" -o "$tmp/million.time" "$bin" sweep "$tmp/million.toml" --out "$tmp/million.csv" > "$tmp/million.txt" 2> /dev/null
+read -r secs kb < "$tmp/million.time"
+log "6. 1e6-case RK4 mission sweep on $(nproc) cores, batch engine, writing its CSV ($(du -m "$tmp/million.csv" | cut -f1) MB): $secs s for the whole process, peak memory $((kb / 1024)) MB ($(grep -o '[0-9.]* s wall' "$tmp/million.txt") in the sweep)"
+rm -f "$tmp/million.csv"
 if [ -n "$out" ]; then cp "$tmp/report" "$out"; echo "wrote $out" >&2; fi

@@ -109,7 +109,7 @@ python3 - "$tmp/lc.json" "$tmp/short.json" "$tmp/cases.csv" <<'PY' || fail "linc
 import csv, json, math, statistics, sys
 L = json.load(open(sys.argv[1]))
 S = json.load(open(sys.argv[2]))
-cases = list(csv.DictReader(open(sys.argv[3])))
+cases = list(csv.DictReader(l for l in open(sys.argv[3]) if not l.startswith("#")))  # the provenance first
 assert len(L["points"]) == 1
 pt = L["points"][0]
 r = math.radians

@@ -3,7 +3,8 @@
 //   consumer                                   the built-in mission's final state, printed as
 //                                              `marsatt run` prints it (the two are compared)
 //   consumer SCENARIO SWEEP TRAJECTORY OUT     loads a TOML scenario, runs the sweep spec SWEEP
-//                                              and writes its CSV to OUT (as `marsatt sweep --out`),
+//                                              and writes its CSV to OUT (as `marsatt sweep --out`,
+//                                              its provenance comments first),
 //                                              then validates TRAJECTORY (a CSV of t, sigma_BN_i)
 //                                              against the scenario and prints the verdict
 #include <cstdio>
@@ -43,7 +44,7 @@ int studies(const char* scenario_path, const char* sweep_path, const char* traje
   std::vector<long long> all(static_cast<std::size_t>(spec.total_cases()));
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<long long>(i);
   const std::vector<st::CaseResult> results = st::run_cases(spec, std::nullopt, all, 2);
-  std::ofstream(out_path) << st::sweep_csv(spec, results, false);
+  std::ofstream(out_path) << st::sweep_provenance(spec, std::nullopt) << st::sweep_csv(spec, results, false);
   std::printf("sweep %s: %zu cases\n%s", sweep_path, results.size(), st::sweep_summary(spec, results, false).c_str());
 
   const st::Trajectory theirs = st::read_trajectory(trajectory_path, {}, scenario);
