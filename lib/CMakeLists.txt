@@ -53,11 +53,13 @@ target_include_directories(marsatt PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOUR
                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # Boost is header-only and used inside src/ only: it stays out of the installed package.
 target_link_libraries(marsatt PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:Boost::headers> fmt::fmt-header-only)
-# Eigen's own SIMD off everywhere marsatt is used: Eigen sums a double 3-vector by SSE2 packets,
-# (t0 + t1) + t2, and any other number type by its unroller, t0 + (t1 + t2). With it off, double and
-# the batch engine's SIMD lanes (lib/src/batch) evaluate every expression in the same order, so the
-# two engines give the same bits; GCC's own vectoriser never reorders a sum (no -ffast-math).
-target_compile_definitions(marsatt PUBLIC EIGEN_DONT_VECTORIZE)
+# One order of summation for every number type, everywhere marsatt is used. Eigen sums a double
+# 3-vector by SSE2 packets, (t0 + t1) + t2, but a product's third row and any other number type by
+# its unroller, t0 + (t1 + t2). With its SIMD off and its unroller off, every sum is Eigen's plain
+# loop, ((t0 + t1) + t2), which GCC unrolls without reordering (no -ffast-math): double and the
+# batch engine's SIMD lanes (lib/src/batch) give the same bits, in the order NumPy and a course
+# solution's loops sum in (validate's diagnosis matches their slips to rounding).
+target_compile_definitions(marsatt PUBLIC EIGEN_DONT_VECTORIZE EIGEN_UNROLLING_LIMIT=0)
 set_target_properties(marsatt PROPERTIES EXPORT_NAME marsatt)
 # Only src/integrators and src/sensitivity see SUNDIALS (the adapters); the rest of the library
 # is plain C++ and Eigen.

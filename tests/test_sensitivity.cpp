@@ -119,10 +119,10 @@ double step_of(int input) { return input >= 3 && input < 6 ? 1e-6 : 1e-4; }
 
 }  // namespace
 
-// The dual's values are double's to rounding, not to the bit: Eigen sums a double 3-vector's dot
-// product or a product's rows by its SSE2 packets, (t0 + t1) + t2 (t0 + (t1 + t2) for a product's
-// third row), and a custom type's by its unroller, t0 + (t1 + t2). The mission's closed loop damps
-// the difference: 1e-10 of the outputs' scale bounds it (measured: below 1e-13).
+// The dual's values are double's to the bit: each of its operations computes the value as double
+// does, and Eigen sums every number type in one order (EIGEN_DONT_VECTORIZE and
+// EIGEN_UNROLLING_LIMIT=0, lib/CMakeLists.txt; before, Eigen summed double by SSE2 packets and a
+// custom type by its unroller, and the two agreed to 1e-13 only).
 TEST_CASE("the double loop is simulate() to the bit at every checkpoint, and the dual's values are its values",
           "[sensitivity]") {
   for (const SimulationConfig& cfg : {SimulationConfig{}, tilted_body(), continuous(SimulationConfig{}),
@@ -140,7 +140,7 @@ TEST_CASE("the double loop is simulate() to the bit at every checkpoint, and the
         CHECK(loop[c].mode == sim[c].mode);
         for (int i = 0; i < kSensitivityOutputs; ++i) {
           CHECK(same_bits(loop[c].value[i], sim[c].value[i]));
-          CHECK(std::abs(dual.checkpoints[c].value[i] - sim[c].value[i]) <= 1e-10 * (1.0 + std::abs(sim[c].value[i])));
+          CHECK(same_bits(dual.checkpoints[c].value[i], sim[c].value[i]));
         }
       }
     }

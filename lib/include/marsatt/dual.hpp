@@ -1,8 +1,8 @@
 #pragma once
 // A forward-mode dual number with N derivative directions, for exact derivatives through the
-// equations of equations.hpp: each operation computes the value as double does (Eigen's
-// reductions aside, which sum a custom type in another order: the values agree to rounding), and
-// the derivatives by the chain rule alongside.
+// equations of equations.hpp: each operation computes the value as double does (Eigen sums every
+// number type in one order, lib/CMakeLists.txt: the values are double's to the bit), and the
+// derivatives by the chain rule alongside.
 //
 // Why not Eigen's AutoDiffScalar<Matrix<double, N, 1>>: benchmarks/dual_speed runs both through the
 // same templates. AutoDiffScalar gets the Jacobian of the round trip sigma -> [BN] -> Shepperd's

@@ -6,8 +6,8 @@
 // - no contraction into FMAs (the batch sources build with -ffp-contract=off, lib/CMakeLists.txt);
 // - atan, the one libm function the equations call, is libm's, lane by lane;
 // - a comparison gives a mask and choose() blends both sides (equations.hpp's rule).
-// Eigen sees Lane as a scalar with double's costs, so it unrolls and sums an expression in the
-// same order as double's (with Eigen's own SIMD off: EIGEN_DONT_VECTORIZE, lib/CMakeLists.txt).
+// Eigen sees Lane as a scalar with double's costs and sums it as it sums double, in one plain
+// loop (its SIMD and unroller off: EIGEN_DONT_VECTORIZE, EIGEN_UNROLLING_LIMIT=0, lib/CMakeLists.txt).
 #include <xsimd/xsimd.hpp>
 
 #include <cmath>
@@ -105,7 +105,7 @@ auto choose(Mask<A> m, const F& then_, const G& else_) -> decltype(then_()) {
 }  // namespace marsatt::batch
 
 namespace Eigen {
-// double's costs, so that Eigen unrolls and orders every expression as it does double's.
+// double's costs, so that Eigen evaluates every expression as it does double's.
 template <class A>
 struct NumTraits<marsatt::batch::Lane<A>> : GenericNumTraits<double> {
   using Real = marsatt::batch::Lane<A>;
