@@ -59,6 +59,9 @@ target_link_libraries(marsatt PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:Boo
 # loop, ((t0 + t1) + t2), which GCC unrolls without reordering (no -ffast-math): double and the
 # batch engine's SIMD lanes (lib/src/batch) give the same bits, in the order NumPy and a course
 # solution's loops sum in (validate's diagnosis matches their slips to rounding).
+# Its SIMD off also turns off its alignment of fixed-size matrices, which follows the instruction set
+# a source is compiled for (16, 32 or 64 bytes): the batch kernels (AVX2, AVX-512) lay out every
+# struct as the rest of marsatt does (kernel.hpp checks it).
 target_compile_definitions(marsatt PUBLIC EIGEN_DONT_VECTORIZE EIGEN_UNROLLING_LIMIT=0)
 set_target_properties(marsatt PROPERTIES EXPORT_NAME marsatt)
 # Only src/integrators and src/sensitivity see SUNDIALS (the adapters); the rest of the library
@@ -80,8 +83,9 @@ if(NOT MARSATT_WEB)
     target_sources(marsatt PRIVATE src/batch/kernel_sse2.cpp src/batch/kernel_avx2.cpp src/batch/kernel_avx512f.cpp)
     target_compile_definitions(marsatt PRIVATE MARSATT_BATCH_X86=1)
     set_source_files_properties(src/batch/kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
+    # -Wno-uninitialized: GCC 12's own avx512fintrin.h (_mm512_sqrt_pd's `__m512d __Y = __Y;`)
     set_source_files_properties(src/batch/kernel_avx512f.cpp PROPERTIES COMPILE_OPTIONS
-                                "-mavx512f;-mavx512dq;-mavx512cd;-mavx512bw;-mavx512vl;-ffp-contract=off")
+                                "-mavx512f;-mavx512dq;-mavx512cd;-mavx512bw;-mavx512vl;-ffp-contract=off;-Wno-uninitialized")
     set_source_files_properties(src/batch/kernel_sse2.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
   elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
     target_sources(marsatt PRIVATE src/batch/kernel_neon64.cpp)

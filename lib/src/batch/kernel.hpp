@@ -15,6 +15,10 @@
 
 namespace marsatt::batch {
 
+// The structs a kernel shares with the rest of marsatt have one layout in every source: Eigen
+// aligns fixed-size matrices by the instruction set (16, 32, 64 bytes) unless its SIMD is off.
+static_assert(EIGEN_MAX_STATIC_ALIGN_BYTES == 0, "marsatt builds with EIGEN_DONT_VECTORIZE (lib/CMakeLists.txt)");
+
 namespace detail {
 
 template <class A, class F>
