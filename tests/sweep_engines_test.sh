@@ -49,6 +49,18 @@ inertia_rel_uniform = 0.2
 [sweep.grid]
 "integrator.method" = ["dopri5", "verner6", "fehlberg8"]
 TOML
+# one mode held for the whole run (the guidance's fixed mode), PD on each
+cat > "$tmp/fixed.toml" <<'TOML'
+[simulation]
+final_time_s = 700.0
+[sweep]
+cases = 10
+[sweep.dispersion]
+sigma_BN0 = "uniform"
+omega_BN_B0_sigma_deg_s = [0.5, 0.5, 0.5]
+[sweep.grid]
+"control.mode" = ["nadir", "gmo"]
+TOML
 # torque-free and constant-torque bodies tumbling through the MRP switch, diagonal inertias
 cat > "$tmp/free.toml" <<'TOML'
 [simulation]
@@ -106,6 +118,13 @@ same() {  # same NAME SPEC [OPTIONS...]: scalar against batch at every width and
 }
 same mission "$tmp/mission.toml"
 same truth "$tmp/mission.toml" --truth erk:fehlberg8 --truth-dt 0.125
+grep -q "^# command: marsatt sweep $tmp/mission.toml --truth erk:fehlberg8 --truth-dt 0.125$" "$tmp/truth.scalar.csv" ||
+  fail "the truth sweep's provenance is not its command: $(grep '^# command' "$tmp/truth.scalar.csv")"
+same fixed "$tmp/fixed.toml"
+# a fixed mode is that mode's run, not the mode rules' (the scalar run of the scenario)
+"$bin" sweep "$tmp/fixed.toml" --case 1:3 --out "$tmp/fixed3.csv" --quiet || fail "--case of the fixed-mode spec"
+[ "$(grep -v '^#' "$tmp/fixed3.csv" | cut -d, -f2 | sort -u | grep -v mode)" = nadir ] ||
+  fail "the fixed-mode case left nadir pointing"
 same erk "$tmp/erk.toml"
 same free "$tmp/free.toml"
 same mixed "$tmp/mixed.toml"

@@ -373,8 +373,9 @@ void run_cases_into(const SweepSpec& spec, const std::optional<TruthSpec>& truth
   int running = 0;
   const bool batched = engine.kind == Engine::Kind::batch && !batch::widths().empty();
   const int width = batched ? (engine.width > 0 ? engine.width : batch::widths().front()) : 1;
-  // a work item: one case (scalar), or a chunk of 16 batches' worth (batch)
-  const std::size_t per_item = batched ? 16 * static_cast<std::size_t>(width) : 1;
+  // a work item: one case (scalar), or a chunk of 4 batches' worth (batch); with a truth, whose
+  // scalar runs dominate, one batch's worth, so that the progress moves and the threads share evenly
+  const std::size_t per_item = batched ? (truth ? 1 : 4) * static_cast<std::size_t>(width) : 1;
   const std::size_t items = (indices.size() + per_item - 1) / per_item;
   GuidanceCache cache;
   auto run_scalar = [&](std::size_t k) {

@@ -288,6 +288,20 @@ def test_scenario_operators_against_their_definitions(tmp_path):
     assert repr(marsatt.load_scenario(path)) == f"<marsatt.Scenario from {path}>"
 
 
+def test_sweep_engines_give_the_same_file(tmp_path):
+    """engine='batch' (SIMD lanes) and engine='scalar' write the same bytes; bad engines are refused."""
+    spec = tmp_path / "spec.toml"
+    spec.write_text('[simulation]\nfinal_time_s = 400.0\n[sweep]\ncases = 11\n[sweep.dispersion]\n'
+                    'sigma_BN0 = "uniform"\ninertia_misalignment_sigma_deg = 1.0\n')
+    scalar = marsatt.sweep(str(spec), engine="scalar", threads=1)["csv"]
+    assert marsatt.sweep(str(spec), threads=2)["csv"] == scalar
+    assert marsatt.sweep(str(spec), engine="batch", lanes=2, threads=3)["csv"] == scalar
+    with pytest.raises(ValueError, match="--engine"):
+        marsatt.sweep(str(spec), engine="simd")
+    with pytest.raises(ValueError, match="--lanes"):
+        marsatt.sweep(str(spec), lanes=3)
+
+
 def test_sweep_table_columns_are_the_csv_columns(tmp_path):
     """table[name][i] is float(row i's field name) of the sweep CSV, for every column."""
     spec = tmp_path / "spec.toml"
