@@ -229,6 +229,8 @@ int main(int argc, char** argv) {
       study::machine(), n);
   md += "| method | step or tolerance | cases | 3σ error [deg] | ≤ (95 %) | class | wall |\n|---|---|---|---|---|---|---|\n";
   std::string plot_data, plots;
+  std::string summary =
+      "| method | exceptional up to | well up to | acceptable up to |\n|---|---|---|---|\n";
   std::string rk4_cases = "case,dt_s,I11,I22,I33,I12,I13,I23,sigma_BN0_1,sigma_BN0_2,sigma_BN0_3,omega_BN_B0_1,omega_BN_B0_2,"
                           "omega_BN_B0_3,omega_dt_deg,error_deg\n";
   int series = 0;
@@ -240,6 +242,9 @@ int main(int argc, char** argv) {
     long long nonfinite = 0;
     for (double e : err) nonfinite += std::isfinite(e) ? 0 : 1;
     if (m.fixed()) {
+      // the largest rotation per step up to which every bin (from the smallest) is in each class
+      double limit[3] = {0.0, 0.0, 0.0};
+      bool open[3] = {true, true, true};
       plot_data += fmt::format("$S{} << EOD\n", series);
       for (int b = 0; b < bins; ++b) {
         std::vector<double> v;
@@ -249,7 +254,17 @@ int main(int argc, char** argv) {
         const double b0 = std::pow(10.0, lo + 0.5 * b), b1 = std::pow(10.0, lo + 0.5 * (b + 1));
         csv += fmt::format("{},{},{},{},{},{},{}\n", m.name, b0, b1, s.n, s.three_sigma, s.upper95, grade(s.upper95));
         if (s.n >= 370) plot_data += fmt::format("{} {}\n", std::sqrt(b0 * b1), std::max(s.upper95, 1e-17));
+        if (!std::isnan(s.upper95)) {  // bins too small for a bound are left out
+          const double bounds[3] = {1e-9, 1e-6, 1e-3};
+          for (int c = 0; c < 3; ++c) {
+            open[c] = open[c] && s.upper95 <= bounds[c];
+            if (open[c]) limit[c] = b1;
+          }
+        }
       }
+      summary += fmt::format("| {} | {} | {} | {} |\n", m.name, limit[0] > 0 ? fmt::format("{:.3g}°", limit[0]) : "never",
+                             limit[1] > 0 ? fmt::format("{:.3g}°", limit[1]) : "never",
+                             limit[2] > 0 ? fmt::format("{:.3g}°", limit[2]) : "never");
       plot_data += "EOD\n";
       plots += fmt::format("{}$S{} u 1:2 w lp lw 2 t {}", series ? ", " : "", series, study::quoted(m.name));
       ++series;
@@ -284,6 +299,8 @@ int main(int argc, char** argv) {
   }
   const double total = study::seconds_since(start);
   md += fmt::format("\n{} cases x {} methods in {:.0f} s on {} threads.\n", n, methods.size(), total, threads);
+  md += "\nThe rotation per step |ω| dt up to which a fixed-step method's 3σ bound (95 %) stays in each class, "
+        "every bin from the smallest (0.001° to 0.003°) up (`atlas_bins.csv`):\n\n" + summary;
   std::fputs(md.c_str(), stdout);
   study::write(a, "atlas.md", md);
   study::write(a, "atlas_bins.csv", csv);
