@@ -14,10 +14,10 @@
 #include <limits>
 #include <map>
 #include <memory>
-#include <tuple>
 #include <mutex>
 #include <system_error>
 #include <thread>
+#include <tuple>
 
 #include "marsatt/batch.hpp"
 #include "marsatt/kinematics.hpp"
