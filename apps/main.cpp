@@ -169,7 +169,7 @@ struct SweepOptions {
   std::string spec, out, png, truth;
   std::optional<double> truth_dt, truth_rtol;
   int threads = 0;
-  std::string engine = "batch";
+  std::string engine;  // "": batch where the machine has a SIMD target
   int lanes = 0;
   std::string case_id, scenario_out;
   bool quiet = false, example = false, lincov = false, json = false;

@@ -75,8 +75,9 @@ endif()
 # The batch engine (src/batch): one kernel per instruction set, each source compiled for its own
 # set alone, with no contraction into FMAs so that every width gives the scalar run's bits.
 # xsimd is header-only: the programs load no library more for it.
+# The web build has the entry points (batch.cpp) and no kernel: every case runs scalar there.
+target_sources(marsatt PRIVATE src/batch/batch.cpp)
 if(NOT MARSATT_WEB)
-  target_sources(marsatt PRIVATE src/batch/batch.cpp)
   # its headers only: the CMake target would also link xtl, which the kernels do not use
   target_include_directories(marsatt PRIVATE $<TARGET_PROPERTY:xsimd,INTERFACE_INCLUDE_DIRECTORIES>)
   if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")

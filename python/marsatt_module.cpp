@@ -526,7 +526,8 @@ PYBIND11_MODULE(marsatt, m) {
         return d;
       },
       py::arg("spec"), py::arg("truth") = py::none(), py::arg("truth_dt") = py::none(),
-      py::arg("truth_rtol") = py::none(), py::arg("threads") = 0, py::arg("engine") = "batch", py::arg("lanes") = 0,
+      py::arg("truth_rtol") = py::none(), py::arg("threads") = 0, py::arg("engine") = "", py::arg("lanes") = 0,
       "A sweep spec, as `marsatt sweep SPEC --out`: 'csv' is the same file (its provenance comments first), "
-      "'summary' the percentiles; engine 'batch' (SIMD lanes, the default) or 'scalar', the same bits");
+      "'summary' the percentiles; engine 'batch' (SIMD lanes, the default where the machine has them) or "
+      "'scalar', the same bits");
 }

@@ -178,7 +178,7 @@ std::string run_scenario(const std::string& scenario_path, const std::string& in
   }
 }
 
-std::string version() { return std::string("marsatt ") + studies::version(); }
+std::string marsatt_version() { return std::string("marsatt ") + studies::version(); }
 
 /// The built-in mission as a scenario file (marsatt scenario --dump's text), for the page to show.
 std::string default_scenario() { return dump_scenario(Scenario{}); }
@@ -186,7 +186,7 @@ std::string default_scenario() { return dump_scenario(Scenario{}); }
 EMSCRIPTEN_BINDINGS(marsatt) {
   emscripten::function("validate", &validate_file);
   emscripten::function("run", &run_scenario);
-  emscripten::function("version", &version);
+  emscripten::function("version", &marsatt_version);
   emscripten::function("default_scenario", &default_scenario);
   emscripten::function("last_validation_csv", &last_validation_csv);
   emscripten::function("last_validation_series", &last_validation_series);

@@ -345,8 +345,13 @@ Engine parse_engine(const std::string& name, int width) {
     if (width != 0) throw InputError("--lanes: applies with --engine batch only");
     return e;
   }
-  if (name != "batch") throw InputError("--engine: scalar | batch, got '" + name + "'");
+  if (!name.empty() && name != "batch") throw InputError("--engine: scalar | batch, got '" + name + "'");
   const std::vector<int> w = batch::widths();
+  if (name.empty() && w.empty()) {  // the default on a machine without a SIMD target: scalar
+    if (width != 0) throw InputError("--lanes: this build has no SIMD target");
+    e.kind = Engine::Kind::scalar;
+    return e;
+  }
   if (w.empty()) throw InputError("--engine batch: this build has no SIMD target (use --engine scalar)");
   if (width != 0 && std::find(w.begin(), w.end(), width) == w.end()) {
     std::string list;

@@ -2,7 +2,9 @@
 // for the widest instruction set this machine has (kernel.hpp, kernel_<target>.cpp).
 #include "marsatt/batch.hpp"
 
+#if MARSATT_BATCH_X86 || MARSATT_BATCH_NEON
 #include <xsimd/xsimd.hpp>
+#endif
 
 #include <algorithm>
 #include <cmath>

@@ -54,7 +54,8 @@ struct Engine {
   Kind kind = Kind::batch;
   int width = 0;  ///< lanes per batch: 0 for the widest this machine has
 };
-/// `--engine NAME` and `--lanes W` (0: the widest), checked: one InputError line.
+/// `--engine NAME` ("" for the default: batch where the machine has a SIMD target, else scalar) and
+/// `--lanes W` (0: the widest), checked: one InputError line.
 Engine parse_engine(const std::string& name, int width);
 /// "scalar", or "batch (8 lanes, avx512f)".
 std::string engine_name(const Engine& e);
