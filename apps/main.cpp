@@ -269,6 +269,8 @@ int cmd_sweep(const Cluster& cluster, const SweepOptions& o) {
                      (cluster.active() ? "MPI ranks" : !o.out.empty() ? "--out" : !o.png.empty() ? "--plot" : "--truth"));
   const Engine engine = parse_engine(o.engine, o.lanes);
   if (!o.scenario_out.empty() && o.case_id.empty()) throw InputError("sweep: --scenario-out applies with --case only");
+  if (o.truth.empty() && (o.truth_dt || o.truth_rtol))
+    throw InputError(std::string(o.truth_dt ? "--truth-dt" : "--truth-rtol") + ": applies with --truth only");
   if (!o.case_id.empty()) {
     if (o.lincov || !o.truth.empty() || cluster.active())
       throw InputError(std::string("sweep: --case reruns one case on one process and takes no ") +
@@ -282,8 +284,6 @@ int cmd_sweep(const Cluster& cluster, const SweepOptions& o) {
   if (!o.truth.empty()) {
     truth = TruthSpec{o.truth, o.truth_dt, o.truth_rtol};
     check_truth(spec, *truth);
-  } else if (o.truth_dt || o.truth_rtol) {
-    throw InputError(std::string(o.truth_dt ? "--truth-dt" : "--truth-rtol") + ": applies with --truth only");
   }
   std::optional<AtomicFile> csv;  // opened now: a bad path fails before the run, not after it
   if (root && !o.out.empty()) csv.emplace(o.out);

@@ -123,6 +123,7 @@ expect_error "--case G beyond" "--case: grid point 3 is not one of the sweep's 1
 expect_error "--case C beyond" "--case: case 24 is beyond the 24 cases of a grid point" sweep "$tmp/spec.toml" --case 1:24 --out "$tmp/out.csv"
 expect_error "--case junk" "--case: expected a case number I or grid point and case G:C, got '-1'" sweep "$tmp/spec.toml" --case -1 --out "$tmp/out.csv"
 expect_error "--case with --truth" "--case reruns one case on one process and takes no --truth" sweep "$tmp/spec.toml" --case 1 --truth erk:fehlberg8 --out "$tmp/out.csv"
+expect_error "--case with --truth-dt alone" "--truth-dt: applies with --truth only" sweep "$tmp/spec.toml" --case 1 --truth-dt 0.1 --out "$tmp/out.csv"
 expect_error "--scenario-out without --case" "--scenario-out applies with --case only" sweep "$tmp/spec.toml" --scenario-out "$tmp/out.csv"
 
 # 4. no finished-looking file after an interrupt or a failure
