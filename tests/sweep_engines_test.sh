@@ -20,7 +20,7 @@ widths=$(sed -n 's/.*this machine runs \([0-9, ]*\) lanes.*/\1/p' "$tmp/lanes" |
 
 cat > "$tmp/mission.toml" <<'TOML'
 [simulation]
-final_time_s = 1500.0
+final_time_s = 2500.0   # through the sun -> nadir switch at 1918 s: an interval's end
 [sweep]
 cases = 21
 seed = 5

@@ -64,7 +64,7 @@ IntegratorConfig erk(ErkMethod m, double dt) {
 
 TEST_CASE("each lane of a batch is simulate() of its case to the bit, at every sample and lane count", "[batch]") {
   SimulationConfig mission;
-  mission.final_time_s = 1300.0;  // into the nadir interval
+  mission.final_time_s = 2500.0;  // through the sun -> nadir switch at 1918 s
   SimulationConfig free = mission;
   free.law = ControlLaw::none;
   free.final_time_s = 300.0;
