@@ -383,19 +383,23 @@ void run_cases_into(const SweepSpec& spec, const std::optional<TruthSpec>& truth
   const std::size_t per_item = batched ? (truth ? 1 : 4) * static_cast<std::size_t>(width) : 1;
   const std::size_t items = (indices.size() + per_item - 1) / per_item;
   GuidanceCache cache;
+  // the lowest failing case is reported, whatever the timing
+  auto record_failure = [&](long long index, const std::exception& e, bool input) {
+    const std::lock_guard<std::mutex> lock(m);
+    if (index < fail_index) {
+      fail_index = index;
+      fail_what = e.what();
+      fail_input = input;
+    }
+    failed = true;
+  };
   auto run_scalar = [&](std::size_t k) {
     try {
       CaseResult r = run_case(spec, truth, indices[k]);
       const std::lock_guard<std::mutex> lock(sink_mutex);
       sink(k, std::move(r));
     } catch (const std::exception& e) {
-      const std::lock_guard<std::mutex> lock(m);
-      if (indices[k] < fail_index) {  // the lowest failing case is reported, whatever the timing
-        fail_index = indices[k];
-        fail_what = e.what();
-        fail_input = dynamic_cast<const InputError*>(&e) != nullptr;
-      }
-      failed = true;
+      record_failure(indices[k], e, dynamic_cast<const InputError*>(&e) != nullptr);
     }
     ++done;
   };
@@ -404,13 +408,7 @@ void run_cases_into(const SweepSpec& spec, const std::optional<TruthSpec>& truth
       const std::lock_guard<std::mutex> lock(sink_mutex);
       sink(k, std::move(r));
     } catch (const std::exception& e) {
-      const std::lock_guard<std::mutex> lock(m);
-      if (indices[k] < fail_index) {
-        fail_index = indices[k];
-        fail_what = e.what();
-        fail_input = false;
-      }
-      failed = true;
+      record_failure(indices[k], e, false);
     }
     ++done;
   };
@@ -430,13 +428,7 @@ void run_cases_into(const SweepSpec& spec, const std::optional<TruthSpec>& truth
       try {
         run_chunk(spec, truth, indices, begin, end, width, cache, deliver, run_scalar);
       } catch (const std::exception& e) {  // the engine itself failed (memory): the chunk's first case carries it
-        const std::lock_guard<std::mutex> lock(m);
-        if (indices[begin] < fail_index) {
-          fail_index = indices[begin];
-          fail_what = e.what();
-          fail_input = false;
-        }
-        failed = true;
+        record_failure(indices[begin], e, false);
       }
     }
   };

@@ -47,7 +47,7 @@ bool batchable(const SimulationConfig& cfg, const IntegratorConfig& ic);
 
 /// The lane counts this machine runs, widest first (the first is the default), and the target's
 /// name for each ("avx512f", "avx2", "sse2", "neon64").
-std::vector<int> widths();
+const std::vector<int>& widths();
 std::string target_name(int width);
 
 struct Outcome {

@@ -74,7 +74,7 @@ bool batchable(const SimulationConfig& cfg, const IntegratorConfig& ic) {
   return (ic.kind == IntegratorKind::rk4 && !ic.rk4.switch_in_stages) || ic.kind == IntegratorKind::erk;
 }
 
-std::vector<int> widths() {
+const std::vector<int>& widths() {
   static const std::vector<int> w = [] {
     std::vector<int> r;
     for (const Target& t : targets())
@@ -92,7 +92,7 @@ std::string target_name(int width) {
 
 Outcome run(const SimulationConfig& cfg, const IntegratorConfig& ic, bool diagonal, const Case* cases, int n,
             const std::vector<Instant>& instants, LaneSink& sink, int width) {
-  const std::vector<int> w = widths();
+  const std::vector<int>& w = widths();
   if (w.empty()) throw std::logic_error("batch: no SIMD target in this build");
   if (width == 0) width = w.front();
   if (std::find(w.begin(), w.end(), width) == w.end())
