@@ -321,6 +321,16 @@ py::dict sensitivity_dict(const SensitivityResult& r, const std::string& integra
   d["value"] = value;
   d["jacobian"] = jac;
   d["gains"] = py::dict(py::arg("K") = r.gains.K, py::arg("P") = r.gains.P);
+  // inertia_rel_k scales principal_moments_kg_m2[k], about principal_axes_B[:, k] (nearest b_k)
+  py::array_t<double> moments(3), axes({3, 3});
+  auto mv = moments.mutable_unchecked<1>();
+  auto av = axes.mutable_unchecked<2>();
+  for (int k = 0; k < 3; ++k) {
+    mv(k) = r.principal.moments[k];
+    for (int i = 0; i < 3; ++i) av(i, k) = r.principal.axes_B(i, k);
+  }
+  d["principal_moments_kg_m2"] = moments;
+  d["principal_axes_B"] = axes;
   d["integrator"] = integrator;
   return d;
 }

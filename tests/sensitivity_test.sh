@@ -178,5 +178,41 @@ expect_error "uniform law" "inertia_rel_uniform: a uniform law is not a linear n
 expect_error "--json alone" "sweep: --json applies with --lincov only" sweep "$tmp/spec.toml" --json
 expect_error "--lincov with --out" "takes no --out" sweep "$tmp/spec.toml" --lincov --out "$tmp/out.csv"
 
+# 9. The inputs' labels say which way each turns, and inertia_rel_k names its moment and axis:
+#    the moment about the principal axis nearest b_k, in the body axes' order, so a vanishing
+#    product of inertia keeps (I11, I22, I33) (review turn 4, item 8). Written out here: the
+#    moments and axes rebuild [I] (sum m_k a_k a_k^T), each a_k is a unit eigenvector, and its
+#    largest component is along b_k.
+for prod in 1e-12 0.8; do
+  half=$(python3 -c "print($prod / 2)")
+  printf '[spacecraft]\ninertia_kg_m2 = [[10.0, %s, 0.0], [%s, 5.0, %s], [0.0, %s, 7.5]]\n[simulation]\nfinal_time_s = 20.0\n' \
+    "$prod" "$prod" "$half" "$half" > "$tmp/tilt.toml"
+  "$bin" sensitivity "$tmp/tilt.toml" --json > "$tmp/tilt.json" || fail "sensitivity of a tilted body ($prod)"
+  python3 - "$tmp/tilt.json" "$prod" <<'PY' || fail "inertia_rel_k's moment and axis ($prod)"
+import json, sys
+j = json.load(open(sys.argv[1])); prod = float(sys.argv[2])
+I = [[10.0, prod, 0.0], [prod, 5.0, prod / 2], [0.0, prod / 2, 7.5]]
+ins = {i["name"]: i for i in j["inputs"]}
+for k in (1, 2, 3):
+    assert "the body turned by -theta_BN0_%d about b%d" % (k, k) in ins["theta_BN0_%d" % k]["what"], ins["theta_BN0_%d" % k]
+    assert "the principal axes turned by +misalignment_%d about b%d" % (k, k) in ins["misalignment_%d" % k]["what"]
+    assert "principal axis nearest b%d" % k in ins["inertia_rel_%d" % k]["what"]
+m = [ins["inertia_rel_%d" % k]["moment_kg_m2"] for k in (1, 2, 3)]
+a = [ins["inertia_rel_%d" % k]["axis_B"] for k in (1, 2, 3)]
+for k in range(3):
+    assert abs(sum(x * x for x in a[k]) - 1) < 1e-12, a[k]
+    assert max(range(3), key=lambda r: abs(a[k][r])) == k and a[k][k] > 0, (k, a[k])
+    for r in range(3):  # [I] a_k = m_k a_k
+        assert abs(sum(I[r][c] * a[k][c] for c in range(3)) - m[k] * a[k][r]) < 1e-12 * 10, (k, r)
+for r in range(3):
+    for c in range(3):
+        assert abs(sum(m[k] * a[k][r] * a[k][c] for k in range(3)) - I[r][c]) < 1e-12 * 10, (r, c)
+if prod < 1e-9:  # a vanishing product: the diagonal's order, not the eigen solver's ascending one
+    assert all(abs(x - y) < 1e-9 for x, y in zip(m, (10.0, 5.0, 7.5))), m
+PY
+done
+"$bin" sensitivity "$tmp/tilt.toml" | grep -q "^  I_2: the principal moment .* kg m^2 about (.*) in B, times (1 + I_2)$" ||
+  fail "the text report does not name I_2's moment and axis"
+
 [ "$fails" -eq 0 ] && echo "sensitivity tests passed"
 exit $((fails > 0))

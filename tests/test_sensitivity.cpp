@@ -82,10 +82,15 @@ SimulationConfig perturbed(const SimulationConfig& base, int input, double p) {
   if (input >= 6 && input < 9) {
     if (I0.isDiagonal(0.0)) {
       cfg.inertia_B = I0.diagonal().cwiseProduct(Vec3::Ones() + d.segment<3>(6)).asDiagonal();
-    } else {
+    } else {  // inertia_rel_k: the moment whose principal axis has its largest component along b_k
       const Eigen::SelfAdjointEigenSolver<Mat3> eig(I0);
-      cfg.inertia_B = eig.eigenvectors() * eig.eigenvalues().cwiseProduct(Vec3::Ones() + d.segment<3>(6)).asDiagonal() *
-                      eig.eigenvectors().transpose();
+      Vec3 f;
+      for (int i = 0; i < 3; ++i) {
+        int k = 0;
+        eig.eigenvectors().col(i).cwiseAbs().maxCoeff(&k);
+        f[i] = 1.0 + d[6 + k];
+      }
+      cfg.inertia_B = eig.eigenvectors() * eig.eigenvalues().cwiseProduct(f).asDiagonal() * eig.eigenvectors().transpose();
       cfg.inertia_B = (0.5 * (cfg.inertia_B + cfg.inertia_B.transpose())).eval();
     }
   }
@@ -190,6 +195,67 @@ TEST_CASE("every derivative equals Richardson-extrapolated central differences o
           }
         }
       }
+    }
+  }
+}
+
+// Review R4-01: a start on the unit sphere |sigma_BN0| = 1 (a half turn), where the run starts
+// from mrp_start_set's choice of the two sets and a DCM -> MRP map returns Shepperd's, which can
+// be the other one: the derivatives must be those of the set the run starts from. The differences
+// turn [BN0] by R(theta) and start from Shepperd's set of the result: for a start that moves inward
+// (mrp_start_set's rule) that run switches to the nominal's set within its first step, so every
+// output after it is in the nominal's set.
+TEST_CASE("the initial-attitude derivatives on the unit sphere are those of the set the run starts from",
+          "[sensitivity]") {
+  SimulationConfig base;
+  base.fixed_mode = Mode::sun;
+  base.final_time_s = 600.0;
+  struct Start {
+    Vec3 sigma, omega_deg_s;
+  };
+  const Vec3 sigma_RsN = dcm_to_mrp(test::published::RsN());
+  REQUIRE(sigma_RsN.squaredNorm() == 1.0);  // the sun frame's own sigma_R/N lies on the sphere in double
+  for (const Start& st : {Start{Vec3(0.0, 0.0, 1.0), Vec3(0.0, 0.0, 1.0)}, Start{Vec3(0.6, 0.0, 0.8), Vec3(1.0, 0.0, 1.0)},
+                          Start{sigma_RsN, Vec3(0.2, 0.5, 0.3)}}) {
+    SimulationConfig cfg = base;
+    cfg.x0 = make_state(st.sigma, st.omega_deg_s * (M_PI / 180.0));
+    REQUIRE(cfg.x0.head<3>().squaredNorm() == 1.0);
+    // 4e-12 rad inside the sphere: no choice of set, the same derivatives to the differences' noise
+    SimulationConfig inside = cfg;
+    inside.x0.head<3>() *= 1.0 - 1e-12;
+    for (const IntegratorConfig& ic : {integrator(IntegratorKind::rk4), integrator(IntegratorKind::erk, "dopri5"),
+                                       integrator(IntegratorKind::splitting, "lp2")}) {
+      INFO(ic.label() << ", sigma_BN0 = " << st.sigma.transpose());
+      const Checkpoint on = sensitivity(cfg, ic).checkpoints.back(), in = sensitivity(inside, ic).checkpoints.back();
+      for (int j = 0; j < 3; ++j) {
+        const Difference fd = central_difference(cfg, ic, j, step_of(j));
+        const double scale = fd.richardson.back().cwiseAbs().maxCoeff();
+        REQUIRE(scale > 1e-4);  // a column that can tell a sign
+        for (int i = 0; i < kSensitivityOutputs; ++i) {
+          INFO("d " << sensitivity_outputs()[i].name << " / d " << sensitivity_inputs()[j].name << ": on the sphere "
+                    << on.jacobian(i, j) << ", inside " << in.jacobian(i, j) << ", differences " << fd.richardson.back()[i]);
+          // the extrapolation's error and rounding (as above), and the set: a turn about sigma's
+          // own axis starts the runs at +h and -h on either side of the sphere, so their first steps
+          // are taken in different sets, and a step's rounding and truncation depend on the set
+          // (~5e-12 rad, docs/validate.md), which the differences divide by h. A derivative in the
+          // wrong set is wrong by up to twice its column (0.2 here), far beyond either term.
+          CHECK(std::abs(on.jacobian(i, j) - fd.richardson.back()[i]) <=
+                4.0 * fd.error.back()[i] + (1e-12 * (1.0 + std::abs(on.value[i])) + 2e-11) / step_of(j));
+          // 4e-12 rad inside the sphere: the same derivatives to 1e-6 of the column
+          CHECK(std::abs(on.jacobian(i, j) - in.jacobian(i, j)) <= 1e-6 * scale);
+        }
+      }
+    }
+    // CVODES seeds from the same parameters: its derivatives at rtol 1e-12 are rk4's at dt = 1 s to
+    // the truncation of rk4 (1e-3 of the column, measured 2e-5), and so of the same sign
+    IntegratorConfig cv = integrator(IntegratorKind::cvode);
+    cv.cvode.rtol = 1e-12;
+    const Checkpoint c = sensitivity(cfg, cv).checkpoints.back(), r = sensitivity(cfg, integrator(IntegratorKind::rk4)).checkpoints.back();
+    for (int j = 0; j < 3; ++j) {
+      const double scale = r.jacobian.col(j).cwiseAbs().maxCoeff();
+      INFO("cvode, sigma_BN0 = " << st.sigma.transpose() << ", column " << j << ": " << c.jacobian.col(j).transpose()
+                                 << " against rk4's " << r.jacobian.col(j).transpose());
+      CHECK((c.jacobian.col(j) - r.jacobian.col(j)).cwiseAbs().maxCoeff() <= 1e-3 * scale);
     }
   }
 }

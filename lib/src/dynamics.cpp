@@ -1,5 +1,10 @@
 #include "marsatt/dynamics.hpp"
 
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+
 #include "marsatt/kinematics.hpp"
 
 namespace marsatt {
@@ -25,6 +30,34 @@ Mat6 RigidBody::jacobian(const State& x) const {
 
 Vec3 RigidBody::momentum_N(const State& x) const {
   return mrp_to_dcm(x.head<3>()).transpose() * momentum_B(x);
+}
+
+std::array<int, 3> nearest_body_axes(const Mat3& axes_B) {
+  std::array<int, 3> p = {0, 1, 2};
+  std::array<int, 3> best = p;
+  double best_score = -1.0;
+  do {
+    const double score = std::abs(axes_B(p[0], 0)) * std::abs(axes_B(p[1], 1)) * std::abs(axes_B(p[2], 2));
+    if (score > best_score) {
+      best_score = score;
+      best = p;
+    }
+  } while (std::next_permutation(p.begin(), p.end()));
+  return best;
+}
+
+PrincipalAxes principal_axes(const Mat3& inertia_B) {
+  if (inertia_B.isDiagonal(0.0)) return {inertia_B.diagonal(), Mat3::Identity()};
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(inertia_B);
+  const std::array<int, 3> axis = nearest_body_axes(eig.eigenvectors());
+  PrincipalAxes a;
+  for (int i = 0; i < 3; ++i) {
+    const int k = axis[static_cast<std::size_t>(i)];
+    a.moments[k] = eig.eigenvalues()[i];
+    a.axes_B.col(k) = eig.eigenvectors().col(i);
+    if (a.axes_B(k, k) < 0.0) a.axes_B.col(k) = -a.axes_B.col(k);
+  }
+  return a;
 }
 
 Mat3 capstone_inertia() { return Vec3(10.0, 5.0, 7.5).asDiagonal(); }

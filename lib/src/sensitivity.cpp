@@ -7,6 +7,7 @@
 #include <tuple>
 #include <type_traits>
 
+#include "marsatt/dynamics.hpp"
 #include "marsatt/errors.hpp"
 #include "sensitivity/loop.hpp"
 
@@ -71,11 +72,16 @@ Mat3T<Dx> small_rotation(int first) {
 template <class D>
 Params<D> dual_params(const SimulationConfig& cfg, const Params<double>& nominal) {
   Params<D> p;
-  // attitude: [BN0] -> R(theta) [BN0], in the start set the run begins from
+  // attitude: [BN0] -> R(theta) [BN0] = (I - [(-theta)~]) [BN0], the body turned by -theta, so
+  // d sigma = 1/4 B(sigma0) (-theta) (the kinematics for a turn -theta), in the set the run starts
+  // from: B holds in either set, where a DCM -> MRP map returns Shepperd's set, which on the unit
+  // sphere can be the other one (and would negate the derivative's tangential part).
   const Vec3 sigma0 = nominal.x0.head<3>();
-  const Vec3T<D> sigma = eq::dcm_to_mrp<D>(Mat3T<D>(small_rotation<D>(kTheta) * mrp_to_dcm(sigma0)));
+  Vec3T<D> minus_theta;
+  for (int i = 0; i < 3; ++i) minus_theta[i] = D::variable(0.0, kTheta + i) * -1.0;
+  const Vec3T<D> d_sigma = eq::mrp_rate<D>(sigma0.cast<D>(), minus_theta);
   for (int i = 0; i < 3; ++i) {
-    p.x0[i] = sigma[i];
+    p.x0[i] = d_sigma[i];
     p.x0[i].v = sigma0[i];
     p.x0[3 + i] = D::variable(nominal.x0[3 + i], kOmega + i);
   }
@@ -87,14 +93,14 @@ Params<D> dual_params(const SimulationConfig& cfg, const Params<double>& nominal
       I(i, i) = I0(i, i);
       I(i, i).d[kInertia + i] = I0(i, i);
     }
-  } else {
-    const Eigen::SelfAdjointEigenSolver<Mat3> eig(I0);
+  } else {  // moment k: the one about the principal axis nearest b_k (principal_axes)
+    const PrincipalAxes axes = principal_axes(I0);
     Vec3T<D> moments;
     for (int i = 0; i < 3; ++i) {
-      moments[i] = eig.eigenvalues()[i];
-      moments[i].d[kInertia + i] = eig.eigenvalues()[i];
+      moments[i] = axes.moments[i];
+      moments[i].d[kInertia + i] = axes.moments[i];
     }
-    const Mat3& V = eig.eigenvectors();
+    const Mat3& V = axes.axes_B;
     I = V * moments.asDiagonal() * V.transpose();
     I = (0.5 * (I + I.transpose())).eval();
   }
@@ -126,18 +132,18 @@ Params<D> dual_params(const SimulationConfig& cfg, const Params<double>& nominal
 
 const std::array<SensitivityName, kSensitivityInputs>& sensitivity_inputs() {
   static const std::array<SensitivityName, kSensitivityInputs> names = {{
-      {"theta_BN0_1", "rad", "initial attitude, small rotation about b1"},
-      {"theta_BN0_2", "rad", "initial attitude, small rotation about b2"},
-      {"theta_BN0_3", "rad", "initial attitude, small rotation about b3"},
+      {"theta_BN0_1", "rad", "initial attitude: the body turned by -theta_BN0_1 about b1 ([BN0] -> (I + [theta~]) [BN0])"},
+      {"theta_BN0_2", "rad", "initial attitude: the body turned by -theta_BN0_2 about b2 ([BN0] -> (I + [theta~]) [BN0])"},
+      {"theta_BN0_3", "rad", "initial attitude: the body turned by -theta_BN0_3 about b3 ([BN0] -> (I + [theta~]) [BN0])"},
       {"omega_BN_B0_1", "rad/s", "initial rate, b1"},
       {"omega_BN_B0_2", "rad/s", "initial rate, b2"},
       {"omega_BN_B0_3", "rad/s", "initial rate, b3"},
-      {"inertia_rel_1", "1", "principal moment 1, relative"},
-      {"inertia_rel_2", "1", "principal moment 2, relative"},
-      {"inertia_rel_3", "1", "principal moment 3, relative"},
-      {"misalignment_1", "rad", "principal axes, small rotation about b1"},
-      {"misalignment_2", "rad", "principal axes, small rotation about b2"},
-      {"misalignment_3", "rad", "principal axes, small rotation about b3"},
+      {"inertia_rel_1", "1", "the principal moment about the principal axis nearest b1, times (1 + inertia_rel_1)"},
+      {"inertia_rel_2", "1", "the principal moment about the principal axis nearest b2, times (1 + inertia_rel_2)"},
+      {"inertia_rel_3", "1", "the principal moment about the principal axis nearest b3, times (1 + inertia_rel_3)"},
+      {"misalignment_1", "rad", "the principal axes turned by +misalignment_1 about b1 ([I] -> C [I] C^T, C = I + [m~])"},
+      {"misalignment_2", "rad", "the principal axes turned by +misalignment_2 about b2 ([I] -> C [I] C^T, C = I + [m~])"},
+      {"misalignment_3", "rad", "the principal axes turned by +misalignment_3 about b3 ([I] -> C [I] C^T, C = I + [m~])"},
       {"K_rel", "1", "attitude gain K, relative"},
       {"P_rel", "1", "rate gain P, relative"},
   }};
@@ -193,10 +199,13 @@ struct NominalFrame {
 template <class D>
 struct DualFrame {
   auto operator()(const SplittingIntegrator& s) const {
+    // the splitting's moments in the eigen solver's order; inertia_rel_k is the moment about the
+    // principal axis nearest b_k, as for the other integrators
+    const std::array<int, 3> axis = nearest_body_axes(s.dcm_BP());
     Vec3T<D> moments;
     for (int i = 0; i < 3; ++i) {
       moments[i] = s.moments()[i];
-      moments[i].d[kInertia + i] = s.moments()[i];
+      moments[i].d[kInertia + axis[static_cast<std::size_t>(i)]] = s.moments()[i];
     }
     const Mat3T<D> dcm_BP = small_rotation<D>(kMisalignment) * s.dcm_BP();
     return std::tuple<Mat3T<D>, Vec3T<D>, bool>(dcm_BP, moments, true);
@@ -211,6 +220,7 @@ SensitivityResult dual_result(const SimulationConfig& cfg, const IntegratorConfi
   const Params<D> p = dual_params<D>(cfg, nominal);
   SensitivityResult r;
   r.gains = {nominal.K, nominal.P};
+  r.principal = principal_axes(cfg.inertia_B);
   for (const CheckpointT<D>& c : run_with<D>(cfg, ic, p, DualFrame<D>{})) {
     Checkpoint out;
     out.t = c.t;

@@ -46,6 +46,12 @@ std::string sensitivity_text(const SensitivityResult& r, const std::string& labe
                    r.checkpoints.size());
   o += "  inputs: th = theta_BN0 [rad], w = omega_BN_B0 [rad/s], I = inertia_rel, m = misalignment [rad], K = K_rel, P = P_rel\n";
   o += fmt::format("  nominal gains K = {:.6g} N m, P = {:.6g} N m s\n", r.gains.K, r.gains.P);
+  o += "  th_k: the body turned by -th_k about b_k; m_k: the principal axes turned by +m_k about b_k\n";
+  for (int k = 0; k < 3; ++k) {
+    const Vec3 a = r.principal.axes_B.col(k);
+    o += fmt::format("  I_{}: the principal moment {:.6g} kg m^2 about ({:.6g}, {:.6g}, {:.6g}) in B, times (1 + I_{})\n",
+                     k + 1, r.principal.moments[k], a[0], a[1], a[2], k + 1);
+  }
   for (const Checkpoint& c : r.checkpoints) {
     o += fmt::format("\n{}\n  {:<19}{:>11}", where(c), "output", "value");
     for (const char* h : kShort) o += fmt::format("{:>10}", h);
@@ -72,6 +78,12 @@ nlohmann::ordered_json sensitivity_json(const SensitivityResult& r, const std::s
     return a;
   };
   j["inputs"] = names(sensitivity_inputs());
+  for (int k = 0; k < 3; ++k) {  // inertia_rel_k: which moment it scales, and about which axis
+    nlohmann::ordered_json& in = j["inputs"][static_cast<std::size_t>(6 + k)];  // inputs 7..9
+    in["moment_kg_m2"] = r.principal.moments[k];
+    const Vec3 a = r.principal.axes_B.col(k);
+    in["axis_B"] = {a[0], a[1], a[2]};
+  }
   j["outputs"] = names(sensitivity_outputs());
   j["checkpoints"] = nlohmann::ordered_json::array();
   for (const Checkpoint& c : r.checkpoints) {

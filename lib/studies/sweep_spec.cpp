@@ -9,6 +9,7 @@
 #include <tuple>
 #include <utility>
 
+#include "marsatt/dynamics.hpp"
 #include "marsatt/kinematics.hpp"
 #include "marsatt/random.hpp"
 #include "marsatt/studies/scenario_toml.hpp"
@@ -344,11 +345,10 @@ Scenario dispersed_scenario(const SweepSpec& spec, long long index) {
     if (I.isDiagonal(0.0)) {
       const Vec3 moments = I.diagonal().cwiseProduct(f);
       s.inertia_kg_m2 = moments.asDiagonal();
-    } else {  // the principal moments, about the principal axes
-      const Mat3 I0 = I;
-      const Eigen::SelfAdjointEigenSolver<Mat3> eig(I0);
-      const Mat3& V = eig.eigenvectors();
-      s.inertia_kg_m2 = V * eig.eigenvalues().cwiseProduct(f).asDiagonal() * V.transpose();
+    } else {  // the principal moments, about the principal axes, in the body axes' order
+      const PrincipalAxes axes = principal_axes(I);
+      const Mat3& V = axes.axes_B;
+      s.inertia_kg_m2 = V * axes.moments.cwiseProduct(f).asDiagonal() * V.transpose();
       s.inertia_kg_m2 = 0.5 * (s.inertia_kg_m2 + s.inertia_kg_m2.transpose()).eval();
     }
     dispersed("spacecraft.inertia_kg_m2");

@@ -392,6 +392,11 @@ def test_sensitivity_arrays_are_the_cli_document():
         assert list(r["value"][k]) == c["value"]  # the same run: the same bits, printed round trip
         assert r["jacobian"][k].tolist() == c["jacobian"]
     assert r["integrator"] == j["integrator"] and r["gains"] == j["gains"]
+    # inertia_rel_k's moment and axis: the CLI's inputs 7..9 (moment k about column k)
+    for k in range(3):
+        assert r["principal_moments_kg_m2"][k] == j["inputs"][6 + k]["moment_kg_m2"]
+        assert r["principal_axes_B"][:, k].tolist() == j["inputs"][6 + k]["axis_B"]
+    assert r["principal_moments_kg_m2"].tolist() == [10.0, 5.0, 7.5]  # the mission's diag(10, 5, 7.5)
 
 
 def test_sensitivity_with_the_law_in_the_right_hand_side_is_the_cli_document(tmp_path):

@@ -1,4 +1,6 @@
 #pragma once
+#include <array>
+
 // The rigid-body + MRP equations of motion, written once for every integrator.
 #include "marsatt/equations.hpp"
 
@@ -34,6 +36,20 @@ class RigidBody {
   Mat3 inertia_inv_;
   bool diagonal_;  // [I] (and so [I]^-1) is diagonal: the body axes are principal axes
 };
+
+/// For each column of axes_B (unit vectors in B components, e.g. principal axes), the body axis it
+/// is nearest: the permutation p that makes prod_i |axes_B(p[i], i)| largest (the first such one).
+std::array<int, 3> nearest_body_axes(const Mat3& axes_B);
+
+/// The principal moments of [I] and their axes, in the body axes' order: moments[k] is the moment
+/// about axes_B.col(k), the principal axis nearest b_k, signed so that axes_B(k, k) > 0. A diagonal
+/// [I] gives (I11, I22, I33) about b1, b2, b3, and so does a vanishing product of inertia (not the
+/// eigen solver's ascending order).
+struct PrincipalAxes {
+  Vec3 moments;  ///< kg m^2
+  Mat3 axes_B;   ///< column k: the axis of moments[k]
+};
+PrincipalAxes principal_axes(const Mat3& inertia_B);
 
 /// The capstone's inertia diag(10, 5, 7.5) kg m^2.
 Mat3 capstone_inertia();

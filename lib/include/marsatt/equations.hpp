@@ -149,6 +149,13 @@ T mrp_principal_angle(const Vec3T<T>& s) {
   return 4.0 * atan(mrp_short<T>(s).norm());
 }
 
+/// The MRP kinematics sigma_dot = 1/4 B(sigma) omega, B = (1 - |sigma|^2) I + 2 [sigma~] + 2 sigma sigma^T
+/// (either set: the shadow set obeys the same equation).
+template <class T>
+Vec3T<T> mrp_rate(const Vec3T<T>& s, const Vec3T<T>& w) {
+  return 0.25 * ((1.0 - s.squaredNorm()) * w + 2.0 * s.cross(w) + 2.0 * s.dot(w) * s);
+}
+
 /// The rigid body + MRP kinematics: x_dot for x = [sigma_BN; omega_BN_B] and a body torque u_B:
 ///   sigma_dot = 1/4 B(sigma) omega,   [I] omega_dot = -omega x [I] omega + u.
 /// diagonal: [I] and [I]^-1 are diagonal, so the products with their zero entries are dropped
@@ -159,7 +166,7 @@ StateT<T> rigid_body_rate(const Mat3T<T>& inertia, const Mat3T<T>& inertia_inv, 
   const Vec3T<T> s = x.template head<3>();
   const Vec3T<T> w = x.template tail<3>();
   StateT<T> xdot;
-  xdot.template head<3>() = 0.25 * ((1.0 - s.squaredNorm()) * w + 2.0 * s.cross(w) + 2.0 * s.dot(w) * s);
+  xdot.template head<3>() = mrp_rate<T>(s, w);
   if (diagonal) {  // a property of the body, not of the state
     const Vec3T<T> Iw = inertia.diagonal().cwiseProduct(w);
     xdot.template tail<3>() = inertia_inv.diagonal().cwiseProduct(u_B - w.cross(Iw));

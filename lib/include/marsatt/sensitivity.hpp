@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "marsatt/dynamics.hpp"
 #include "marsatt/integrators.hpp"
 #include "marsatt/simulation.hpp"
 
@@ -52,6 +53,9 @@ struct Checkpoint {
 struct SensitivityResult {
   std::vector<Checkpoint> checkpoints;
   PdGains gains;  ///< the nominal gains the relative K and P scale
+  /// The nominal principal moments and axes inertia_rel_1..3 scale: moment k about axes_B.col(k),
+  /// the principal axis nearest b_k (dynamics.hpp: principal_axes).
+  PrincipalAxes principal;
 };
 
 /// Whether the run can be differentiated: rk4, erk or cvode (CVODES) with sampled or continuous
