@@ -317,3 +317,61 @@ TEST_CASE("lincov's Monte Carlo: the sample standard deviation of each output, s
   INFO(other << " of " << raw.size() << " cases ended in the other set");
   CHECK(other > 0);
 }
+
+// Review R4-07: the LinCov linearises in exactly the inputs the sweep disperses, for every law:
+// each normal dispersion alone, the cases' scenarios moved in that input group (or not) by
+// dispersed_scenario(), and input_sigmas() reports that group (or zeros). The groups by their
+// index ranges in sensitivity.hpp: theta 0-2, omega 3-5, inertia_rel 6-8, misalignment 9-11,
+// K_rel 12, P_rel 13.
+TEST_CASE("the LinCov's input sigmas are the dispersions the sweep applies, for every law", "[sweep][lincov]") {
+  struct Key {
+    std::string line;
+    int first, count;
+  };
+  const std::vector<Key> keys = {{"sigma_BN0_sigma_deg = 1.0", 0, 3},        {"omega_BN_B0_sigma_deg_s = 0.1", 3, 3},
+                                 {"inertia_rel_sigma = 0.05", 6, 3},         {"inertia_misalignment_sigma_deg = 1.0", 9, 3},
+                                 {"gains_rel_sigma = 0.05", 12, 2}};
+  for (const char* law : {"pd", "none", "constant"}) {
+    for (const Key& k : keys) {
+      INFO("law = " << law << ", " << k.line);
+      const SweepSpec spec = parse_sweep(std::string("[control]\nlaw = \"") + law +
+                                             "\"\n[simulation]\nfinal_time_s = 10.0\n[sweep]\ncases = 5\n"
+                                             "[sweep.dispersion]\n" + k.line + "\n",
+                                         "law.toml");
+      const Scenario& nominal = spec.points[0];
+      bool moved = false;
+      for (long long c = 0; c < spec.cases; ++c) {
+        const Scenario s = dispersed_scenario(spec, c);
+        const SimulationConfig a = s.simulation(), b = nominal.simulation();
+        const bool gains = a.law == ControlLaw::pd && (a.resolved_gains().K != b.resolved_gains().K ||
+                                                       a.resolved_gains().P != b.resolved_gains().P);
+        moved = moved || (k.first == 0 && a.x0.head<3>() != b.x0.head<3>()) ||
+                (k.first == 3 && a.x0.tail<3>() != b.x0.tail<3>()) || (k.first >= 6 && k.first < 12 && a.inertia_B != b.inertia_B) ||
+                (k.first == 12 && gains);
+      }
+      const InputVector sigma = input_sigmas(spec.dispersion, nominal);
+      for (int j = 0; j < kSensitivityInputs; ++j) {
+        INFO("input " << sensitivity_inputs()[j].name);
+        const bool in_group = j >= k.first && j < k.first + k.count;
+        CHECK((sigma[j] > 0.0) == (in_group && moved));
+      }
+      // the gains move under pd only; everything else under every law
+      CHECK(moved == (k.first != 12 || std::string(law) == "pd"));
+    }
+  }
+}
+
+// Review R4-06: control.gain_decimals (a slip) would round the dispersed gains again, to a few
+// values; the combination is refused, naming both.
+TEST_CASE("dispersed gains with control.gain_decimals are refused", "[sweep]") {
+  CHECK_THROWS_WITH(parse_sweep("[control]\ngain_decimals = 4\n[sweep]\ncases = 5\n[sweep.dispersion]\ngains_rel_sigma = 0.01\n",
+                                "gd.toml"),
+                    "gd.toml: sweep.dispersion.gains_rel_sigma: control.gain_decimals = 4 would round the dispersed gains "
+                    "again (to a few values); drop one of the two");
+  // without gains dispersed, or with a law without gains, it stands (the rounding is then the scenario's own)
+  CHECK_NOTHROW(parse_sweep("[control]\ngain_decimals = 4\n[sweep]\ncases = 5\n[sweep.dispersion]\ninertia_rel_sigma = 0.01\n",
+                            "gd.toml"));
+  CHECK_NOTHROW(parse_sweep("[control]\nlaw = \"none\"\ngain_decimals = 4\n[sweep]\ncases = 5\n[sweep.dispersion]\n"
+                            "gains_rel_sigma = 0.01\n",
+                            "gd.toml"));
+}

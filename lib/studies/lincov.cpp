@@ -117,7 +117,7 @@ std::string sensitivity_csv(const SensitivityResult& r) {
   return o;
 }
 
-InputVector input_sigmas(const Dispersion& d) {
+InputVector input_sigmas(const Dispersion& d, const Scenario& point) {
   auto refuse = [](const std::string& key, const std::string& what) {
     throw InputError("lincov: sweep.dispersion." + key + ": " + what +
                      " is not a linear neighbourhood of the scenario; a LinCov takes normal dispersions only");
@@ -133,7 +133,7 @@ InputVector input_sigmas(const Dispersion& d) {
     for (int i = 0; i < 3; ++i) s[3 + i] = deg_to_rad(d.omega_deg_s.width[i]);
   if (d.inertia_rel.active()) s.segment<3>(6) = d.inertia_rel.width;
   s.segment<3>(9).setConstant(deg_to_rad(d.inertia_misalignment_sigma_deg));
-  if (d.gains_rel.active()) {
+  if (d.gains_rel.active() && point.law == "pd") {  // the sweep disperses the gains of pd only
     s[12] = d.gains_rel.width[0];
     s[13] = d.gains_rel.width[1];
   }
@@ -143,10 +143,9 @@ InputVector input_sigmas(const Dispersion& d) {
 LinCov lincov(const SweepSpec& spec, std::size_t point) {
   LinCov l;
   l.point = point;
-  l.input_sigma = input_sigmas(spec.dispersion);
   const Scenario& s = spec.points.at(point);
-  InputVector var = l.input_sigma.cwiseAbs2();
-  if (s.law != "pd") var.tail<2>().setZero();  // the sweep disperses the gains of pd only
+  l.input_sigma = input_sigmas(spec.dispersion, s);
+  const InputVector var = l.input_sigma.cwiseAbs2();
   for (const Checkpoint& c : scenario_sensitivity(s).checkpoints) {
     LinCovCheckpoint o;
     o.t = c.t;

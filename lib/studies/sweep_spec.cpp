@@ -223,6 +223,17 @@ SweepSpec parse_sweep(const std::string& text, const std::string& name) {
     spec.points.push_back(std::move(point));
     spec.point_labels.push_back(std::move(labels));
   }
+  // Dispersed gains are the drawn ones: control.gain_decimals (a slip) would round them again, to a
+  // few values, and a LinCov would be compared with a Monte Carlo of other inputs than the ones it
+  // linearises.
+  if (spec.dispersion.gains_rel.active())
+    for (std::size_t p = 0; p < spec.points.size(); ++p)
+      if (spec.points[p].gain_decimals && spec.points[p].law == "pd")
+        throw InputError(fmt::format(
+            "{}: sweep.dispersion.gains_rel_{}: control.gain_decimals = {} would round the dispersed gains again (to a "
+            "few values){}; drop one of the two",
+            name, spec.dispersion.gains_rel.kind == Law::Kind::uniform ? "uniform" : "sigma", *spec.points[p].gain_decimals,
+            spec.points.size() > 1 ? fmt::format(" at grid point {}", p + 1) : ""));
   // Every control period to choose from must suit every grid point.
   for (double period : spec.dispersion.control_periods_s)
     for (Scenario s : spec.points) {

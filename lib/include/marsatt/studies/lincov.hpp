@@ -25,9 +25,11 @@ std::string sensitivity_csv(const SensitivityResult& r);
 using InputVector = Eigen::Matrix<double, kSensitivityInputs, 1>;
 
 /// The inputs' standard deviations in the sensitivity inputs' units, from the spec's normal
-/// dispersions (0 where not dispersed). InputError for what is not a linear neighbourhood: a
-/// uniform law, the uniform attitude, a list of control periods.
-InputVector input_sigmas(const Dispersion& d);
+/// dispersions, as the sweep applies them to the grid point `point` (0 where not dispersed, and
+/// for K_rel and P_rel where its law is not pd: the sweep disperses the gains of pd only).
+/// InputError for what is not a linear neighbourhood: a uniform law, the uniform attitude, a list
+/// of control periods.
+InputVector input_sigmas(const Dispersion& d, const Scenario& point);
 
 /// One checkpoint's linear covariance: each output's standard deviation and each input's share
 /// of its variance (J_ij^2 s_j^2 / sum_k J_ik^2 s_k^2; a row of zeros where the variance is 0).
