@@ -173,6 +173,7 @@ struct SweepOptions {
   int lanes = 0;
   std::string case_id, scenario_out;
   bool quiet = false, example = false, lincov = false, json = false;
+  bool given_threads = false, given_engine = false, given_lanes = false;  // on the command line
 };
 
 int cmd_sensitivity(const Scenario& s, const std::string& label, const std::string& out_csv, bool json) {
@@ -267,6 +268,14 @@ int cmd_sweep(const Cluster& cluster, const SweepOptions& o) {
   if (o.lincov && (cluster.active() || !o.out.empty() || !o.png.empty() || !o.truth.empty()))
     throw InputError(std::string("sweep: --lincov runs on one process and takes no ") +
                      (cluster.active() ? "MPI ranks" : !o.out.empty() ? "--out" : !o.png.empty() ? "--plot" : "--truth"));
+  // Options that do not apply are refused, as everywhere else: the LinCov's Monte Carlo is
+  // simulate() on --threads (no engine, no lanes); --case reruns one case as `marsatt run` does.
+  if (o.lincov && (o.given_engine || o.given_lanes))
+    throw InputError(std::string("sweep: ") + (o.given_engine ? "--engine" : "--lanes") +
+                     " does not apply with --lincov (its Monte Carlo runs each case as `marsatt run` does, on --threads)");
+  if (!o.case_id.empty() && (o.given_threads || o.given_engine || o.given_lanes))
+    throw InputError(std::string("sweep: ") + (o.given_threads ? "--threads" : o.given_engine ? "--engine" : "--lanes") +
+                     " does not apply with --case (it reruns one case on one thread, as `marsatt run` does)");
   const Engine engine = parse_engine(o.engine, o.lanes);
   if (!o.scenario_out.empty() && o.case_id.empty()) throw InputError("sweep: --scenario-out applies with --case only");
   if (o.truth.empty() && (o.truth_dt || o.truth_rtol))
@@ -515,6 +524,7 @@ int main(int argc, char** argv) {
                          j["integrator"]["name"].get<std::string>());
       std::cout << (json ? j.dump(2) + "\n" : tasks_table(j));
     } else if (*run) {
+      check_distinct_files({{"scenario", run_file}}, {{"--out", run_csv}, {"--plot", run_png}});
       const Scenario s = scenario_with(run_file, run_o);
       return cmd_run(s, run_file.empty() ? "built-in capstone Mars mission" : run_file, run_csv, run_png, quiet);
     } else if (*scen) {
@@ -522,17 +532,25 @@ int main(int argc, char** argv) {
       if (dump_out.empty()) std::cout << text;
       else write_file_atomically(dump_out, text);
     } else if (*cmp) {
+      check_distinct_files({{"scenario", cmp_file}}, {{"--out", cmp_csv}});
       const Scenario s = scenario_with(cmp_file, cmp_o);
       const IntegratorConfig first = integrator_spec(s, cmp_first, "--first");
       const IntegratorConfig second = integrator_spec(s, cmp_second, "--second");
       cmp_o.check_applies({first.kind, second.kind});
       return run_compare(s, first, second, cmp_file.empty() ? "built-in capstone Mars mission" : cmp_file, cmp_csv);
     } else if (*sw) {
+      check_distinct_files({{"spec", sw_o.spec}},
+                           {{"--out", sw_o.out}, {"--plot", sw_o.png}, {"--scenario-out", sw_o.scenario_out}});
+      sw_o.given_threads = sw->count("--threads") > 0;
+      sw_o.given_engine = sw->count("--engine") > 0;
+      sw_o.given_lanes = sw->count("--lanes") > 0;
       return cmd_sweep(cluster, sw_o);
     } else if (*sens) {
+      check_distinct_files({{"scenario", sens_file}}, {{"--out", sens_csv}});
       const Scenario s = scenario_with(sens_file, sens_o);
       return cmd_sensitivity(s, sens_file.empty() ? "built-in capstone Mars mission" : sens_file, sens_csv, sens_json);
     } else if (*va) {
+      check_distinct_files({{"theirs", va_o.theirs}, {"scenario", va_o.scenario}}, {{"--out", va_o.out}, {"--plot", va_o.png}});
       return cmd_validate(va_o);
     }
   } catch (const InputError& e) {

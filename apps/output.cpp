@@ -12,7 +12,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <optional>
 
 #include "marsatt/kinematics.hpp"
 
@@ -27,14 +26,6 @@ void warn_if_unresolved(double max_step_rotation_rad, const std::string& integra
                  "the step does not resolve the motion; lower dt_s or check with --integrator cvode\n",
                  integrator == "rk4" ? "RK4" : integrator.c_str(), max_step_rotation_rad, kRk4StepRotationWarning);
 }
-
-namespace {
-
-std::string temp_beside(const std::string& path) {
-  return path + fmt::format(".tmp.{}", static_cast<long>(::getpid()));
-}
-
-}  // namespace
 
 void write_file_atomically(const std::string& path, const std::string& text) {
   AtomicFile f(path);
@@ -116,7 +107,72 @@ void remove_output(const std::string& path) {
   const OutputTarget t = resolve_output(path);
   if (t.kind == OutputTarget::Kind::replace) std::remove(t.path.c_str());  // never a link, a FIFO or a device
 }
+namespace {
+
+// What makes two paths one file: its device and inode where it exists (a link, a hard link and
+// ./a are then the same), else the absolute path it would be created at, links followed.
+struct FileKey {
+  bool exists = false;
+  dev_t dev = 0;
+  ino_t ino = 0;
+  std::string where;
+  bool device = false;  // a character device (/dev/null): any number of outputs may share it
+  bool operator==(const FileKey& o) const {
+    return exists == o.exists && (exists ? dev == o.dev && ino == o.ino : where == o.where);
+  }
+};
+
+FileKey file_key(const std::string& path) {
+  FileKey k;
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0) {
+    k.exists = true;
+    k.dev = st.st_dev;
+    k.ino = st.st_ino;
+    k.device = S_ISCHR(st.st_mode);
+    return k;
+  }
+  std::error_code ec;
+  const fs::path target = follow_links(path);
+  const fs::path abs = fs::weakly_canonical(fs::absolute(target, ec), ec);
+  k.where = (ec ? target : abs).lexically_normal().string();
+  return k;
+}
+
+}  // namespace
+
+void check_distinct_files(const std::vector<NamedPath>& inputs, const std::vector<NamedPath>& outputs) {
+  std::vector<std::pair<const NamedPath*, FileKey>> outs;
+  for (const NamedPath& o : outputs)
+    if (!o.path.empty() && o.path != "-") outs.emplace_back(&o, file_key(o.path));
+  for (const NamedPath& i : inputs) {
+    if (i.path.empty() || i.path == "-") continue;
+    const FileKey in = file_key(i.path);
+    for (const auto& [o, key] : outs)
+      if (key == in)
+        throw InputError(fmt::format("{} {} names the input file {} (the {} argument): it would be overwritten; "
+                                     "write the output elsewhere",
+                                     o->name, o->path, i.path, i.name));
+  }
+  for (std::size_t a = 0; a < outs.size(); ++a)
+    for (std::size_t b = a + 1; b < outs.size(); ++b)
+      if (outs[a].second == outs[b].second && !outs[a].second.device)
+        throw InputError(fmt::format("{} {} and {} {} are the same file: give each output its own path",
+                                     outs[a].first->name, outs[a].first->path, outs[b].first->name, outs[b].first->path));
+}
+
 std::FILE* summary_stream() { return g_stdout_taken ? stderr : stdout; }
+
+namespace {
+
+// The mode a new file gets from open(2): 0666 less the umask.
+mode_t new_file_mode() {
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  return 0666 & ~mask;
+}
+
+}  // namespace
 
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
   const OutputTarget t = resolve_output(path_);
@@ -126,21 +182,65 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
     g_stdout_taken = true;
     return;
   }
+  int err = 0;
   if (kind_ == OutputTarget::Kind::stream) {
     file_ = std::fopen(t.path.c_str(), "wb");
+    err = errno;
   } else {
-    tmp_ = temp_beside(t.path);  // beside the file a link points to: the rename stays in its folder
+    // A temporary of its own beside the file a link points to (the rename stays in its folder;
+    // two outputs never share one), with the replaced file's mode and owner, or a new file's.
     target_ = t.path;
-    slot_ = register_temp(tmp_);
-    file_ = std::fopen(tmp_.c_str(), "wb");
+    tmp_ = t.path + ".tmp.XXXXXX";
+    const int fd = ::mkstemp(tmp_.data());
+    err = errno;
+    if (fd >= 0) {
+      slot_ = register_temp(tmp_);
+      struct stat st {};
+      if (::stat(target_.c_str(), &st) == 0) {
+        (void)::fchmod(fd, st.st_mode & 07777);
+        if (::fchown(fd, st.st_uid, st.st_gid) != 0) (void)::fchmod(fd, st.st_mode & 0777);  // not ours to give
+        in_place_ = st.st_nlink > 1;  // hard links: commit() writes the bytes into the file itself
+      } else {
+        (void)::fchmod(fd, new_file_mode());
+      }
+      file_ = ::fdopen(fd, "wb");
+      err = errno;
+      if (file_ == nullptr) {
+        ::close(fd);
+        std::remove(tmp_.c_str());
+      }
+    }
   }
   if (file_ == nullptr) {
-    const int err = errno;
     unregister_temp(slot_);
     slot_ = -1;
     throw InputError(path_ + ": cannot write the output file (" + std::strerror(err) + ")");
   }
 }
+
+namespace {
+
+// Copies the finished temporary into target (a file with more than one link, so that every link
+// sees the new contents); an empty string on success, else why not.
+std::string copy_into(const std::string& tmp, const std::string& target) {
+  std::FILE* in = std::fopen(tmp.c_str(), "rb");
+  if (in == nullptr) return std::strerror(errno);
+  std::FILE* out = std::fopen(target.c_str(), "r+b");
+  std::string why;
+  if (out == nullptr || ::ftruncate(::fileno(out), 0) != 0) {
+    why = std::strerror(errno);
+  } else {
+    char buf[1 << 16];
+    for (std::size_t n; why.empty() && (n = std::fread(buf, 1, sizeof buf, in)) > 0;)
+      if (std::fwrite(buf, 1, n, out) != n) why = std::strerror(errno);
+    if (why.empty() && std::ferror(in)) why = "reading the temporary failed";
+  }
+  if (out != nullptr && std::fclose(out) != 0 && why.empty()) why = std::strerror(errno);
+  std::fclose(in);
+  return why;
+}
+
+}  // namespace
 
 AtomicFile::~AtomicFile() {
   if (file_ != nullptr && kind_ != OutputTarget::Kind::standard_output) std::fclose(file_);
@@ -161,17 +261,20 @@ void AtomicFile::commit() {
   const bool closed = kind_ == OutputTarget::Kind::standard_output || std::fclose(file_) == 0;
   const int close_err = errno;
   file_ = nullptr;
-  std::error_code ec;
-  if (kind_ == OutputTarget::Kind::replace && ok && closed) fs::rename(tmp_, target_, ec);
-  if (!ok || !closed || ec) {
-    if (kind_ == OutputTarget::Kind::replace) std::remove(tmp_.c_str());
-    unregister_temp(slot_);
-    slot_ = -1;
-    throw InputError(shown(path_) + ": writing the output file failed (" +
-                     (ec ? ec.message() : std::strerror(ok ? close_err : err)) + ")");
+  std::string why;
+  if (!ok || !closed) {
+    why = std::strerror(ok ? close_err : err);
+  } else if (kind_ == OutputTarget::Kind::replace && in_place_) {
+    why = copy_into(tmp_, target_);
+  } else if (kind_ == OutputTarget::Kind::replace) {
+    std::error_code ec;
+    fs::rename(tmp_, target_, ec);
+    if (ec) why = ec.message();
   }
+  if (kind_ == OutputTarget::Kind::replace) std::remove(tmp_.c_str());  // gone after a rename
   unregister_temp(slot_);
   slot_ = -1;
+  if (!why.empty()) throw InputError(shown(path_) + ": writing the output file failed (" + why + ")");
 }
 
 CsvHistoryWriter::CsvHistoryWriter(const std::string& path, const std::string& prefix) : file_(path) {
@@ -240,18 +343,12 @@ void require_gnuplot(const std::string& png_path) {
 
 void run_gnuplot(const std::string& script, const std::string& png_path) {
   require_gnuplot(png_path);
-  // The PNG goes to a temporary beside the file the path names (links followed), so that the
-  // rename is atomic; a FIFO, a device or "-" gets the drawn bytes copied in.
-  const OutputTarget target = resolve_output(png_path);
-  const bool replace = target.kind == OutputTarget::Kind::replace;
-  std::optional<PrivateTemp> drawn;
-  if (!replace) drawn.emplace(".png");
-  const std::string tmp_png = replace ? temp_beside(target.path) : drawn->path();
-  const int png_slot = replace ? register_temp(tmp_png) : -1;
-  struct Unregister {
-    int slot;
-    ~Unregister() { unregister_temp(slot); }
-  } unregister{png_slot};
+  // gnuplot draws into a private temporary; its bytes then go out through an AtomicFile, as every
+  // other output does (a file replaced atomically with its mode and links kept; a FIFO, a device
+  // or "-" as a stream).
+  (void)resolve_output(png_path);  // a directory or a loop of links fails before gnuplot runs
+  const PrivateTemp drawn(".png");
+  const std::string& tmp_png = drawn.path();
   const PrivateTemp tmp_script(".gp"), tmp_log(".log");
   std::string s = script;
   const std::string out_name = gnuplot_quoted(tmp_png);
@@ -264,23 +361,13 @@ void run_gnuplot(const std::string& script, const std::string& png_path) {
   const int rc = std::system(fmt::format("gnuplot {} > {} 2>&1", tmp_script.path(), tmp_log.path()).c_str());
   const std::string why = last_line_of(tmp_log.path());
   std::error_code ec;
-  if (rc != 0 || !fs::exists(tmp_png) || fs::file_size(tmp_png, ec) == 0) {
-    std::remove(tmp_png.c_str());
+  if (rc != 0 || !fs::exists(tmp_png) || fs::file_size(tmp_png, ec) == 0)
     throw InputError(png_path + ": gnuplot failed to draw the plot" + (why.empty() ? "" : " (" + why + ")"));
-  }
-  if (!replace) {
-    std::ifstream in(tmp_png, std::ios::binary);
-    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    AtomicFile out(png_path);  // streams to the FIFO, the device or stdout
-    out.write(bytes);
-    out.commit();
-    return;
-  }
-  fs::rename(tmp_png, target.path, ec);
-  if (ec) {
-    std::remove(tmp_png.c_str());
-    throw InputError(png_path + ": cannot write the plot (" + ec.message() + ")");
-  }
+  std::ifstream in(tmp_png, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  AtomicFile out(png_path);
+  out.write(bytes);
+  out.commit();
 }
 
 HistoryPlotData::HistoryPlotData() : temp_(".dat") {

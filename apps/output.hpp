@@ -29,14 +29,25 @@ struct OutputTarget {
 };
 /// Throws InputError naming the path for a directory or a loop of links.
 OutputTarget resolve_output(const std::string& path);
+/// A command-line path and what it is to the user: "--out", "THEIRS", "the scenario".
+struct NamedPath {
+  std::string name, path;
+};
+/// Before any work: throws InputError (one line naming both) when an output is the same file as
+/// an input or as another output, by file identity (./a.csv, a symbolic link to it and a hard link
+/// are one file). Empty paths and "-" (standard output) are skipped; outputs may share a character
+/// device (/dev/null).
+void check_distinct_files(const std::vector<NamedPath>& inputs, const std::vector<NamedPath>& outputs);
 /// stderr once an output went to standard output ("-"), else stdout: where a summary goes.
 std::FILE* summary_stream();
 /// Removes a finished output that a later failure invalidates: the regular file a path names
 /// (links followed), never the link itself, a FIFO or a device.
 void remove_output(const std::string& path);
 
-/// An output file (see OutputTarget). A regular file is written through a temporary beside it:
-/// commit() renames it into place. Destroyed
+/// An output file (see OutputTarget). A regular file is written through a temporary of its own
+/// beside it, made with the replaced file's mode (and owner where allowed): commit() renames it
+/// into place, or, for a file with more than one hard link, copies its bytes into the file so
+/// that every link sees them. Destroyed
 /// uncommitted (a failed run) it removes the temporary; an interrupt (SIGINT, SIGTERM, SIGHUP)
 /// removes it too, so no finished-looking file is ever left half-written.
 class AtomicFile {
@@ -52,6 +63,7 @@ class AtomicFile {
  private:
   std::string path_, tmp_, target_;  // as given; the temporary; the file it replaces
   OutputTarget::Kind kind_ = OutputTarget::Kind::replace;
+  bool in_place_ = false;  // the target has other hard links: its bytes are replaced, not its inode
   std::FILE* file_ = nullptr;
   int slot_ = -1;  // in the interrupt handler's list
 };

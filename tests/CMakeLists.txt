@@ -29,6 +29,8 @@ add_test(NAME house COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/house_test.sh ${PRO
 # End-to-end tests of the command line (bash, against the built binary).
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:marsatt_cli>
          ${CMAKE_CURRENT_SOURCE_DIR}/data)
+# Outputs never on an input or on each other; replaced ones keep their mode and hard links.
+add_test(NAME cli_outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/outputs_test.sh $<TARGET_FILE:marsatt_cli>)
 
 # End-to-end tests of `marsatt sweep` (threads, MPI ranks when built with MPI, bad specs).
 if(TARGET marsatt_mpi)
