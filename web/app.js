@@ -214,6 +214,11 @@ $('download-history').addEventListener('click', () => download('history.csv', ru
 
 // ---- start ----
 call('version').then(({ out }) => {
+  if (out.error) {  // the module did not load: say so, and what to do, instead of "loading"
+    setStatus(out.error);
+    document.body.dataset.ready = 'failed';
+    return;
+  }
   $('version').textContent = out.version.replace(/^marsatt /, '');
   state.defaultScenario = out.scenario;
   setStatus('ready: drop a file');

@@ -17,10 +17,23 @@ function put(m, file) {
   return name;
 }
 
+// Why the module could not start, in words the page can show (a fetch or compile failure).
+function loadFailure(e) {
+  const why = e && e.message ? e.message : String(e);
+  return 'marsatt: error: the WebAssembly module failed to load (' + why + '); serve marsatt.js and marsatt.wasm ' +
+         'beside this page, over http(s) with marsatt.wasm as application/wasm, in a browser with WebAssembly, and reload';
+}
+
 self.onmessage = async (event) => {
   const { id, cmd, args } = event.data;
-  const m = await ready;
-  await warm;
+  let m;
+  try {
+    m = await ready;
+    await warm;
+  } catch (e) {  // every message is answered, the failure too: the page never waits for ever
+    self.postMessage({ id, text: JSON.stringify({ error: loadFailure(e) }) });
+    return;
+  }
   let text, series = null;
   try {
     try { m.FS.mkdir('/in'); } catch (e) { /* it exists */ }
@@ -39,10 +52,11 @@ self.onmessage = async (event) => {
       const scenario = put(m, args.scenario);
       text = m.run(scenario, args.integrator, args.method, args.dt);
     } else text = JSON.stringify({ error: 'marsatt: error: unknown command ' + cmd });
-    for (const f of m.FS.readdir('/in')) if (f !== '.' && f !== '..') m.FS.unlink('/in/' + f);
     const ms = performance.now() - start;
     self.postMessage({ id, text, ms, series }, series ? Object.values(series).map((a) => a.buffer) : []);
   } catch (e) {
     self.postMessage({ id, text: JSON.stringify({ error: 'marsatt: error: ' + (e && e.message ? e.message : String(e)) }) });
+  } finally {  // the dropped files go whether the call succeeded or not
+    try { for (const f of m.FS.readdir('/in')) if (f !== '.' && f !== '..') m.FS.unlink('/in/' + f); } catch (e) { /* none */ }
   }
 };

@@ -211,3 +211,23 @@ test('a scenario run\'s final state is marsatt run\'s', async () => {
     });
   }
 });
+
+test('a module that fails to load is shown as an error with what to do, not "loading" for ever', async () => {
+  // the site without its marsatt.wasm (a host that did not copy it): the worker's module rejects
+  const broken = fs.mkdtempSync(path.join(os.tmpdir(), 'marsatt-nowasm-'));
+  fs.cpSync(site, broken, { recursive: true });
+  fs.rmSync(path.join(broken, 'marsatt.wasm'));
+  const s = await serve(broken);
+  const p = await browser.newPage();
+  try {
+    await p.goto(s.base);
+    // the fetch fails at once; a page that waits for ever never gets here (10 s: the browser's start-up)
+    await p.waitForSelector('body[data-ready="failed"]', { timeout: 10000 });
+    const status = await p.textContent('#status');
+    assert.match(status, /^marsatt: error: the WebAssembly module failed to load \(.+\); serve marsatt\.js and marsatt\.wasm beside this page/);
+  } finally {
+    await p.close();
+    await s.close();
+    fs.rmSync(broken, { recursive: true, force: true });
+  }
+});
