@@ -6,9 +6,14 @@ add_library(marsatt_cli_parts STATIC output.cpp compare_cmd.cpp plots.cpp)
 target_include_directories(marsatt_cli_parts PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(marsatt_cli_parts PUBLIC marsatt_studies fmt::fmt-header-only)
 
-add_executable(marsatt_cli main.cpp cluster.cpp)
+# main() compiled once for both programs: only cluster.cpp differs between them (its MPI), and
+# main.cpp is the CLI's costliest source (about 24 s of CPU, scripts/build-times).
+add_library(marsatt_main OBJECT main.cpp)
+target_link_libraries(marsatt_main PRIVATE marsatt_cli_parts CLI11::CLI11)
+
+add_executable(marsatt_cli cluster.cpp)
 set_target_properties(marsatt_cli PROPERTIES OUTPUT_NAME marsatt)
-target_link_libraries(marsatt_cli PRIVATE marsatt_cli_parts CLI11::CLI11)
+target_link_libraries(marsatt_cli PRIVATE marsatt_main marsatt_cli_parts CLI11::CLI11)
 # The C++ runtime linked in: the dynamic loader then binds the C library only, which saves about
 # 1 ms a start on this VM (benchmarks/startup.sh). Not under the sanitizers, which want the shared one.
 if(NOT MARSATT_SANITIZE AND NOT MARSATT_FUZZ)
@@ -16,9 +21,9 @@ if(NOT MARSATT_SANITIZE AND NOT MARSATT_FUZZ)
 endif()
 
 if(MARSATT_WITH_MPI AND MPI_CXX_FOUND)
-  add_executable(marsatt_mpi main.cpp cluster.cpp)
+  add_executable(marsatt_mpi cluster.cpp)
   set_target_properties(marsatt_mpi PROPERTIES OUTPUT_NAME marsatt-mpi)
-  target_link_libraries(marsatt_mpi PRIVATE marsatt_cli_parts CLI11::CLI11 MPI::MPI_CXX)
+  target_link_libraries(marsatt_mpi PRIVATE marsatt_main marsatt_cli_parts CLI11::CLI11 MPI::MPI_CXX)
   target_compile_definitions(marsatt_mpi PRIVATE MARSATT_HAVE_MPI)
   target_compile_definitions(marsatt_cli PRIVATE MARSATT_MPI_SIBLING="marsatt-mpi")
 endif()
