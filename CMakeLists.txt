@@ -54,6 +54,10 @@ find_package(CLI11 2 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)  # its headers only: the implementation is compiled into marsatt::studies
 find_package(fmt REQUIRED)
+# fmt's headers for every target that formats, without FMT_HEADER_ONLY: its implementation is
+# compiled once, into marsatt (lib/src/fmt.cpp), not in each source that formats (scripts/build-times).
+add_library(marsatt_fmt INTERFACE)
+target_include_directories(marsatt_fmt SYSTEM INTERFACE $<TARGET_PROPERTY:fmt::fmt-header-only,INTERFACE_INCLUDE_DIRECTORIES>)
 find_package(Boost 1.74 REQUIRED)
 find_package(xsimd 8 REQUIRED)  # the batch engine's SIMD lanes (lib/src/batch), header-only
 find_package(Threads REQUIRED)

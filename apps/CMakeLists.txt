@@ -4,7 +4,7 @@
 # / lmp_mpi), so the CLI itself starts without loading Open MPI.
 add_library(marsatt_cli_parts STATIC output.cpp compare_cmd.cpp plots.cpp)
 target_include_directories(marsatt_cli_parts PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(marsatt_cli_parts PUBLIC marsatt_studies fmt::fmt-header-only)
+target_link_libraries(marsatt_cli_parts PUBLIC marsatt_studies marsatt_fmt)
 
 # main() compiled once for both programs: only cluster.cpp differs between them (its MPI), and
 # main.cpp is the CLI's costliest source (about 24 s of CPU, scripts/build-times).

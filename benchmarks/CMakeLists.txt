@@ -3,7 +3,7 @@ find_package(benchmark REQUIRED)
 # Google Benchmark timings: RHS, RK4 step, CVODE step (adapter and bare C API), full missions.
 add_executable(bench_timing timing.cpp)
 target_link_libraries(bench_timing PRIVATE marsatt benchmark::benchmark Boost::headers SUNDIALS::cvodes_static
-                      SUNDIALS::arkode_static SUNDIALS::nvecserial_static fmt::fmt-header-only)
+                      SUNDIALS::arkode_static SUNDIALS::nvecserial_static marsatt_fmt)
 target_compile_definitions(bench_timing PRIVATE MARSATT_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 
 if(MARSATT_BUILD_TESTS)
@@ -15,7 +15,7 @@ endif()
 foreach(study conservation work_precision reference_rate exact_solution sensitivity_cost lincov_study dual_speed
               batch_speed accuracy_atlas)
   add_executable(study_${study} ${study}.cpp)
-  target_link_libraries(study_${study} PRIVATE marsatt_studies fmt::fmt-header-only)
+  target_link_libraries(study_${study} PRIVATE marsatt_studies marsatt_fmt)
   target_compile_definitions(study_${study} PRIVATE MARSATT_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
   if(MARSATT_BUILD_TESTS)
     add_test(NAME study_${study}_quick COMMAND study_${study} --quick --out ${CMAKE_CURRENT_BINARY_DIR}/quick)

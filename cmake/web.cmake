@@ -17,7 +17,9 @@ foreach(t Boost::headers nlohmann_json::nlohmann_json fmt::fmt-header-only)
   add_library(${t} INTERFACE IMPORTED)
   target_include_directories(${t} SYSTEM INTERFACE ${marsatt_web_include})
 endforeach()
-target_compile_definitions(fmt::fmt-header-only INTERFACE FMT_HEADER_ONLY=1)
+# fmt's headers; its implementation compiled once, into marsatt (lib/src/fmt.cpp), as natively.
+add_library(marsatt_fmt INTERFACE)
+target_link_libraries(marsatt_fmt INTERFACE fmt::fmt-header-only)
 # One thread: the studies' parallel parts run in turn (lib/studies/parallel.hpp).
 add_library(Threads::Threads INTERFACE IMPORTED)
 # The erk tables a native build generated (lib/tools/erk_tables.cpp).

@@ -39,6 +39,7 @@ add_library(marsatt
   src/simulation.cpp
   src/euler_poinsot.cpp
   src/random.cpp
+  src/fmt.cpp
   # the integrator family: one folder, one factory
   src/integrators/factory.cpp
   src/integrators/rk4.cpp
@@ -52,7 +53,7 @@ target_include_directories(marsatt PRIVATE ${marsatt_generated})
 target_include_directories(marsatt PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # Boost is header-only and used inside src/ only: it stays out of the installed package.
-target_link_libraries(marsatt PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:Boost::headers> fmt::fmt-header-only)
+target_link_libraries(marsatt PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:Boost::headers> $<BUILD_INTERFACE:marsatt_fmt>)
 # One order of summation for every number type, everywhere marsatt is used. Eigen sums a double
 # 3-vector by SSE2 packets, (t0 + t1) + t2, but a product's third row and any other number type by
 # its unroller, t0 + (t1 + t2). With its SIMD off and its unroller off, every sum is Eigen's plain
@@ -135,10 +136,10 @@ endif()
 target_include_directories(marsatt_studies PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # toml++ and nlohmann_json are header-only here (their types are in the studies' headers); toml++'s
-# implementation is compiled once, in toml_impl.cpp. fmt is header-only too: the CLI loads no
-# shared library beyond the C++ runtime.
+# implementation is compiled once, in toml_impl.cpp; fmt's once, in marsatt (src/fmt.cpp): the CLI
+# loads no shared library beyond the C++ runtime.
 target_compile_definitions(marsatt_studies PUBLIC TOML_HEADER_ONLY=0)
 set_source_files_properties(studies/version.cpp PROPERTIES COMPILE_DEFINITIONS MARSATT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(marsatt_studies PUBLIC marsatt nlohmann_json::nlohmann_json Threads::Threads
-                      PRIVATE fmt::fmt-header-only)
+                      PRIVATE $<BUILD_INTERFACE:marsatt_fmt>)
 set_target_properties(marsatt_studies PROPERTIES EXPORT_NAME studies)

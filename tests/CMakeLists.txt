@@ -7,7 +7,9 @@ add_library(marsatt_catch_main OBJECT test_main.cpp)
 target_link_libraries(marsatt_catch_main PRIVATE Catch2::Catch2)
 # GCC 12 with the sanitizers warns about std::regex inside Catch2's own main (a known false
 # positive of -Wmaybe-uninitialized in libstdc++), not about our code.
-set_source_files_properties(test_main.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+# -O1: the runner's own code (Catch2's main, its reporters and command line) was the suite's costliest
+# compile at -O3 (32 s of CPU, scripts/build-times); the tests' code keeps the build type's flags.
+set_source_files_properties(test_main.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized;-O1")
 # the physics core's tests link the core only; the studies' and the CLI parts' link those
 function(marsatt_test_program unit)
   add_executable(test_${unit} test_${unit}.cpp)
