@@ -2,10 +2,12 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fmt/format.h>
+#include <set>
 
 #include "helpers.hpp"
 #include "marsatt/integrators/rk4.hpp"
 #include "marsatt/studies/scenario.hpp"
+#include "marsatt/studies/validate.hpp"
 
 using namespace marsatt;
 using namespace marsatt::studies;
@@ -142,4 +144,31 @@ TEST_CASE("characters beyond ASCII: in strings and comments they load, elsewhere
   // once a character of their own follows, it loads as before
   CHECK_THROWS_WITH(parse_scenario("[integrator]\nnote = \"\"\"\\\n  caf\u00e9 \\\\\u00e9\"\"\"\nkind = \"rk4\"\n", "s.toml"),
                     Catch::Contains("integrator.note") && !Catch::Contains("beyond ASCII"));
+}
+
+// validate's slips are one table (lib/studies/diagnosis.cpp): each name makes a scenario of its
+// own from the course's, and prints its parameter as the reports read it.
+TEST_CASE("each known slip makes its own scenario and prints its parameter", "[validate]") {
+  std::vector<std::string> names = studies::variant_names();
+  names.push_back("no-mrp-switch");  // found from the MRP sets, not searched
+  CHECK(names.size() == 15);
+  std::set<std::string> made;
+  const std::string course = studies::dump_scenario(studies::Scenario{});
+  for (const std::string& name : names) {
+    INFO(name);
+    // a parameter for each slip that takes one: h, dt or the hand-off 0.5 s; 4 decimals
+    const double p = name == "gains-rounded" ? 4.0 : 0.5;
+    const std::string text = studies::dump_scenario(studies::with_variant(studies::Scenario{}, name, p));
+    CHECK(text != course);
+    CHECK(made.insert(text).second);  // no two slips make the same scenario
+  }
+  CHECK_THROWS_WITH(studies::with_variant(studies::Scenario{}, "mrp-shadow", 0.0), "mrp-shadow: not a variant");
+  using studies::Slip;
+  CHECK(Slip{"gmo-backward-fd", 0.01, "vee", false}.detail() == "h = 0.01 s, vee reading");
+  CHECK(Slip{"gmo-forward-fd", 1.0, "antisymmetric", false}.detail() == "h = 1 s");
+  CHECK(Slip{"gmo-central-fd", 2.1e-6, "", true}.detail() == "h ~ 2e-06 s, roundoff");
+  CHECK(Slip{"rk4-step", 0.125, "", false}.detail() == "dt = 0.125 s");
+  CHECK(Slip{"segment-handoff", 0.5, "", false}.detail() == "dt = 0.5 s");
+  CHECK(Slip{"gains-rounded", 4.0, "", false}.detail() == "decimals = 4");
+  CHECK(Slip{"mu-rates", std::nullopt, "", false}.detail().empty());
 }

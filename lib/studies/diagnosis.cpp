@@ -18,54 +18,104 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-bool is_fd(const std::string& name) { return name.rfind("gmo-", 0) == 0 && name.size() > 7 && name.substr(name.size() - 3) == "-fd"; }
+// How a slip's parameter is searched (Search::fit and refit) and printed (Slip::detail).
+enum class Param {
+  none,       // no parameter: the slip is on or off
+  fd_h,       // a finite difference's step h [s], over eight decades, with its reading of [omega~]
+  rk4_step,   // RK4's step dt [s], among the divisors of the control period
+  handoff_s,  // the hand-off's lead [s]: their dt and the control period's divisors
+  decimals,   // the gains' decimals
+};
+
+// A known slip: one entry. Its name (what validate prints and the tests read), the group of slips
+// that cannot stand together (0: none), its parameter, and the scenario it makes from the course's.
+struct SlipKind {
+  const char* name;
+  int group;  // 1: one finite difference of the GMO frame; 2: one set of orbit rates
+  Param param;
+  void (*apply)(Scenario& s, double parameter, const std::string& reading);
+};
+
+void finite_difference(Scenario& s, const char* scheme, double h, const std::string& reading) {
+  s.gmo_rate = scheme;
+  s.gmo_rate_h_s = h;
+  s.gmo_rate_reading = reading.empty() ? "antisymmetric" : reading;
+}
+
+// The table, in the order the search tries the slips (its ties go to the first); no-mrp-switch
+// last: it is found from the MRP sets, not searched.
+const std::vector<SlipKind>& slip_kinds() {
+  static const std::vector<SlipKind> kinds = {
+      {"mu-rates", 2, Param::none, [](Scenario& s, double, const std::string&) { s.orbit_rates = "from_mu"; }},
+      {"mu-rate-lmo", 2, Param::none, [](Scenario& s, double, const std::string&) { s.orbit_rates = "from_mu_lmo"; }},
+      {"mu-rate-gmo", 2, Param::none, [](Scenario& s, double, const std::string&) { s.orbit_rates = "from_mu_gmo"; }},
+      {"stagewise-control", 0, Param::none, [](Scenario& s, double, const std::string&) { s.timing = "stagewise"; }},
+      {"gmo-backward-fd", 1, Param::fd_h,
+       [](Scenario& s, double h, const std::string& r) { finite_difference(s, "backward", h, r); }},
+      {"gmo-forward-fd", 1, Param::fd_h,
+       [](Scenario& s, double h, const std::string& r) { finite_difference(s, "forward", h, r); }},
+      {"gmo-central-fd", 1, Param::fd_h,
+       [](Scenario& s, double h, const std::string& r) { finite_difference(s, "central", h, r); }},
+      {"gmo-dr-reversed", 0, Param::none, [](Scenario& s, double, const std::string&) { s.gmo_dr = "lmo_minus_gmo"; }},
+      {"rate-frame", 0, Param::none, [](Scenario& s, double, const std::string&) { s.gmo_rate_map = "BRc"; }},
+      {"mrp-switch-in-stages", 0, Param::none,
+       [](Scenario& s, double, const std::string&) { s.switch_mrp_in_stages = true; }},
+      {"gains-rounded", 0, Param::decimals, [](Scenario& s, double d, const std::string&) { s.gain_decimals = d; }},
+      {"segment-handoff", 0, Param::handoff_s,
+       [](Scenario& s, double h, const std::string&) { s.segment_handoff_s = h; }},
+      {"mrp-subtraction", 0, Param::none, [](Scenario& s, double, const std::string&) { s.sigma_BR = "subtraction"; }},
+      {"rk4-step", 0, Param::rk4_step, [](Scenario& s, double dt, const std::string&) { s.dt_s = dt; }},
+      {"no-mrp-switch", 0, Param::none, [](Scenario& s, double, const std::string&) { s.switch_mrp = false; }},
+  };
+  return kinds;
+}
+
+const SlipKind* kind_of(const std::string& name) {
+  for (const SlipKind& k : slip_kinds())
+    if (name == k.name) return &k;
+  return nullptr;
+}
+
+const SlipKind& kind(const std::string& name) {
+  const SlipKind* k = kind_of(name);
+  if (k == nullptr) throw InputError(name + ": not a variant");
+  return *k;
+}
+
+bool is_fd(const std::string& name) {
+  const SlipKind* k = kind_of(name);
+  return k != nullptr && k->param == Param::fd_h;
+}
 
 // Slips that cannot stand together: one finite difference, one set of orbit rates.
-int group_of(const std::string& name) {
-  if (is_fd(name)) return 1;
-  if (name.rfind("mu-rate", 0) == 0) return 2;
-  return 0;
-}
+int group_of(const std::string& name) { return kind(name).group; }
 
 }  // namespace
 
 const std::vector<std::string>& variant_names() {
-  static const std::vector<std::string> names = {
-      "mu-rates",       "mu-rate-lmo",       "mu-rate-gmo",   "stagewise-control", "gmo-backward-fd",
-      "gmo-forward-fd", "gmo-central-fd",    "gmo-dr-reversed", "rate-frame",      "mrp-switch-in-stages",
-      "gains-rounded",  "segment-handoff",   "mrp-subtraction", "rk4-step"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const SlipKind& k : slip_kinds())
+      if (std::string(k.name) != "no-mrp-switch") n.emplace_back(k.name);
+    return n;
+  }();
   return names;
 }
 
 std::string Slip::detail() const {
   if (!parameter) return "";
   const double p = *parameter;
-  if (is_fd(variant)) {
-    if (roundoff) return fmt::format("h ~ {:.0e} s, roundoff", p);
-    return fmt::format("h = {:.3g} s{}", p, reading.empty() || reading == "antisymmetric" ? "" : ", " + reading + " reading");
+  switch (kind(variant).param) {
+    case Param::fd_h:
+      if (roundoff) return fmt::format("h ~ {:.0e} s, roundoff", p);
+      return fmt::format("h = {:.3g} s{}", p, reading.empty() || reading == "antisymmetric" ? "" : ", " + reading + " reading");
+    case Param::decimals: return fmt::format("decimals = {}", p);
+    default: return fmt::format("dt = {:.6g} s", p);
   }
-  if (variant == "gains-rounded") return fmt::format("decimals = {}", p);
-  return fmt::format("dt = {:.6g} s", p);
 }
 
 Scenario with_variant(Scenario s, const std::string& name, double parameter, const std::string& reading) {
-  if (name == "mu-rates") s.orbit_rates = "from_mu";
-  else if (name == "mu-rate-lmo") s.orbit_rates = "from_mu_lmo";
-  else if (name == "mu-rate-gmo") s.orbit_rates = "from_mu_gmo";
-  else if (name == "stagewise-control") s.timing = "stagewise";
-  else if (is_fd(name)) {
-    s.gmo_rate = name.substr(4, name.size() - 7);  // backward | forward | central
-    s.gmo_rate_h_s = parameter;
-    s.gmo_rate_reading = reading.empty() ? "antisymmetric" : reading;
-  } else if (name == "gmo-dr-reversed") s.gmo_dr = "lmo_minus_gmo";
-  else if (name == "rate-frame") s.gmo_rate_map = "BRc";
-  else if (name == "mrp-switch-in-stages") s.switch_mrp_in_stages = true;
-  else if (name == "gains-rounded") s.gain_decimals = parameter;
-  else if (name == "segment-handoff") s.segment_handoff_s = parameter;
-  else if (name == "mrp-subtraction") s.sigma_BR = "subtraction";
-  else if (name == "no-mrp-switch") s.switch_mrp = false;
-  else if (name == "rk4-step") s.dt_s = parameter;
-  else throw InputError(name + ": not a variant");
+  kind(name).apply(s, parameter, reading);
   return s;
 }
 
@@ -149,7 +199,8 @@ struct Search {
   // eight decades (read by the antisymmetric part), a step, a hand-off, decimals.
   Variant fit(const std::string& name, const std::vector<Slip>& others) const {
     Best best{*this, others, Variant{name, kInf, Slip{name, std::nullopt, "", false}}};
-    if (is_fd(name)) {
+    const Param param = kind(name).param;
+    if (param == Param::fd_h) {
       auto at = [&](double x) { return best.consider(Slip{name, std::pow(10.0, x), "", false}); };
       // h from 1e-6 to 100 s by decades, then golden-section on log10 h within a decade of the best
       double best_x = -6.0, best_r = at(-6.0);
@@ -159,7 +210,7 @@ struct Search {
       }
       golden(at, best_x - 1.0, best_x + 1.0, 14);
       best.consider_round(best.out.fit);
-    } else if (name == "rk4-step") {
+    } else if (param == Param::rk4_step) {
       // RK4's error goes as dt^4: their error against the truth points at the step, where RK4's
       // own truncation error is largest (there it outweighs the other slips most).
       std::size_t at = 0;
@@ -168,13 +219,13 @@ struct Search {
       const double err = v.truncation.empty() ? v.max_attitude_error_rad : v.attitude_error[at];
       const double guess = v.dt_s * std::pow(std::max(err, 1e-300) / std::max(v.truncation_error_rad, 1e-300), 0.25);
       walk_steps(best, std::lround(std::clamp(scenario.control_period_s / guess, 1.0, 1000.0)));
-    } else if (name == "segment-handoff") {
+    } else if (param == Param::handoff_s) {
       const double tc = scenario.control_period_s;
       std::vector<double> hs = {v.dt_s};
       for (int n = 1; n <= 8; ++n)
         if (std::abs(tc / n - v.dt_s) > 1e-12 * v.dt_s) hs.push_back(tc / n);
       for (double h : hs) best.consider(Slip{name, h, "", false});
-    } else if (name == "gains-rounded") {
+    } else if (param == Param::decimals) {
       for (int d = 1; d <= 8; ++d) best.consider(Slip{name, static_cast<double>(d), "", false});
     } else {
       best.consider(Slip{name, std::nullopt, "", false});
@@ -188,13 +239,14 @@ struct Search {
     best.consider(slip);
     if (!slip.parameter) return best.out;
     const double p = *slip.parameter;
-    if (is_fd(slip.variant)) {
+    const Param param = kind(slip.variant).param;
+    if (param == Param::fd_h) {
       golden([&](double x) { return best.consider(Slip{slip.variant, std::pow(10.0, x), slip.reading, false}); },
              std::log10(p) - 0.3, std::log10(p) + 0.3, iterations);
       best.consider_round(best.out.fit);
-    } else if (slip.variant == "rk4-step") {
+    } else if (param == Param::rk4_step) {
       walk_steps(best, std::lround(scenario.control_period_s / p));
-    } else if (slip.variant == "gains-rounded") {
+    } else if (param == Param::decimals) {
       for (double d : {p - 1.0, p + 1.0})
         if (d >= 1.0) best.consider(Slip{slip.variant, d, "", false});
     } else {
