@@ -93,6 +93,16 @@ if [ -z "${MARSATT_SANITIZED:-}" ]; then
   json "$tmp/tenth.json" 'j["explained"] and [(x["variant"], x["parameter"]) for x in j["diagnosis"]] == [("rk4-step", 0.1)]' |
     grep -q True || fail "rk4-step at 0.1 s: $(json "$tmp/tenth.json" 'j["diagnosis"]')"
 fi
+# gains rounded to 9 and 10 decimals (run takes up to 15): found with their count (review R4-08)
+if [ -z "${MARSATT_SANITIZED:-}" ]; then
+  for d in 9 10; do
+    printf '[control]\ngain_decimals = %s\n' "$d" > "$tmp/g$d.toml"
+    "$bin" run "$tmp/g$d.toml" --out "$tmp/g$d.csv" --quiet || fail "run gain_decimals = $d"
+    "$bin" validate "$tmp/g$d.csv" --json > "$tmp/g$d.json" || fail "validate gain_decimals = $d"
+    json "$tmp/g$d.json" "[(x['variant'], x['parameter']) for x in j['diagnosis']] == [('gains-rounded', $d)]" | grep -q True ||
+      fail "gain_decimals = $d diagnosed as $(json "$tmp/g$d.json" 'j["diagnosis"]')"
+  done
+fi
 # the text report names the slip, and the plot and the per-sample CSV are written
 "$bin" validate "$tmp/mu-rates.csv" "$tmp/span.toml" --out "$tmp/cmp.csv" --plot "$tmp/cmp.png" > "$tmp/text" || fail "validate --out --plot"
 grep -q "likely slip: mu-rates" "$tmp/text" || fail "text report: no slip named"
@@ -207,6 +217,16 @@ expect_error "bad rate unit" "rate-unit" validate "$tmp/mine.csv" --rate-unit rp
 printf 't,sigma_BN_1,sigma_BN_2,sigma_BN_1\n0,0.3,-0.4,0.5\n' > "$tmp/dup.csv"
 expect_error "duplicated column" ':1: the column "sigma_BN_1" appears twice in the header (columns 2 and 4)' validate "$tmp/dup.csv" --out "$tmp/out.csv"
 expect_error "names without a header" "no header line, so --columns must give positions" validate "$tmp/bare.csv" --columns t=time --out "$tmp/out.csv"
+# 5 or 6 columns without a header: which is which is not known (t and a quaternion look like 5);
+# refused, where the fifth and sixth were dropped without a word (review R4-10); --columns reads them
+cut -d, -f1,3-6 "$tmp/mine.csv" | tail -n +2 > "$tmp/five.csv"
+cut -d, -f1,3-7 "$tmp/mine.csv" | tail -n +2 > "$tmp/six.csv"
+expect_error "5 columns without a header" "five.csv:1: a file without a header is read as t, sigma_BN_1..3 (4 columns) or t, sigma_BN_1..3, omega_BN_B_1..3 (7); this one has 5 (comma-separated), as t and a quaternion would (validate reads MRPs): give a header line or --columns" \
+  validate "$tmp/five.csv" --out "$tmp/out.csv"
+expect_error "6 columns without a header" "six.csv:1: a file without a header .*; this one has 6 (comma-separated): give a header line or --columns" \
+  validate "$tmp/six.csv" --out "$tmp/out.csv"
+"$bin" validate "$tmp/five.csv" --columns t=1,sigma_BN_1=2,sigma_BN_2=3,sigma_BN_3=4 --json > "$tmp/five.json" ||
+  fail "5 columns with --columns positions refused"
 printf 't\tsigma_BN_1\tsigma_BN_2\tsigma_BN_3\n0\t0.3\t-0.4\t0.5\n1\t0.3\t-0.4\n' > "$tmp/short_row.tsv"
 expect_error "short row" ":3: the row has 3 fields, the header 4 (the file looks tab-separated)" validate "$tmp/short_row.tsv" --out "$tmp/out.csv"
 expect_error "dt not dividing the period" "--dt: their RK4 step (0.3 s) must divide the control period (1 s)" validate "$tmp/mine.csv" --dt 0.3 --out "$tmp/out.csv"

@@ -226,7 +226,10 @@ struct Search {
         if (std::abs(tc / n - v.dt_s) > 1e-12 * v.dt_s) hs.push_back(tc / n);
       for (double h : hs) best.consider(Slip{name, h, "", false});
     } else if (param == Param::decimals) {
-      for (int d = 1; d <= 8; ++d) best.consider(Slip{name, static_cast<double>(d), "", false});
+      // every count of decimals `run` accepts (control.gain_decimals up to 15; so few that K rounds
+      // to 0 cannot run, which the score takes as explaining nothing): at 9 and 10 the rounding
+      // still moves sigma by about 1e-8 rad, which a search of 1..8 missed (review R4-08)
+      for (int d = 1; d <= 15; ++d) best.consider(Slip{name, static_cast<double>(d), "", false});
     } else {
       best.consider(Slip{name, std::nullopt, "", false});
     }
@@ -248,7 +251,7 @@ struct Search {
       walk_steps(best, std::lround(scenario.control_period_s / p));
     } else if (param == Param::decimals) {
       for (double d : {p - 1.0, p + 1.0})
-        if (d >= 1.0) best.consider(Slip{slip.variant, d, "", false});
+        if (d >= 1.0 && d <= 15.0) best.consider(Slip{slip.variant, d, "", false});
     } else {
       return fit(slip.variant, others);
     }

@@ -200,6 +200,15 @@ Trajectory read_trajectory(const std::string& path, const ReadOptions& o, const 
                                    delim.name(), fmt::join(header, ", ")));
     return -1;
   };
+  // Without a header, marsatt's order is read only where the count says which columns are there:
+  // 4 (t, sigma) or 7 (and omega). 5 or 6 would drop columns without a word, and t plus a
+  // quaternion, as often written, would be read as sigma = (beta_0, beta_1, beta_2).
+  if (!named && o.columns.empty() && (header.size() == 5 || header.size() == 6))
+    throw InputError(fmt::format(
+        "{}:{}: a file without a header is read as t, sigma_BN_1..3 (4 columns) or t, sigma_BN_1..3, omega_BN_B_1..3 "
+        "(7); this one has {} ({}){}: give a header line or --columns",
+        path, data + 1, header.size(), delim.name(),
+        header.size() == 5 ? ", as t and a quaternion would (validate reads MRPs)" : ""));
   int ci[7];
   for (int k = 0; k < 4; ++k) ci[k] = column(k, true);
   for (int k = 4; k < 7; ++k) ci[k] = column(k, false);
