@@ -224,6 +224,7 @@ Trajectory read_trajectory(const std::string& path, const ReadOptions& o, const 
     if (trim(line).empty() || is_comment(line)) continue;
     const std::vector<std::string> f = delim.split(line);
     double v[7] = {};
+    double row_rate_digit = 0.0;  // the coarsest last printed digit of this row's rates
     for (int k = 0; k < (any_rate ? 7 : 4); ++k) {
       const auto c = static_cast<std::size_t>(ci[k]);
       if (c >= f.size())
@@ -237,10 +238,12 @@ Trajectory read_trajectory(const std::string& path, const ReadOptions& o, const 
       if (!std::isfinite(v[k])) throw InputError(fmt::format("{}:{}: {} = {} is not finite", path, n, header[c], f[c]));
       // an exact zero printed as "0" or "0.0" says nothing about the precision
       if (k >= 1 && k <= 3 && v[k] != 0.0) digits[k - 1].push_back(last_digit(f[c]));
+      if (k >= 4 && v[k] != 0.0) row_rate_digit = std::max(row_rate_digit, last_digit(f[c]));
     }
     add_time(tr, v[0], cfg.final_time_s, fmt::format("{}:{}: t", path, n), "the previous sample's ");
     tr.sigma_BN.emplace_back(v[1], v[2], v[3]);  // either set: an attitude (validate finds which set they hold)
     if (any_rate) tr.omega_BN_B.push_back(Vec3(v[4], v[5], v[6]) * scale);
+    if (any_rate) tr.rate_digit.push_back(row_rate_digit * scale);
     tr.line.push_back(n);
   }
   if (tr.t.empty()) throw InputError(path + ": no samples after the header");

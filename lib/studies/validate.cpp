@@ -173,9 +173,33 @@ Validation validate(const Scenario& scenario, const Trajectory& theirs, double d
   // thousandth of RK4's own truncation error.
   v.digits_rad = 3.0 * 4.0 * std::sqrt(3.0) * theirs.quantum;
   v.tolerance_rad = std::max({2e-12, v.digits_rad, 1e-3 * v.truncation_error_rad});
+  // Their rates, where the file has them: each sample against RK4's at dt, to the same kinds of
+  // floor as the attitude: roundoff (2e-12 rad/s, as 2e-12 rad), that sample's printed digits
+  // (sqrt(3) q in norm, three times that: a %g format's digits follow each value's size), and a
+  // thousandth of RK4's own rate truncation.
+  if (!theirs.omega_BN_B.empty()) {
+    double truncation = 0.0, scale_theirs = 0.0, scale_rk4 = 0.0;
+    for (std::size_t i = 0; i < theirs.t.size(); ++i) {
+      truncation = std::max(truncation, (rk4.x[i].tail<3>() - truth.x[i].tail<3>()).norm());
+      scale_theirs = std::max(scale_theirs, theirs.omega_BN_B[i].norm());
+      scale_rk4 = std::max(scale_rk4, rk4.x[i].tail<3>().norm());
+    }
+    double largest = -1.0;
+    for (std::size_t i = 0; i < theirs.t.size(); ++i) {
+      const double diff = (theirs.omega_BN_B[i] - rk4.x[i].tail<3>()).norm();
+      const double q = theirs.rate_digit.empty() ? 0.0 : theirs.rate_digit[i];
+      const double tol = std::max({2e-12, 3.0 * std::sqrt(3.0) * q, 1e-3 * truncation});
+      if (diff > tol) v.rates_differ = true;
+      if (diff > largest) largest = diff, v.rate_rk4_difference_rad_s = diff, v.rate_tolerance_rad_s = tol;
+    }
+    if (v.rates_differ && scale_theirs == 0.0) v.rate_reading = "zero";
+    else if (v.rates_differ && scale_rk4 > 0.0 && std::abs(scale_theirs / scale_rk4 / (180.0 / kPi) - 1.0) < 1e-3)
+      v.rate_reading = "degrees";  // their largest rate 57.3x RK4's: deg/s read as rad/s
+  }
+  const bool rates_differ = v.rates_differ;
   // Never switching is a slip of a scenario that switches, whatever the attitudes.
   const bool unswitched = v.mrp_set.convention == "never" && scenario.switch_mrp;
-  if (v.rk4_difference_rad <= v.tolerance_rad && !unswitched)
+  if (v.rk4_difference_rad <= v.tolerance_rad && !unswitched && !rates_differ)
     // Their digits must be able to tell RK4 at dt from the exact solution, or agreeing says nothing.
     v.verdict = v.digits_rad >= v.truncation_error_rad ? "inconclusive" : "consistent";
   v.consistent = v.verdict == "consistent";
@@ -202,8 +226,9 @@ Validation validate(const Scenario& scenario, const Trajectory& theirs, double d
       v.first_interval = k;
       break;
     }
-  // The known slips explain a difference: none is looked for where there is none.
-  if (v.verdict == "modelling") {
+  // The known slips explain a difference in the attitudes: none is looked for where there is none
+  // (the rates alone differing, the verdict says so).
+  if (v.verdict == "modelling" && (v.rk4_difference_rad > v.tolerance_rad || unswitched)) {
     diagnose(v, scenario, base, theirs);
     if (!v.best_residual.empty()) {
       std::size_t worst_i = 0;

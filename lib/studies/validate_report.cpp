@@ -26,6 +26,11 @@ std::string Validation::verdict_text() const {
                        "error ({} rad), so RK4 at dt = {} s cannot be told from the exact solution (print 17 significant "
                        "digits)",
                        g(digits_rad), g(truncation_error_rad), dt_s);
+  if (rk4_difference_rad <= tolerance_rad && rates_differ)  // the attitudes agree, the rates do not
+    return fmt::format("a modelling difference in the rates: their omega_BN_B is {} rad/s from RK4's at dt = {} s, "
+                       "{}x the tolerance ({} rad/s), where the attitudes agree to {} rad",
+                       g(*rate_rk4_difference_rad_s), dt_s, g(*rate_rk4_difference_rad_s / *rate_tolerance_rad_s),
+                       g(*rate_tolerance_rad_s), g(rk4_difference_rad));
   if (rk4_difference_rad <= tolerance_rad)  // the attitudes agree, the sets do not
     return fmt::format("a modelling difference: their sigma_BN never switches to the short set (the attitudes agree "
                        "with RK4 at dt = {} s to {} rad)",
@@ -38,6 +43,13 @@ std::string Validation::verdict_text() const {
 
 std::string Validation::diagnosis_text() const {
   if (verdict != "modelling") return "";
+  if (rk4_difference_rad <= tolerance_rad && rates_differ && mrp_set.convention != "never") {
+    if (rate_reading == "degrees")
+      return "likely slip: their rates are in deg/s (57.3x RK4's): give --rate-unit deg/s";
+    if (rate_reading == "zero") return "likely slip: their rates are all zero (no rates were saved?)";
+    return "likely slip: none of the known variants: their attitudes are RK4's, their rates are not (another quantity, "
+           "such as omega_B/R, or other components?)";
+  }
   if (diagnosis.empty())
     return fmt::format("likely slip: none of the known variants explains their data (unexplained: {} rad, {}x the "
                        "tolerance)",
@@ -68,6 +80,10 @@ std::string validation_json(const Validation& v) {
   j["max_attitude_error_rad"] = v.max_attitude_error_rad;
   j["max_at_s"] = v.max_at_s;
   j["max_rate_error_rad_s"] = v.max_rate_error_rad_s ? nlohmann::ordered_json(*v.max_rate_error_rad_s) : nullptr;
+  j["rate_rk4_difference_rad_s"] =
+      v.rate_rk4_difference_rad_s ? nlohmann::ordered_json(*v.rate_rk4_difference_rad_s) : nullptr;
+  j["rate_tolerance_rad_s"] = v.rate_tolerance_rad_s ? nlohmann::ordered_json(*v.rate_tolerance_rad_s) : nullptr;
+  j["rate_reading"] = v.rate_reading.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(v.rate_reading);
   j["truncation_error_rad"] = v.truncation_error_rad;
   j["rk4_difference_rad"] = v.rk4_difference_rad;
   j["tolerance_rad"] = v.tolerance_rad;
@@ -111,6 +127,9 @@ std::string validation_text(const Validation& v, const Trajectory& theirs) {
   o += fmt::format("  against the converged solution (erk fehlberg8, h = control period / 8):\n");
   o += fmt::format("    attitude error: max {:.3g} rad at t = {} s\n", v.max_attitude_error_rad, v.max_at_s);
   if (v.max_rate_error_rad_s) o += fmt::format("    rate error:     max {:.3g} rad/s\n", *v.max_rate_error_rad_s);
+  if (v.rate_rk4_difference_rad_s)
+    o += fmt::format("    rates from RK4: max {:.3g} rad/s (tolerance {:.3g} rad/s)\n", *v.rate_rk4_difference_rad_s,
+                     *v.rate_tolerance_rad_s);
   o += "    per mode interval:\n";
   for (std::size_t k = 0; k < v.intervals.size(); ++k) {
     const Interval& in = v.intervals[k];

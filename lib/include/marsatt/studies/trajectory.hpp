@@ -17,6 +17,9 @@ struct Trajectory {
   std::vector<Vec3> omega_BN_B;  ///< empty without rate columns
   std::vector<long> line;        ///< each sample's line in the file
   double quantum = 0.0;          ///< the coarsest last printed digit of sigma (for the noise floor)
+  /// per sample, the coarsest last printed digit of its omega_BN_B components [rad/s] (empty:
+  /// exact values, or no rates): a %g format's digits follow each value's size
+  std::vector<double> rate_digit;
 };
 
 struct ReadOptions {

@@ -52,6 +52,14 @@ struct Validation {
   double dt_s = 1.0;
   double max_attitude_error_rad = 0.0, max_at_s = 0.0;
   std::optional<double> max_rate_error_rad_s;
+  /// Where their file has rates: the largest difference of theirs from marsatt's RK4 at dt, and the
+  /// tolerance at that sample (roundoff, its printed digits, a thousandth of RK4's own rate
+  /// truncation); rates_differ: some sample beyond its own tolerance.
+  std::optional<double> rate_rk4_difference_rad_s, rate_tolerance_rad_s;
+  bool rates_differ = false;
+  /// What their rates look like when the attitudes agree and the rates do not: "degrees" (57.3x
+  /// RK4's: deg/s read as rad/s), "zero", or "" (neither).
+  std::string rate_reading;
   double truncation_error_rad = 0.0;   ///< marsatt's RK4 at dt against the truth, at their samples
   double rk4_difference_rad = 0.0;     ///< theirs against marsatt's RK4 at dt
   double tolerance_rad = 0.0;          ///< below this they are RK4 at dt (roundoff, printed digits)
