@@ -1,7 +1,6 @@
 // fmt's implementation, compiled once here for every target of marsatt: the sources that format
-// include fmt's headers without FMT_HEADER_ONLY, so each of them no longer compiles the library
-// (about 4 s of CPU a source, scripts/build-times), and the programs still load no fmt shared
-// library. format-inl.h defines fmt's non-template functions; the templates that format.h
+// include fmt's headers without FMT_HEADER_ONLY, so the 30 of them no longer each compile the
+// library (docs/reliability.md, "Build cost"), and the programs still load no fmt shared library. format-inl.h defines fmt's non-template functions; the templates that format.h
 // declares extern (fmt 9.1) are instantiated below.
 #include <fmt/format-inl.h>
 
