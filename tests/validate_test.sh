@@ -158,12 +158,20 @@ json "$tmp/sw.json" 'j["diagnosis"][0]["variant"] == "stagewise-control" and j["
   fail "stagewise at 0.5 s: $(json "$tmp/sw.json" 'j["diagnosis"], j["residual_rad"]')"
 
 # 6b. the rates are in the verdict (review R4-04): their attitudes RK4's, their rates in deg/s
-# without --rate-unit, all zero, or another quantity (omega_B/R). Definitions written out here:
+# without --rate-unit, all zero, or in other components (another order). Definitions written out here:
 # rate_rk4_difference_rad_s = max over samples of |omega_theirs - omega_RK4| (marsatt's own RK4 is
-# mine.csv's omega exactly); rate_tolerance_rad_s at least 2e-12 rad/s; rate_reading.
-python3 - "$tmp/mine.csv" "$tmp" <<'PY'
+# mine.csv's omega exactly); rate_tolerance_rad_s at least 2e-12 rad/s; rate_reading. Under the
+# sanitizers, the first 600 s (the same definitions; a sixth of the runs' cost).
+rates_span=""
+if [ -n "${MARSATT_SANITIZED:-}" ]; then
+  printf '[simulation]\nfinal_time_s = 600.0\n' > "$tmp/span600.toml"
+  rates_span="$tmp/span600.toml"
+fi
+python3 - "$tmp/mine.csv" "$tmp" "${MARSATT_SANITIZED:+600}" <<'PY'
 import csv, math, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
+if sys.argv[3]:
+    rows = [r for r in rows if float(r["t"]) <= float(sys.argv[3])]
 cols = ["t"] + ["sigma_BN_%d" % i for i in (1, 2, 3)] + ["omega_BN_B_%d" % i for i in (1, 2, 3)]
 def write(name, rate):
     with open("%s/%s.csv" % (sys.argv[2], name), "w") as f:
@@ -173,13 +181,13 @@ def write(name, rate):
 w = lambda r: [float(r["omega_BN_B_%d" % i]) for i in (1, 2, 3)]
 write("rates-deg", lambda r: [math.degrees(x) for x in w(r)])
 write("rates-zero", lambda r: [0.0, 0.0, 0.0])
-write("rates-br", lambda r: [float(r["omega_BR_B_%d" % i]) for i in (1, 2, 3)])
+write("rates-swapped", lambda r: [float(r["omega_BN_B_%d" % i]) for i in (2, 3, 1)])  # components in another order
 # the deg/s file's largest difference from RK4's rates: |omega (180/pi) - omega| = (180/pi - 1) |omega|
 print(repr(max(math.dist([math.degrees(x) for x in w(r)], w(r)) for r in rows)), file=open(sys.argv[2] + "/deg-diff", "w"))
 PY
-for f in rates-deg rates-zero rates-br mine; do
-  "$bin" validate "$tmp/$f.csv" --json > "$tmp/$f.json" || fail "validate $f"
-  "$bin" validate "$tmp/$f.csv" > "$tmp/$f.txt" || fail "validate $f (text)"
+for f in rates-deg rates-zero rates-swapped; do
+  "$bin" validate "$tmp/$f.csv" $rates_span --json > "$tmp/$f.json" || fail "validate $f"
+  "$bin" validate "$tmp/$f.csv" $rates_span > "$tmp/$f.txt" || fail "validate $f (text)"
 done
 json "$tmp/mine.json" 'j["verdict"] == "consistent" and j["rate_rk4_difference_rad_s"] == 0.0 and j["rate_tolerance_rad_s"] >= 2e-12 and j["rate_reading"] is None' |
   grep -q True || fail "own rates: $(json "$tmp/mine.json" 'j["verdict"], j["rate_rk4_difference_rad_s"], j["rate_reading"]')"
@@ -191,13 +199,14 @@ grep -q "^  likely slip: their rates are in deg/s (57.3x RK4's): give --rate-uni
 grep -q "^    rates from RK4: max .* rad/s (tolerance .* rad/s)$" "$tmp/rates-deg.txt" || fail "rates in deg/s: no rates line"
 json "$tmp/rates-zero.json" 'j["verdict"] == "modelling" and j["rate_reading"] == "zero"' | grep -q True || fail "zero rates: $(json "$tmp/rates-zero.json" 'j["verdict"], j["rate_reading"]')"
 grep -q "^  likely slip: their rates are all zero" "$tmp/rates-zero.txt" || fail "zero rates: no hint"
-json "$tmp/rates-br.json" 'j["verdict"] == "modelling" and j["rate_reading"] is None' | grep -q True || fail "omega_B/R as rates: $(json "$tmp/rates-br.json" 'j["verdict"], j["rate_reading"]')"
-grep -q "their attitudes are RK4's, their rates are not" "$tmp/rates-br.txt" || fail "omega_B/R as rates: no line"
+json "$tmp/rates-swapped.json" 'j["verdict"] == "modelling" and j["rate_reading"] is None' | grep -q True ||
+  fail "rates in another order: $(json "$tmp/rates-swapped.json" 'j["verdict"], j["rate_reading"]')"
+grep -q "their attitudes are RK4's, their rates are not" "$tmp/rates-swapped.txt" || fail "rates in another order: no line"
 # with --rate-unit deg/s the same file is consistent; without rates there is nothing to hold them to
-"$bin" validate "$tmp/rates-deg.csv" --rate-unit deg/s --json > "$tmp/rates-deg-ok.json"
+"$bin" validate "$tmp/rates-deg.csv" $rates_span --rate-unit deg/s --json > "$tmp/rates-deg-ok.json"
 [ "$(json "$tmp/rates-deg-ok.json" 'j["verdict"]')" = consistent ] || fail "rates in deg/s with --rate-unit deg/s: not consistent"
 cut -d, -f1-4 "$tmp/rates-deg.csv" > "$tmp/no-rates.csv"
-"$bin" validate "$tmp/no-rates.csv" --json > "$tmp/no-rates.json"
+"$bin" validate "$tmp/no-rates.csv" $rates_span --json > "$tmp/no-rates.json"
 json "$tmp/no-rates.json" 'j["rate_rk4_difference_rad_s"] is None and j["rate_tolerance_rad_s"] is None and j["rate_reading"] is None' |
   grep -q True || fail "no rates: the rate keys are not null"
 
