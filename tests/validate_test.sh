@@ -157,16 +157,35 @@ printf '[simulation]\nfinal_time_s = 1000.0\n' > "$tmp/short.toml"
 json "$tmp/sw.json" 'j["diagnosis"][0]["variant"] == "stagewise-control" and j["residual_rad"] == 0' | grep -q True ||
   fail "stagewise at 0.5 s: $(json "$tmp/sw.json" 'j["diagnosis"], j["residual_rad"]')"
 
-# 6b. the rates are in the verdict (review R4-04): their attitudes RK4's, their rates in deg/s
-# without --rate-unit, all zero, or in other components (another order). Definitions written out here:
-# rate_rk4_difference_rad_s = max over samples of |omega_theirs - omega_RK4| (marsatt's own RK4 is
-# mine.csv's omega exactly); rate_tolerance_rad_s at least 2e-12 rad/s; rate_reading. Under the
-# sanitizers, the first 600 s (the same definitions; a sixth of the runs' cost).
+# under the sanitizers the checks below run the first 600 s (the same definitions, a sixth of the cost)
 rates_span=""
 if [ -n "${MARSATT_SANITIZED:-}" ]; then
   printf '[simulation]\nfinal_time_s = 600.0\n' > "$tmp/span600.toml"
   rates_span="$tmp/span600.toml"
 fi
+# 6a. a small difference confined to the first sun interval (a 3e-10 wobble on sigma before
+# 1000 s) is no GMO-rate slip, whatever its size: the GMO rate acts in the GMO intervals only
+# (review R4-03; before, "gmo-central-fd (roundoff)" was named by its size)
+python3 - "$tmp/mine.csv" "$tmp/wobble.csv" <<'PY'
+import csv, math, sys
+cols = ["sigma_BN_1", "sigma_BN_2", "sigma_BN_3"]
+with open(sys.argv[2], "w") as out:
+    out.write("t," + ",".join(cols) + "\n")
+    for r in csv.DictReader(open(sys.argv[1])):
+        t = float(r["t"]); v = [float(r[c]) for c in cols]
+        if t < 1000:
+            v = [x + 3e-10 * math.sin(0.7 * t + i) for i, x in enumerate(v)]
+        out.write(r["t"] + "," + ",".join(repr(x) for x in v) + "\n")
+PY
+"$bin" validate "$tmp/wobble.csv" --json > "$tmp/wobble.json" || fail "validate wobble"  # the whole mission: the GMO intervals in it
+json "$tmp/wobble.json" 'j["verdict"] == "modelling" and all(not x["variant"].startswith("gmo-") for x in j["diagnosis"])' |
+  grep -q True || fail "a sun-interval wobble named a GMO-rate slip: $(json "$tmp/wobble.json" 'j["diagnosis"]')"
+
+# 6b. the rates are in the verdict (review R4-04): their attitudes RK4's, their rates in deg/s
+# without --rate-unit, all zero, or in other components (another order). Definitions written out here:
+# rate_rk4_difference_rad_s = max over samples of |omega_theirs - omega_RK4| (marsatt's own RK4 is
+# mine.csv's omega exactly); rate_tolerance_rad_s at least 2e-12 rad/s; rate_reading. Under the
+# sanitizers, the first 600 s (the same definitions; a sixth of the runs' cost).
 python3 - "$tmp/mine.csv" "$tmp" "${MARSATT_SANITIZED:+600}" <<'PY'
 import csv, math, sys
 rows = list(csv.DictReader(open(sys.argv[1])))

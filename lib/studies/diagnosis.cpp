@@ -379,7 +379,20 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
   const bool size_only = left > v.tolerance_rad && left <= 1e-8 && !has_fd;
   // RK4 with the fitted slips (for the per-sample residual, and what roundoff is measured from)
   const Run fitted = size_only || !found.empty() ? run_at(with_slips(base, rerun), theirs.t) : Run{};
+  // The GMO rate acts in the GMO intervals only: a residual already there before the first of them
+  // is not its roundoff, whatever its size (review R4-03).
+  bool before_gmo = size_only;
   if (size_only) {
+    double gmo_from = kInf;
+    for (const Interval& in : v.intervals)
+      if (in.mode == "gmo") gmo_from = std::min(gmo_from, in.t0);
+    const std::vector<double> residual = attitude_errors(theirs.sigma_BN, fitted.x);
+    before_gmo = false;
+    for (std::size_t i = 0; i < residual.size() && !before_gmo; ++i)
+      before_gmo = theirs.t[i] < gmo_from && residual[i] > v.tolerance_rad;
+    before_gmo = before_gmo || gmo_from == kInf;
+  }
+  if (size_only && !before_gmo) {
     const Run& plain = fitted;
     double best_gap = kInf, best_h = 0.0;
     for (double h : {1e-3, 1e-4, 1e-5, 1e-6, 1e-7}) {
