@@ -53,10 +53,7 @@ Mat3 mrp_B(const Vec3& s) {
   return (1.0 - s.squaredNorm()) * Mat3::Identity() + 2.0 * tilde(s) + 2.0 * s * s.transpose();
 }
 
-Vec3 mrp_rate(const Vec3& s, const Vec3& w) {
-  // 1/4 B(s) w without forming the matrix.
-  return 0.25 * ((1.0 - s.squaredNorm()) * w + 2.0 * s.cross(w) + 2.0 * s.dot(w) * s);
-}
+Vec3 mrp_rate(const Vec3& s, const Vec3& w) { return eq::mrp_rate<double>(s, w); }  // 1/4 B(s) w, no matrix
 
 namespace {
 // Below this |denominator| the composition formula is 0/0-prone: use a shadow set instead.

@@ -379,20 +379,20 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
   const bool size_only = left > v.tolerance_rad && left <= 1e-8 && !has_fd;
   // RK4 with the fitted slips (for the per-sample residual, and what roundoff is measured from)
   const Run fitted = size_only || !found.empty() ? run_at(with_slips(base, rerun), theirs.t) : Run{};
+  // their data against it, sample by sample: what the slips leave
+  const std::vector<double> residual =
+      size_only || !found.empty() ? attitude_errors(theirs.sigma_BN, fitted.x) : std::vector<double>{};
   // The GMO rate acts in the GMO intervals only: a residual already there before the first of them
-  // is not its roundoff, whatever its size (review R4-03).
-  bool before_gmo = size_only;
-  if (size_only) {
+  // (or in a run without one) is not its roundoff, whatever its size (review R4-03).
+  const auto before_first_gmo = [&] {
     double gmo_from = kInf;
     for (const Interval& in : v.intervals)
       if (in.mode == "gmo") gmo_from = std::min(gmo_from, in.t0);
-    const std::vector<double> residual = attitude_errors(theirs.sigma_BN, fitted.x);
-    before_gmo = false;
-    for (std::size_t i = 0; i < residual.size() && !before_gmo; ++i)
-      before_gmo = theirs.t[i] < gmo_from && residual[i] > v.tolerance_rad;
-    before_gmo = before_gmo || gmo_from == kInf;
-  }
-  if (size_only && !before_gmo) {
+    for (std::size_t i = 0; i < residual.size(); ++i)
+      if (theirs.t[i] < gmo_from && residual[i] > v.tolerance_rad) return true;
+    return gmo_from == kInf;
+  };
+  if (size_only && !before_first_gmo()) {
     const Run& plain = fitted;
     double best_gap = kInf, best_h = 0.0;
     for (double h : {1e-3, 1e-4, 1e-5, 1e-6, 1e-7}) {
@@ -415,7 +415,7 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
   v.explained = !found.empty() && left <= v.tolerance_rad;
   if (!found.empty()) {
     v.best_variant = found.front().variant;
-    v.best_residual = attitude_errors(theirs.sigma_BN, fitted.x);
+    v.best_residual = residual;
   }
 }
 

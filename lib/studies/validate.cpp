@@ -196,10 +196,9 @@ Validation validate(const Scenario& scenario, const Trajectory& theirs, double d
     else if (v.rates_differ && scale_rk4 > 0.0 && std::abs(scale_theirs / scale_rk4 / (180.0 / kPi) - 1.0) < 1e-3)
       v.rate_reading = "degrees";  // their largest rate 57.3x RK4's: deg/s read as rad/s
   }
-  const bool rates_differ = v.rates_differ;
   // Never switching is a slip of a scenario that switches, whatever the attitudes.
   const bool unswitched = v.mrp_set.convention == "never" && scenario.switch_mrp;
-  if (v.rk4_difference_rad <= v.tolerance_rad && !unswitched && !rates_differ)
+  if (v.rk4_difference_rad <= v.tolerance_rad && !unswitched && !v.rates_differ)
     // Their digits must be able to tell RK4 at dt from the exact solution, or agreeing says nothing.
     v.verdict = v.digits_rad >= v.truncation_error_rad ? "inconclusive" : "consistent";
   v.consistent = v.verdict == "consistent";

@@ -1,7 +1,7 @@
 #pragma once
+// The rigid-body + MRP equations of motion, written once for every integrator.
 #include <array>
 
-// The rigid-body + MRP equations of motion, written once for every integrator.
 #include "marsatt/equations.hpp"
 
 namespace marsatt {
