@@ -11,10 +11,16 @@ target_link_libraries(marsatt_catch_main PRIVATE Catch2::Catch2)
 # compile at -O3 (32 s of CPU, scripts/build-times); the tests' code keeps the build type's flags.
 set_source_files_properties(test_main.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized;-O1")
 # the physics core's tests link the core only; the studies' and the CLI parts' link those
+# Under the sanitizers (10 to 30 times slower) a test may run its slowest numerics at a smaller size
+# (MARSATT_SANITIZED, read by the test, which says what it keeps); the plain build runs them whole.
+set(marsatt_sanitized_env "")
+if(MARSATT_SANITIZE OR MARSATT_FUZZ)
+  set(marsatt_sanitized_env ENVIRONMENT MARSATT_SANITIZED=1)
+endif()
 function(marsatt_test_program unit)
   add_executable(test_${unit} test_${unit}.cpp)
   target_link_libraries(test_${unit} PRIVATE marsatt_catch_main Catch2::Catch2 ${ARGN})
-  catch_discover_tests(test_${unit})
+  catch_discover_tests(test_${unit} PROPERTIES ${marsatt_sanitized_env})
 endfunction()
 foreach(unit kinematics frames dynamics control cvode euler_poinsot erk splitting sensitivity batch)
   marsatt_test_program(${unit} marsatt)
@@ -74,15 +80,15 @@ foreach(part slips combos formats)
   set_tests_properties(cli_validate_independent_${part} PROPERTIES FIXTURES_REQUIRED independent SKIP_RETURN_CODE 77)
 endforeach()
 
-# Under the sanitizers (10 to 20 times slower) the sweep and validate tests take a subset that
-# runs each code path once; the plain build runs them whole.
+# ... and the sweep and validate tests take a subset that runs each code path once.
 if(MARSATT_SANITIZE OR MARSATT_FUZZ)
-  set_tests_properties(cli_sweep cli_validate_variants cli_validate_independent_slips cli_validate_independent_combos
-                       PROPERTIES ENVIRONMENT "MARSATT_SANITIZED=1")
+  set_tests_properties(cli_sweep cli_sweep_engines cli_validate_variants cli_validate_independent_slips
+                       cli_validate_independent_combos PROPERTIES ENVIRONMENT "MARSATT_SANITIZED=1")
 endif()
 
 # The longest tests first (CTest starts the dearest first when it has no timings of its own yet,
 # as on a clean clone): the short ones then fill the other cores instead of waiting behind them.
 set_tests_properties(cli_validate_variants cli_validate_verdicts cli_validate_independent_slips
-                     cli_validate_independent_combos cli cli_sweep PROPERTIES COST 1000)
+                     cli_validate_independent_combos cli_validate_independent_formats cli cli_sweep
+                     cli_sweep_engines cli_sensitivity PROPERTIES COST 1000)
 set_tests_properties(independent_solutions PROPERTIES COST 2000)

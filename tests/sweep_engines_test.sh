@@ -100,6 +100,15 @@ cases = 5
 sigma_BN0 = "uniform"
 TOML
 
+# Under the sanitizers (MARSATT_SANITIZED; 30 times slower) every width and every spec still runs,
+# on 1 and 3 threads (one chunk, and uneven chunks: 2 threads take no other path), and the truth
+# (RK7(8) at 0.125 s for every case, 30 s a run there) over the first 600 s: the same paths.
+threads="1 2 3" truth_spec="$tmp/mission.toml"
+if [ -n "${MARSATT_SANITIZED:-}" ]; then
+  threads="1 3" truth_spec="$tmp/truth.toml"
+  sed 's/^final_time_s = .*/final_time_s = 600.0/' "$tmp/mission.toml" > "$truth_spec"
+fi
+
 same() {  # same NAME SPEC [OPTIONS...]: scalar against batch at every width and thread count
   local name=$1 spec=$2
   shift 2
@@ -107,7 +116,7 @@ same() {  # same NAME SPEC [OPTIONS...]: scalar against batch at every width and
     fail "$name: --engine scalar failed"
   local w t
   for w in $widths; do
-    for t in 1 2 3; do
+    for t in $threads; do
       "$bin" sweep "$spec" --engine batch --lanes "$w" --threads "$t" --out "$tmp/$name.batch.csv" --quiet "$@" ||
         fail "$name: --engine batch --lanes $w --threads $t failed"
       cmp "$tmp/$name.scalar.csv" "$tmp/$name.batch.csv" ||
@@ -117,8 +126,8 @@ same() {  # same NAME SPEC [OPTIONS...]: scalar against batch at every width and
   [ "$(wc -l < "$tmp/$name.scalar.csv")" -gt 2 ] || fail "$name: the sweep wrote no cases"
 }
 same mission "$tmp/mission.toml"
-same truth "$tmp/mission.toml" --truth erk:fehlberg8 --truth-dt 0.125
-grep -q "^# command: marsatt sweep $tmp/mission.toml --truth erk:fehlberg8 --truth-dt 0.125$" "$tmp/truth.scalar.csv" ||
+same truth "$truth_spec" --truth erk:fehlberg8 --truth-dt 0.125
+grep -q "^# command: marsatt sweep $truth_spec --truth erk:fehlberg8 --truth-dt 0.125$" "$tmp/truth.scalar.csv" ||
   fail "the truth sweep's provenance is not its command: $(grep '^# command' "$tmp/truth.scalar.csv")"
 same fixed "$tmp/fixed.toml"
 # a fixed mode is that mode's run, not the mode rules' (the scalar run of the scenario)

@@ -1,6 +1,7 @@
 // Exact discrete sensitivities: the loop at T = double is simulate() to the bit, the dual's values
 // are double's, and every derivative agrees with Richardson-extrapolated central differences of
 // simulate() runs whose inputs are perturbed here, by the definitions written out in this file.
+#include <cstdlib>
 #include <cstring>
 
 #include "helpers.hpp"
@@ -175,6 +176,9 @@ TEST_CASE("the dual in AVX-512's chunks of 8 gives the bits of AVX2's chunks of 
 
 TEST_CASE("every derivative equals Richardson-extrapolated central differences of simulate()", "[sensitivity]") {
   SimulationConfig mission;
+  // Under the sanitizers (MARSATT_SANITIZED, 30 times slower) the mission runs its first 2500 s:
+  // every input and integrator, the sun interval and the sun -> nadir switch at 1918 s with it.
+  if (std::getenv("MARSATT_SANITIZED") != nullptr) mission.final_time_s = 2500.0;
   for (const SimulationConfig& cfg : {mission, tilted_body(), continuous(mission), continuous(tilted_body())}) {
     for (const IntegratorConfig& ic : {integrator(IntegratorKind::rk4), integrator(IntegratorKind::erk, "verner6"),
                                        integrator(IntegratorKind::splitting, "lp2")}) {
