@@ -93,6 +93,41 @@ if [ -z "${MARSATT_SANITIZED:-}" ]; then
   json "$tmp/tenth.json" 'j["explained"] and [(x["variant"], x["parameter"]) for x in j["diagnosis"]] == [("rk4-step", 0.1)]' |
     grep -q True || fail "rk4-step at 0.1 s: $(json "$tmp/tenth.json" 'j["diagnosis"]')"
 fi
+# Steps whose truncation is below the data's tolerance (review R4-09): marsatt's own run printed
+# in full is reproduced to the bit by its step alone (every divisor of 1 s down to 1 ms: 1/50,
+# 1/100, 1/160 here); the same run printed to 13 digits is not, and the step is then a bound: the
+# coarsest divisor tc/n whose truncation, RK4's at dt scaled by (tc/n / dt)^4, is within the
+# tolerance, with every finer one fitting as well. Each over the first 600 s (the sun interval).
+printf '[simulation]\nfinal_time_s = 600.0\n' > "$tmp/span600.toml"
+for n in 50 100 160; do
+  printf '[integrator]\ndt_s = %s\n[simulation]\nfinal_time_s = 600.0\n' "$(python3 -c "print(1 / $n)")" > "$tmp/fine$n.toml"
+  "$bin" run "$tmp/fine$n.toml" --out "$tmp/fine$n.csv" --quiet || fail "run dt = 1/$n s"
+  "$bin" validate "$tmp/fine$n.csv" "$tmp/span600.toml" --json > "$tmp/fine$n.json" || fail "validate dt = 1/$n s"
+  json "$tmp/fine$n.json" "j['explained'] and j['residual_rad'] == 0 and [(x['variant'], x['parameter'], x.get('roundoff', False))
+    for x in j['diagnosis']] == [('rk4-step', 1 / $n, False)] and j['diagnosis'][0]['detail'] == 'dt = %.6g s' % (1 / $n)" |
+    grep -q True || fail "rk4-step at 1/$n s: $(json "$tmp/fine$n.json" 'j["diagnosis"], j["residual_rad"]')"
+done
+python3 - "$tmp/fine50.csv" "$tmp/fine50_13.csv" <<'PY'
+import csv, sys
+names = ["t"] + ["sigma_BN_%d" % i for i in (1, 2, 3)] + ["omega_BN_B_%d" % i for i in (1, 2, 3)]
+with open(sys.argv[2], "w") as f:
+    f.write(",".join(names) + "\n")
+    for r in csv.DictReader(open(sys.argv[1])):
+        f.write(",".join([r["t"]] + ["%.13g" % float(r[n]) for n in names[1:]]) + "\n")
+PY
+"$bin" validate "$tmp/fine50_13.csv" "$tmp/span600.toml" --json > "$tmp/fine50_13.json" || fail "validate dt = 1/50 s, 13 digits"
+"$bin" validate "$tmp/fine50_13.csv" "$tmp/span600.toml" > "$tmp/fine50_13.txt" || fail "validate dt = 1/50 s, 13 digits (text)"
+python3 - "$tmp/fine50_13.json" <<'PY' || fail "13 digits: the step is not the bound: $(json "$tmp/fine50_13.json" 'j["diagnosis"], j["tolerance_rad"]')"
+import json, math, sys
+j = json.load(open(sys.argv[1]))
+tc = 1.0  # the control period
+n = math.ceil(tc / (j["dt_s"] * (j["tolerance_rad"] / j["truncation_error_rad"]) ** 0.25) - 1e-9)
+d = j["diagnosis"]
+sys.exit(not (j["explained"] and j["residual_rad"] <= j["tolerance_rad"] and len(d) == 1 and d[0]["variant"] == "rk4-step"
+              and d[0].get("roundoff") is True and d[0]["parameter"] == tc / n and n < 50))
+PY
+grep -q "likely slip: rk4-step (dt <= [0-9.]* s; every finer step fits as well, below what their data resolves); it explains" \
+  "$tmp/fine50_13.txt" || fail "13 digits, text: $(grep likely "$tmp/fine50_13.txt")"
 # gains rounded to 9 and 10 decimals (run takes up to 15): found with their count (review R4-08)
 if [ -z "${MARSATT_SANITIZED:-}" ]; then
   for d in 9 10; do

@@ -110,7 +110,9 @@ std::string Slip::detail() const {
       if (roundoff) return fmt::format("h ~ {:.0e} s, roundoff", p);
       return fmt::format("h = {:.3g} s{}", p, reading.empty() || reading == "antisymmetric" ? "" : ", " + reading + " reading");
     case Param::decimals: return fmt::format("decimals = {}", p);
-    default: return fmt::format("dt = {:.6g} s", p);
+    default:
+      if (roundoff) return fmt::format("dt <= {:.3g} s; every finer step fits as well, below what their data resolves", p);
+      return fmt::format("dt = {:.6g} s", p);
   }
 }
 
@@ -219,6 +221,7 @@ struct Search {
       const double err = v.truncation.empty() ? v.max_attitude_error_rad : v.attitude_error[at];
       const double guess = v.dt_s * std::pow(std::max(err, 1e-300) / std::max(v.truncation_error_rad, 1e-300), 0.25);
       walk_steps(best, std::lround(std::clamp(scenario.control_period_s / guess, 1.0, 1000.0)));
+      below_roundoff(best);
     } else if (param == Param::handoff_s) {
       const double tc = scenario.control_period_s;
       std::vector<double> hs = {v.dt_s};
@@ -240,7 +243,7 @@ struct Search {
   Variant refit(const Slip& slip, const std::vector<Slip>& others, int iterations = 14) const {
     Best best{*this, others, Variant{slip.variant, kInf, slip}};
     best.consider(slip);
-    if (!slip.parameter) return best.out;
+    if (!slip.parameter || best.rms == 0.0) return best.out;  // (their data to the bit: nothing to refit)
     const double p = *slip.parameter;
     const Param param = kind(slip.variant).param;
     if (param == Param::fd_h) {
@@ -289,6 +292,51 @@ struct Search {
       long n = n0 + dir;
       while (n + dir >= 1 && n + dir <= 1000 && r_of(n + dir) < r_of(n)) n += dir;
     }
+  }
+
+  // A step whose truncation is below their tolerance (review R4-09): every finer step fits as
+  // well, and the walk stops wherever the noise puts it. Then the step is known only if one
+  // divisor of the control period reproduces their first sample after the start to the digit they
+  // print (marsatt's own run, or code with its arithmetic, printed in full): that one is the step.
+  // Otherwise it is reported as a bound, the coarsest step that still fits (named for roundoff).
+  void below_roundoff(Best& best) const {
+    if (!best.out.fit.parameter || !(best.out.max_error_rad <= v.tolerance_rad) || !(v.truncation_error_rad > 0.0))
+      return;
+    const double tc = scenario.control_period_s;
+    // RK4's error goes as dt^4: the coarsest step whose truncation is within the tolerance
+    const double fits = v.dt_s * std::pow(v.tolerance_rad / v.truncation_error_rad, 0.25);
+    const long n_lo = std::max(1L, static_cast<long>(std::ceil(tc / fits - 1e-9)));
+    const long n_best = std::lround(tc / *best.out.fit.parameter);
+    if (n_best <= n_lo) return;  // RK4's truncation tells this step from the next coarser one
+    std::size_t first = 1;       // their first sample a control period or more after the start
+    while (first < theirs.t.size() && theirs.t[first] < theirs.t[0] + tc - 1e-9) ++first;
+    if (first >= theirs.t.size()) return;
+    // 500 000 steps to the first sample for the 1000 divisors of 1 s: a tenth of a second
+    const double span = theirs.t[first];
+    std::vector<long> exact;
+    if (span > 0.0 && span / tc * 0.5 * (1000.0 * 1001.0) <= 5e6) {
+      Scenario to_first = base;
+      to_first.final_time_s = theirs.t[first];
+      const std::vector<double> at = {theirs.t[first]};
+      for (long n = n_lo; n <= 1000; ++n) {
+        std::vector<Slip> slips = best.others;
+        slips.push_back(Slip{"rk4-step", tc / static_cast<double>(n), "", false});
+        try {
+          const Vec3 sigma = run_at(with_slips(to_first, slips), at).x.front().head<3>();
+          if ((sigma - theirs.sigma_BN[first]).cwiseAbs().maxCoeff() <= 0.5 * theirs.quantum) exact.push_back(n);
+        } catch (const std::exception&) {
+        }
+      }
+    }
+    if (exact.size() == 1) {
+      best.consider(Slip{"rk4-step", tc / static_cast<double>(exact.front()), "", false});
+      if (best.out.fit.parameter == tc / static_cast<double>(exact.front())) return;
+    }
+    // no one step: the coarsest that fits, as a bound (what it leaves: that step's run)
+    const Slip bound{"rk4-step", tc / static_cast<double>(n_lo), "", true};
+    best.rms = kInf;
+    best.consider(bound);
+    best.out.fit = bound;
   }
 
   // Refits every found slip with a parameter, the others fixed, one pass; a finite difference
