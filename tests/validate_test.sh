@@ -183,6 +183,92 @@ json "$tmp/spin_off.json" 'j["verdict"] == "modelling" and j["tolerance_rad"] < 
 "$bin" validate "$tmp/spin4.csv" "$tmp/spin.toml" > "$tmp/spin4.txt" || fail "validate spin4"
 grep -q "verdict: inconclusive at this precision" "$tmp/spin4.txt" || fail "4 digits: $(grep verdict "$tmp/spin4.txt")"
 
+# 5b. the data's real resolution (review R4-02): sigma_resolution is the coarsest of the printed
+# digits (each column's median last digit, the coarsest column's), the spacing of float32 values
+# where every non-zero component is one (each column's median spacing, the coarsest), and the
+# spacing q of a rounding as noisy as their samples (noise of deviation s is q = sqrt(12) s); the
+# MRP sets and digits_rad (12 sqrt(3) q) are read at it. marsatt's own run in float32, printed in
+# 17 digits, has samples with |sigma| > 1 (in sun mode |sigma_BN| sits within 1e-6 of 1) but is
+# the short set; the same of a run that never switches stays "never", and its slip is named.
+printf '[integrator]\nswitch_mrp = false\n[simulation]\nfinal_time_s = 3300.0\n' > "$tmp/noswitch.toml"
+printf '[simulation]\nfinal_time_s = 3300.0\n' > "$tmp/span3300.toml"
+"$bin" run "$tmp/noswitch.toml" --out "$tmp/noswitch.csv" --quiet || fail "run switch_mrp = false"
+python3 - "$tmp" <<'PY'
+import csv, math, random, struct, sys
+tmp = sys.argv[1]
+f32 = lambda x: struct.unpack("f", struct.pack("f", x))[0]
+cols = ["sigma_BN_%d" % i for i in (1, 2, 3)] + ["omega_BN_B_%d" % i for i in (1, 2, 3)]
+random.seed(7)
+for src, dst, how in (("mine", "f32", "float32"), ("noswitch", "noswitch32", "float32"), ("mine", "noisy", "noise"),
+                      ("mine", "smooth", "smooth")):
+    with open(f"{tmp}/{dst}.csv", "w") as out:
+        out.write("t," + ",".join(cols) + "\n")
+        for r in csv.DictReader(open(f"{tmp}/{src}.csv")):
+            v = [float(r[c]) for c in cols]
+            if how == "float32":
+                v = [f32(x) for x in v]
+            elif how == "noise":
+                v = [x + random.gauss(0.0, 1e-9) * (i < 3) for i, x in enumerate(v)]
+            else:  # a smooth difference (what a slip makes) is no noise, however large
+                v[0] += 1e-6 * math.sin(0.05 * float(r["t"]))
+            out.write(r["t"] + "," + ",".join(repr(x) for x in v) + "\n")
+PY
+for f in mine f32 noisy smooth; do
+  "$bin" validate "$tmp/$f.csv" --json > "$tmp/$f.res.json" || fail "validate $f"
+  "$bin" validate "$tmp/$f.csv" > "$tmp/$f.res.txt" || fail "validate $f (text)"
+done
+"$bin" validate "$tmp/noswitch32.csv" "$tmp/span3300.toml" --json > "$tmp/noswitch32.json" || fail "validate noswitch32"
+python3 - "$tmp" <<'PY' || fail "the data's resolution: $(grep -h "sigma_BN:" "$tmp"/*.res.txt)"
+import csv, json, math, re, struct, sys
+tmp = sys.argv[1]
+def j(name): return json.load(open(f"{tmp}/{name}"))
+def rows(name): return list(csv.DictReader(open(f"{tmp}/{name}")))
+def spacing32(x):  # the spacing of float32 values at |x|
+    a = abs(x)
+    bits = struct.unpack("I", struct.pack("f", a))[0]
+    return struct.unpack("f", struct.pack("I", bits + 1))[0] - a
+def last_digit(text):  # the value of the last printed digit: "0.1234" -> 1e-4, "1.5e-05" -> 1e-6
+    m = re.fullmatch(r"-?\d*(?:\.(\d*))?(?:[eE]([-+]?\d+))?", text)
+    return 10.0 ** (int(m.group(2) or 0) - len(m.group(1) or ""))
+def coarsest_median(data, f):
+    # the median as validate takes it: the value at index n // 2 of the sorted values
+    return max(sorted(f(r[c]) for r in data if float(r[c]) != 0.0)[sum(float(r[c]) != 0.0 for r in data) // 2]
+               for c in ("sigma_BN_1", "sigma_BN_2", "sigma_BN_3"))
+def norm(r): return math.sqrt(sum(float(r["sigma_BN_%d" % i]) ** 2 for i in (1, 2, 3)))
+ok = True
+def check(cond, what):
+    global ok
+    if not cond:
+        print("FAIL:", what)
+        ok = False
+mine, f32, noisy = j("mine.res.json"), j("f32.res.json"), j("noisy.res.json")
+check(mine["resolution_from"] == "printed digits" and mine["sigma_resolution"] == coarsest_median(rows("mine.csv"), last_digit),
+      "full precision: the printed digits")
+q = coarsest_median(rows("f32.csv"), lambda s: spacing32(float(s)))
+check(f32["resolution_from"] == "float32" and f32["sigma_resolution"] == q, f"float32: {f32['sigma_resolution']} against {q}")
+check(sum(norm(r) > 1.0 for r in rows("f32.csv")) > 10, "the float32 file has no samples beyond 1 to read wrongly")
+beyond = [r for r in rows("f32.csv") if norm(r) > 1.0 + math.sqrt(3.0) * f32["sigma_resolution"]]
+check(f32["mrp_set"]["convention"] == "short" and f32["mrp_set"]["samples_off_short"] == len(beyond) == 0, "float32: the MRP set")
+for name, d in (("float32", f32), ("noise", noisy)):
+    check(math.isclose(d["digits_rad"], 12.0 * math.sqrt(3.0) * d["sigma_resolution"], rel_tol=1e-12), f"{name}: digits_rad")
+    check(d["verdict"] == "inconclusive" and d["diagnosis"] == [], f"{name}: {d['verdict']}, {d['diagnosis']}")
+# the noise: Gaussian of deviation 1e-9 on each component; the median of 19 500 fourth differences
+# estimates it to about 1 %
+check(noisy["resolution_from"] == "noise" and abs(noisy["sigma_resolution"] / (math.sqrt(12.0) * 1e-9) - 1.0) < 0.1,
+      f"noise: {noisy['sigma_resolution']} against {math.sqrt(12.0) * 1e-9}")
+smooth = j("smooth.res.json")
+check(smooth["resolution_from"] == "printed digits" and smooth["verdict"] == "modelling", f"smooth: {smooth['resolution_from']}")
+ns = j("noswitch32.json")
+check(ns["resolution_from"] == "float32" and ns["mrp_set"]["convention"] == "never"
+      and [d["variant"] for d in ns["diagnosis"]] == ["no-mrp-switch"], f"float32, never switching: {ns['mrp_set']}, {ns['diagnosis']}")
+sys.exit(not ok)
+PY
+grep -q "^  their sigma_BN: float32 values, spacing 6e-08$" "$tmp/f32.res.txt" || fail "float32, text: $(grep 'sigma_BN:' "$tmp/f32.res.txt")"
+grep -q "^  their sigma_BN: noise as of a rounding to 3.5e-09$" "$tmp/noisy.res.txt" || fail "noise, text: $(grep 'sigma_BN:' "$tmp/noisy.res.txt")"
+grep -q "^  their sigma_BN: printed digits, last digit 1e-1[67]$" "$tmp/mine.res.txt" || fail "digits, text: $(grep 'sigma_BN:' "$tmp/mine.res.txt")"
+grep -q "verdict: inconclusive at this precision: their data (float32 values, spacing 6e-08) allows" "$tmp/f32.res.txt" ||
+  fail "float32: $(grep verdict "$tmp/f32.res.txt")"
+
 # 6. stagewise control's own data at every 0.5 s: the variant reproduces it (the torque is not
 # held between the samples)
 printf '[control]\ntiming = "stagewise"\n[simulation]\noutput_interval_s = 0.5\nfinal_time_s = 1000.0\n' > "$tmp/sw.toml"

@@ -4,8 +4,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace marsatt::studies {
@@ -79,6 +81,47 @@ double last_digit(const std::string& text) {
 // A sample's time, checked (inside the run, after the previous one) and appended: the file's and
 // the arrays' one check. name: how the time is named ("file:7: t", "t[6]"); previous: how the
 // previous time is ("the previous sample's ", "t[5] = ").
+// The spacing of float32 values at x (0 when x is not one): an ulp of single precision.
+double float32_ulp(double x) {
+  const auto f = static_cast<float>(x);
+  if (!(static_cast<double>(f) == x) || x == 0.0) return 0.0;
+  const float a = std::abs(f);
+  return static_cast<double>(std::nextafter(a, std::numeric_limits<float>::infinity()) - a);
+}
+
+// Their values in single precision (review R4-02): every non-zero sigma component a float32
+// value, ten or more of them (a double is one by chance with odds of 2^-29), and the spacing of
+// floats there, the coarsest column's median; rates in float32 take the float spacing at each
+// sample as its last digit (rate_digit is in rad/s: `scale` converts).
+void read_precision(Trajectory& tr, const std::vector<Vec3>& omega_as_given, double scale) {
+  std::size_t nonzero = 0;
+  bool all_float = true;
+  std::array<std::vector<double>, 3> ulps;
+  for (const Vec3& s : tr.sigma_BN)
+    for (int k = 0; k < 3; ++k) {
+      if (s[k] == 0.0) continue;
+      ++nonzero;
+      const double u = float32_ulp(s[k]);
+      all_float = all_float && u > 0.0;
+      ulps[static_cast<std::size_t>(k)].push_back(u);
+    }
+  tr.float32 = all_float && nonzero >= 10;
+  tr.float32_spacing = 0.0;
+  if (!tr.float32) return;
+  for (auto& u : ulps) {
+    if (u.empty()) continue;
+    std::nth_element(u.begin(), u.begin() + static_cast<long>(u.size() / 2), u.end());
+    tr.float32_spacing = std::max(tr.float32_spacing, u[u.size() / 2]);
+  }
+  if (omega_as_given.empty()) return;
+  if (tr.rate_digit.size() != omega_as_given.size()) tr.rate_digit.assign(omega_as_given.size(), 0.0);
+  for (std::size_t i = 0; i < omega_as_given.size(); ++i) {
+    double u = 0.0;
+    for (int k = 0; k < 3; ++k) u = std::max(u, float32_ulp(omega_as_given[i][k]));
+    tr.rate_digit[i] = std::max(tr.rate_digit[i], u * scale);
+  }
+}
+
 void add_time(Trajectory& tr, double t, double tf, const std::string& name, const std::string& previous) {
   if (t < -1e-9 || t > tf * (1.0 + 1e-12) + 1e-9)
     throw InputError(fmt::format("{} = {} s is outside the run (0 to {} s)", name, t, tf));
@@ -217,6 +260,7 @@ Trajectory read_trajectory(const std::string& path, const ReadOptions& o, const 
     for (int k = 4; k < 7; ++k) (void)column(k, true);  // all three or none
   const SimulationConfig cfg = scenario.simulation();
   const double scale = o.rate_deg_s ? kPi / 180.0 : 1.0;
+  std::vector<Vec3> omega_as_given;  // their rates as printed (the float32 reading)
   std::vector<double> digits[3];  // the last printed digit of each sigma value that carries digits
   for (std::size_t li = data; li < lines.size(); ++li) {
     const long n = static_cast<long>(li) + 1;
@@ -243,6 +287,7 @@ Trajectory read_trajectory(const std::string& path, const ReadOptions& o, const 
     add_time(tr, v[0], cfg.final_time_s, fmt::format("{}:{}: t", path, n), "the previous sample's ");
     tr.sigma_BN.emplace_back(v[1], v[2], v[3]);  // either set: an attitude (validate finds which set they hold)
     if (any_rate) tr.omega_BN_B.push_back(Vec3(v[4], v[5], v[6]) * scale);
+    if (any_rate) omega_as_given.emplace_back(v[4], v[5], v[6]);
     if (any_rate) tr.rate_digit.push_back(row_rate_digit * scale);
     tr.line.push_back(n);
   }
@@ -256,6 +301,7 @@ Trajectory read_trajectory(const std::string& path, const ReadOptions& o, const 
     std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
     tr.quantum = std::max(tr.quantum, d[d.size() / 2]);
   }
+  read_precision(tr, omega_as_given, scale);
   return tr;
 }
 
@@ -279,6 +325,7 @@ Trajectory trajectory_from_arrays(const std::vector<double>& t, const std::vecto
     tr.line.push_back(static_cast<long>(i));
   }
   tr.quantum = 0.0;
+  read_precision(tr, omega_BN_B, 1.0);  // (arrays of float32 taken as float64: NumPy's astype)
   return tr;
 }
 

@@ -100,17 +100,57 @@ using namespace detail;
 
 namespace {
 
+// The noise their samples carry, as the spacing of a rounding that noisy (0: none seen): from the
+// fourth differences of theirs minus RK4 at dt (each sample in RK4's set), component by component,
+// over five consecutive samples equally spaced. White noise of deviation s gives fourth
+// differences of deviation sqrt(70) s that change sign from one to the next with probability
+// 1/2 + asin(56/70)/pi = 0.80 (their lag-one correlation is -56/70); a smooth difference (a slip,
+// RK4's truncation) gives fourth differences that keep their sign. So the differences are read as
+// noise only where more than 70 % of the sign pairs change, and then s is their median absolute
+// value / (0.6745 sqrt(70)); a rounding of spacing q is noise of deviation q / sqrt(12).
+double noise_spacing(const Trajectory& theirs, const Run& rk4) {
+  const std::size_t n = theirs.t.size();
+  if (n < 25) return 0.0;
+  std::vector<Vec3> d(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 ours = rk4.x[i].head<3>(), a = theirs.sigma_BN[i] - ours;
+    const Vec3 b = mrp_shadow(theirs.sigma_BN[i]) - ours;
+    d[i] = a.norm() <= b.norm() ? a : b;
+  }
+  std::vector<double> size;
+  std::size_t pairs = 0, changes = 0;
+  for (int k = 0; k < 3; ++k) {
+    double previous = 0.0;
+    for (std::size_t i = 4; i < n; ++i) {
+      const double h = theirs.t[i - 3] - theirs.t[i - 4];
+      bool even = h > 0.0;
+      for (std::size_t j = i - 3; j <= i; ++j) even = even && std::abs(theirs.t[j] - theirs.t[j - 1] - h) <= 1e-9 * h;
+      if (!even) {
+        previous = 0.0;
+        continue;
+      }
+      const double d4 = d[i][k] - 4.0 * d[i - 1][k] + 6.0 * d[i - 2][k] - 4.0 * d[i - 3][k] + d[i - 4][k];
+      if (d4 != 0.0 && previous != 0.0) ++pairs, changes += (d4 > 0.0) != (previous > 0.0);
+      if (d4 != 0.0) size.push_back(std::abs(d4));
+      previous = d4;
+    }
+  }
+  if (pairs < 20 || static_cast<double>(changes) <= 0.7 * static_cast<double>(pairs)) return 0.0;
+  std::nth_element(size.begin(), size.begin() + static_cast<long>(size.size() / 2), size.end());
+  return std::sqrt(12.0) * size[size.size() / 2] / (0.6745 * std::sqrt(70.0));
+}
+
 // Which MRP set their samples hold: runs of consecutive samples with |sigma| > 1 (beyond their
-// printed precision). None: the
+// data's resolution). None: the
 // short set. Each run a single sample: the set switched one sample after each crossing. A run
 // of two or more: they stay on the set they are on (never switch).
-MrpSets mrp_sets(const Trajectory& theirs, std::vector<bool>& shadow) {
+MrpSets mrp_sets(const Trajectory& theirs, double resolution, std::vector<bool>& shadow) {
   MrpSets m;
   shadow.assign(theirs.t.size(), false);
   std::size_t run = 0, longest = 0;
   for (std::size_t i = 0; i < theirs.t.size(); ++i) {
-    // beyond 1 by more than their printed digits can move |sigma| (sqrt(3) q)
-    shadow[i] = theirs.sigma_BN[i].norm() > 1.0 + std::sqrt(3.0) * theirs.quantum;
+    // beyond 1 by more than their resolution can move |sigma| (sqrt(3) q)
+    shadow[i] = theirs.sigma_BN[i].norm() > 1.0 + std::sqrt(3.0) * resolution;
     if (shadow[i]) {
       if (m.samples_off_short++ == 0) m.first_off_short_s = theirs.t[i];
       longest = std::max(longest, ++run);
@@ -153,7 +193,13 @@ Validation validate(const Scenario& scenario, const Trajectory& theirs, double d
   const Run truth = truth_job.get();
   v.attitude_error = attitude_errors(theirs.sigma_BN, truth.x);
   v.rk4_difference = attitude_errors(theirs.sigma_BN, rk4.x);
-  v.mrp_set = mrp_sets(theirs, v.shadow);
+  // their data's real resolution (review R4-02): printed digits, float32 values, noise
+  v.sigma_resolution = theirs.quantum;
+  v.resolution_from = theirs.quantum > 0.0 ? "printed digits" : "exact";
+  if (theirs.float32_spacing > v.sigma_resolution) v.sigma_resolution = theirs.float32_spacing, v.resolution_from = "float32";
+  const double noise = noise_spacing(theirs, rk4);
+  if (noise > v.sigma_resolution) v.sigma_resolution = noise, v.resolution_from = "noise";
+  v.mrp_set = mrp_sets(theirs, v.sigma_resolution, v.shadow);
   v.truncation.resize(theirs.t.size());
   for (std::size_t i = 0; i < theirs.t.size(); ++i) v.truncation[i] = angle(rk4.x[i].head<3>(), truth.x[i].head<3>());
   for (Mode m : truth.mode) v.modes.emplace_back(mode_name(m));
@@ -169,9 +215,9 @@ Validation validate(const Scenario& scenario, const Trajectory& theirs, double d
   v.rk4_difference_rad = max_of(v.rk4_difference);
   // RK4 at dt, written by other code: roundoff (the independent solution in tests/independent
   // differs by 1.3e-15 over the mission; the floor is a thousand times that), the printed digits
-  // (an MRP off by q in each component is ~4 sqrt(3) q in angle, three times that), and a
-  // thousandth of RK4's own truncation error.
-  v.digits_rad = 3.0 * 4.0 * std::sqrt(3.0) * theirs.quantum;
+  // (an MRP off by q in each component is ~4 sqrt(3) q in angle, three times that; q their data's
+  // resolution), and a thousandth of RK4's own truncation error.
+  v.digits_rad = 3.0 * 4.0 * std::sqrt(3.0) * v.sigma_resolution;
   v.tolerance_rad = std::max({2e-12, v.digits_rad, 1e-3 * v.truncation_error_rad});
   // Their rates, where the file has them: each sample against RK4's at dt, to the same kinds of
   // floor as the attitude: roundoff (2e-12 rad/s, as 2e-12 rad), that sample's printed digits

@@ -17,15 +17,23 @@ std::string g(double v) { return fmt::format("{:.2g}", v); }
 
 }  // namespace
 
+std::string Validation::resolution_words() const {
+  if (resolution_from == "exact") return "exact values";
+  if (resolution_from == "float32") return fmt::format("float32 values, spacing {}", g(sigma_resolution));
+  if (resolution_from == "noise") return fmt::format("noise as of a rounding to {}", g(sigma_resolution));
+  return fmt::format("printed digits, last digit {}", g(sigma_resolution));
+}
+
 std::string Validation::verdict_text() const {
   if (verdict == "consistent")
     return fmt::format("consistent with RK4 at dt = {} s (error {} rad, truncation {})", dt_s, g(max_attitude_error_rad),
                        g(truncation_error_rad));
   if (verdict == "inconclusive")
-    return fmt::format("inconclusive at this precision: their printed digits allow {} rad, not less than RK4's truncation "
-                       "error ({} rad), so RK4 at dt = {} s cannot be told from the exact solution (print 17 significant "
-                       "digits)",
-                       g(digits_rad), g(truncation_error_rad), dt_s);
+    return fmt::format("inconclusive at this precision: their data ({}) allows {} rad, not less than RK4's truncation "
+                       "error ({} rad), so RK4 at dt = {} s cannot be told from the exact solution ({})",
+                       resolution_words(), g(digits_rad), g(truncation_error_rad), dt_s,
+                       resolution_from == "printed digits" ? "print 17 significant digits"
+                                                           : "compute and print in double precision");
   if (rk4_difference_rad <= tolerance_rad && rates_differ)  // the attitudes agree, the rates do not
     return fmt::format("a modelling difference in the rates: their omega_BN_B is {} rad/s from RK4's at dt = {} s, "
                        "{}x the tolerance ({} rad/s), where the attitudes agree to {} rad",
@@ -88,6 +96,8 @@ std::string validation_json(const Validation& v) {
   j["rk4_difference_rad"] = v.rk4_difference_rad;
   j["tolerance_rad"] = v.tolerance_rad;
   j["digits_rad"] = v.digits_rad;
+  j["sigma_resolution"] = v.sigma_resolution;
+  j["resolution_from"] = v.resolution_from;
   j["dt_s"] = v.dt_s;
   j["verdict"] = v.verdict;
   j["mrp_set"] = {{"convention", v.mrp_set.convention},
@@ -124,6 +134,7 @@ std::string validation_json(const Validation& v) {
 std::string validation_text(const Validation& v, const Trajectory& theirs) {
   std::string o = fmt::format("marsatt validate: {} ({} samples, {} to {} s)\n", theirs.source, theirs.t.size(),
                               theirs.t.front(), theirs.t.back());
+  o += fmt::format("  their sigma_BN: {}\n", v.resolution_words());
   o += fmt::format("  against the converged solution (erk fehlberg8, h = control period / 8):\n");
   o += fmt::format("    attitude error: max {:.3g} rad at t = {} s\n", v.max_attitude_error_rad, v.max_at_s);
   if (v.max_rate_error_rad_s) o += fmt::format("    rate error:     max {:.3g} rad/s\n", *v.max_rate_error_rad_s);
@@ -139,7 +150,7 @@ std::string validation_text(const Validation& v, const Trajectory& theirs) {
     o += "\n";
   }
   if (v.mrp_set.samples_off_short == 0)
-    o += "  MRP set: short (every sample |sigma_BN| <= 1, to their printed digits)\n";
+    o += "  MRP set: short (every sample |sigma_BN| <= 1, to their data's resolution)\n";
   else
     o += fmt::format("  MRP set: {} ({} sample{} with |sigma_BN| > 1, the first at {} s)\n", v.mrp_set.convention,
                      v.mrp_set.samples_off_short, v.mrp_set.samples_off_short == 1 ? "" : "s", *v.mrp_set.first_off_short_s);

@@ -332,8 +332,9 @@ def validate_cli_json(tmp_path, r, name, scenario_file=None):
 
 
 def without_digits(j):
-    # digits_rad: the CLI reads printed digits (shortest round trip, ~1e-17), the arrays are exact
-    return {k: v for k, v in j.items() if k != "digits_rad"}
+    # digits_rad and the resolution: the CLI reads printed digits (shortest round trip, ~1e-17),
+    # the arrays are exact
+    return {k: v for k, v in j.items() if k not in ("digits_rad", "sigma_resolution", "resolution_from")}
 
 
 def test_validate_arrays_is_the_cli_document(tmp_path):
@@ -350,6 +351,8 @@ def test_validate_arrays_is_the_cli_document(tmp_path):
     assert got["verdict"] == "modelling" and got["best_variant"] == "gmo-forward-fd" and got["explained"]
     assert got["diagnosis"][0]["parameter"] == pytest.approx(0.1, rel=1e-2)
     assert got["digits_rad"] == 0.0  # exact values carry no printed digits
+    assert (got["sigma_resolution"], got["resolution_from"]) == (0.0, "exact")
+    assert want["resolution_from"] == "printed digits" and 0 < want["sigma_resolution"] < 2e-16  # 16 or 17 digits
     # without rates: no rate error
     assert marsatt.validate(r.t, r.sigma_BN, scenario=s)["max_rate_error_rad_s"] is None
 

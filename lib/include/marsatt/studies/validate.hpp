@@ -63,7 +63,13 @@ struct Validation {
   double truncation_error_rad = 0.0;   ///< marsatt's RK4 at dt against the truth, at their samples
   double rk4_difference_rad = 0.0;     ///< theirs against marsatt's RK4 at dt
   double tolerance_rad = 0.0;          ///< below this they are RK4 at dt (roundoff, printed digits)
-  double digits_rad = 0.0;             ///< what their printed digits alone allow (part of the tolerance)
+  double digits_rad = 0.0;             ///< what their data's resolution alone allows (part of the tolerance)
+  /// Their sigma's real resolution (review R4-02): the coarsest of its printed digits (quantum), the
+  /// spacing of float32 values where every value is one, and the spacing of a rounding as noisy as
+  /// the noise their samples carry; resolution_from names the one it is: "exact" (none of them),
+  /// "printed digits", "float32", "noise".
+  double sigma_resolution = 0.0;
+  std::string resolution_from = "exact";
   std::string verdict = "modelling";   ///< consistent | modelling | inconclusive
   bool consistent = false;             ///< verdict == consistent
   MrpSets mrp_set;
@@ -81,6 +87,7 @@ struct Validation {
   std::vector<double> attitude_error, rate_error, rk4_difference, truncation, best_residual;
   std::vector<std::string> modes;
   std::vector<bool> shadow;  ///< their sample holds the shadow set (|sigma| > 1)
+  std::string resolution_words() const;  ///< "float32 values, spacing 6e-08", "printed digits, last digit 1e-06", ...
   std::string verdict_text() const;
   std::string diagnosis_text() const;  ///< "likely slips: a + b (h = 1 s); together they explain ..."
 };
