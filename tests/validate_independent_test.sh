@@ -65,7 +65,11 @@ check upper-reading "j['explained'] and j['diagnosis'][0]['variant'] == 'gmo-for
 check gains-rounded "j['explained'] and $d == [('gains-rounded', 5, None)]" "5 decimals"
 check segment-handoff "j['explained'] and $d == [('segment-handoff', 1.0, None)]" "the step (1 s) lost at each mode change"
 check rk4-step "j['explained'] and $d == [('rk4-step', 0.5, None)]" "dt = 0.5 s"
-check no-mrp-switch "j['explained'] and $d == [('no-mrp-switch', None, None)] and j['mrp_set']['convention'] == 'never'" "found from the sets"
+check no-mrp-switch "j['explained'] and $d == [('no-mrp-switch', None, None)] and j['mrp_set']['convention'] == 'never' and j['mrp_set']['largest_excess'] > 1e-3" "found from the sets"
+# switched beyond |sigma| = 1 + 5e-5 (review item 32.2): runs of samples just beyond 1, each ending
+# in a switch or coming back below 1 unswitched; the attitudes are RK4's, the convention is the
+# threshold, at least the largest excess seen and no more than 5e-5, and no slip is named
+check mrp-threshold "j['verdict'] == 'consistent' and j['diagnosis'] == [] and j['mrp_set']['convention'] == 'threshold' and j['mrp_set']['threshold'] == j['mrp_set']['largest_excess'] and 1e-5 < j['mrp_set']['threshold'] <= 5e-5 and j['mrp_set']['samples_off_short'] > 10" "a switch at a threshold"
 # a central difference at h = 0.1 s is a modelling difference of 4e-11 rad, above the tolerance
 check gmo-central-fd "j['explained'] and ($near)(j['diagnosis'][0]['parameter'], 0.1)" "h = 0.1 s"
 # at h = 1e-4 s a central difference moves sigma by its roundoff (eps / h ~ 1e-12 rad/s), not by

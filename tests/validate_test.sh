@@ -158,6 +158,28 @@ awk -F, 'BEGIN { OFS = "," } NR > 1 && $2 == "gmo" { $5 = -$5 } { print }' "$tmp
 json "$tmp/flipped.json" 'j["intervals"][1]["max_rk4_difference_rad"] == 0 and j["intervals"][2]["max_rk4_difference_rad"] > 0.1' |
   grep -q True || fail "flipped: the difference is not confined to the GMO interval"
 
+# 4b. a file of the mission's first 400 s: each interval's samples are those of theirs in
+# [t0, t1) (the last [t0, t1]); the intervals it does not reach hold none, and their maxima are
+# null (not "max 0 rad at 0 s"); the text says so
+awk -F, 'NR == 1 || ($1 + 0 <= 400 && $1 !~ /^#/)' "$tmp/mine.csv" > "$tmp/part.csv"
+"$bin" validate "$tmp/part.csv" --json > "$tmp/part.json" || fail "validate part"
+"$bin" validate "$tmp/part.csv" > "$tmp/part.txt" || fail "validate part (text)"
+python3 - "$tmp/part.json" "$tmp/part.csv" <<'PY' || fail "part of the mission: $(json "$tmp/part.json" 'j["intervals"]')"
+import csv, json, sys
+j = json.load(open(sys.argv[1]))
+t = [float(r["t"]) for r in csv.DictReader(open(sys.argv[2]))]
+iv = j["intervals"]
+ok = len(iv) == 5 and max(t) == 400.0
+for k, x in enumerate(iv):
+    last = k == len(iv) - 1
+    n = sum(x["t0"] <= s < x["t1"] or (last and s == x["t1"]) for s in t)
+    ok = ok and x["samples"] == n
+    keys = ("max_attitude_error_rad", "max_at_s", "max_rk4_difference_rad", "max_residual_rad")
+    ok = ok and (all(x[key] is None for key in keys) if n == 0 else x["max_attitude_error_rad"] is not None)
+sys.exit(not (ok and iv[0]["samples"] == len(t) and all(x["samples"] == 0 for x in iv[1:])))
+PY
+[ "$(grep -c "no samples of theirs" "$tmp/part.txt")" -eq 4 ] || fail "part, text: $(grep -A6 'per mode interval' "$tmp/part.txt")"
+
 # 5. the printed precision: a single-axis spin (sigma_BN_1 = sigma_BN_2 = 0, printed "0") is
 # judged by the digits of sigma_BN_3 alone; 0.01 added to sigma_BN_3 (0.04 rad) is a modelling
 # difference, not "consistent" under a 21 rad tolerance; four significant digits cannot resolve
@@ -375,7 +397,9 @@ with open(sys.argv[2], "w") as f:
         f.write("%s,%r,%r,%r\n" % (r["t"], *s))
 PY
 "$bin" validate "$tmp/shadow.csv" --json > "$tmp/shadow.json" || fail "validate a shadow-set sample"
-json "$tmp/shadow.json" 'j["verdict"] == "consistent" and j["mrp_set"] == {"convention": "shadow-after-crossing", "samples_off_short": 1, "first_off_short_s": 100}' |
+# (largest_excess: that sample's |sigma| - 1, written out from the file)
+excess=$(awk -F, 'NR == 102 { printf "%.17g", sqrt($2 * $2 + $3 * $3 + $4 * $4) - 1 }' "$tmp/shadow.csv")
+json "$tmp/shadow.json" "j['verdict'] == 'consistent' and {k: v for k, v in j['mrp_set'].items() if k != 'largest_excess'} == {'convention': 'shadow-after-crossing', 'samples_off_short': 1, 'first_off_short_s': 100, 'threshold': None} and abs(j['mrp_set']['largest_excess'] - $excess) < 1e-12" |
   grep -q True || fail "shadow sample: $(json "$tmp/shadow.json" 'j["verdict"], j["mrp_set"]')"
 
 # 8. bad input: one line, exit 2, no output file

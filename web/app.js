@@ -96,8 +96,10 @@ function renderValidation(out, ms) {
   const rows = j.intervals.map((iv, k) => {
     const tr = document.createElement('tr');
     tr.style.background = MODE_COLORS[iv.mode];
-    const cells = [k + 1, iv.t0.toFixed(0), iv.t1.toFixed(0), iv.mode, fmtG(iv.max_attitude_error_rad), String(iv.max_at_s),
-      fmtG(iv.max_rk4_difference_rad), residuals ? fmtG(iv.max_residual_rad) : '–'];
+    // an interval their file does not reach holds no samples (its maxima are null)
+    const cells = iv.samples === 0 ? [k + 1, iv.t0.toFixed(0), iv.t1.toFixed(0), iv.mode, 'no samples', '–', '–', '–']
+      : [k + 1, iv.t0.toFixed(0), iv.t1.toFixed(0), iv.mode, fmtG(iv.max_attitude_error_rad), String(iv.max_at_s),
+        fmtG(iv.max_rk4_difference_rad), residuals ? fmtG(iv.max_residual_rad) : '–'];
     for (const c of cells) tr.append(Object.assign(document.createElement('td'), { textContent: String(c) }));
     return tr;
   });

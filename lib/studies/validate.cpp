@@ -140,25 +140,44 @@ double noise_spacing(const Trajectory& theirs, const Run& rk4) {
   return std::sqrt(12.0) * size[size.size() / 2] / (0.6745 * std::sqrt(70.0));
 }
 
-// Which MRP set their samples hold: runs of consecutive samples with |sigma| > 1 (beyond their
-// data's resolution). None: the
-// short set. Each run a single sample: the set switched one sample after each crossing. A run
-// of two or more: they stay on the set they are on (never switch).
+// Which MRP set their samples hold: the runs of consecutive samples with |sigma| > 1 (beyond
+// what their data's resolution can move |sigma|, sqrt(3) q), and how each ends. A run ends in a
+// switch when the next sample is nearer the shadow of its last than the last itself (the set
+// flips: sigma -> -sigma / |sigma|^2, a jump of about 2, where a second moves sigma by ~1e-3); else
+// |sigma| comes back below 1 by itself. None: the short set. Every run a single sample ending in a
+// switch: they switch one sample after each crossing (code that records before it switches). A
+// run going well beyond 1 (1e-3: far past any threshold real code switches at, 5e-5 seen, and any
+// float32 resolution) and coming back by itself, with no switch anywhere: they never switch.
+// Otherwise they switch at a threshold |sigma| > 1 + eps: eps is at least the largest excess seen
+// (review item 32.2: neither "never" nor "shadow-after-crossing").
 MrpSets mrp_sets(const Trajectory& theirs, double resolution, std::vector<bool>& shadow) {
   MrpSets m;
-  shadow.assign(theirs.t.size(), false);
-  std::size_t run = 0, longest = 0;
-  for (std::size_t i = 0; i < theirs.t.size(); ++i) {
+  const std::size_t n = theirs.t.size();
+  shadow.assign(n, false);
+  std::size_t longest = 0, switched = 0, runs = 0;
+  double excess = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
     // beyond 1 by more than their resolution can move |sigma| (sqrt(3) q)
     shadow[i] = theirs.sigma_BN[i].norm() > 1.0 + std::sqrt(3.0) * resolution;
-    if (shadow[i]) {
-      if (m.samples_off_short++ == 0) m.first_off_short_s = theirs.t[i];
-      longest = std::max(longest, ++run);
-    } else {
-      run = 0;
+    if (!shadow[i]) continue;
+    if (m.samples_off_short++ == 0) m.first_off_short_s = theirs.t[i];
+    excess = std::max(excess, theirs.sigma_BN[i].norm() - 1.0);
+    const bool last = i + 1 == n || theirs.sigma_BN[i + 1].norm() <= 1.0 + std::sqrt(3.0) * resolution;
+    if (!last) continue;
+    std::size_t start = i;
+    while (start > 0 && shadow[start - 1]) --start;
+    ++runs;
+    longest = std::max(longest, i - start + 1);
+    if (i + 1 < n) {
+      const Vec3& next = theirs.sigma_BN[i + 1];
+      switched += (next - mrp_shadow(theirs.sigma_BN[i])).norm() < (next - theirs.sigma_BN[i]).norm();
     }
   }
-  m.convention = longest == 0 ? "short" : longest == 1 ? "shadow-after-crossing" : "never";
+  if (runs == 0) m.convention = "short";
+  else if (longest == 1 && switched == runs) m.convention = "shadow-after-crossing";
+  else if (switched == 0 && excess > 1e-3) m.convention = "never";
+  else m.convention = "threshold", m.threshold = excess;
+  m.largest_excess = excess;
   return m;
 }
 
@@ -263,6 +282,7 @@ Validation validate(const Scenario& scenario, const Trajectory& theirs, double d
   };
   for (std::size_t i = 0; i < theirs.t.size(); ++i) {
     Interval& in = v.intervals[interval_of(theirs.t[i])];
+    ++in.samples;
     if (v.attitude_error[i] > in.max_error_rad) in.max_error_rad = v.attitude_error[i], in.max_at_s = theirs.t[i];
     in.max_rk4_difference_rad = std::max(in.max_rk4_difference_rad, v.rk4_difference[i]);
   }

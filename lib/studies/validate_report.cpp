@@ -102,7 +102,9 @@ std::string validation_json(const Validation& v) {
   j["verdict"] = v.verdict;
   j["mrp_set"] = {{"convention", v.mrp_set.convention},
                   {"samples_off_short", v.mrp_set.samples_off_short},
-                  {"first_off_short_s", v.mrp_set.first_off_short_s ? nlohmann::ordered_json(*v.mrp_set.first_off_short_s) : nullptr}};
+                  {"first_off_short_s", v.mrp_set.first_off_short_s ? nlohmann::ordered_json(*v.mrp_set.first_off_short_s) : nullptr},
+                  {"largest_excess", v.mrp_set.largest_excess},
+                  {"threshold", v.mrp_set.threshold ? nlohmann::ordered_json(*v.mrp_set.threshold) : nullptr}};
   j["diagnosis"] = nlohmann::ordered_json::array();
   for (const Slip& s : v.diagnosis) {
     nlohmann::ordered_json d = {{"variant", s.variant},
@@ -122,11 +124,16 @@ std::string validation_json(const Validation& v) {
     if (!x.fit.detail().empty()) j["variant_parameters"][x.name] = x.fit.detail();
   }
   j["intervals"] = nlohmann::ordered_json::array();
-  for (const Interval& in : v.intervals)
-    j["intervals"].push_back({{"t0", in.t0}, {"t1", in.t1}, {"mode", in.mode}, {"max_attitude_error_rad", in.max_error_rad},
-                              {"max_at_s", in.max_at_s}, {"max_rk4_difference_rad", in.max_rk4_difference_rad},
+  for (const Interval& in : v.intervals) {
+    // an interval their file does not reach holds no samples: its maxima are null, not 0 (a file
+    // of the first 400 s of the mission)
+    const auto held = [&](double x) { return in.samples == 0 ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(x); };
+    j["intervals"].push_back({{"t0", in.t0}, {"t1", in.t1}, {"mode", in.mode}, {"samples", in.samples},
+                              {"max_attitude_error_rad", held(in.max_error_rad)}, {"max_at_s", held(in.max_at_s)},
+                              {"max_rk4_difference_rad", held(in.max_rk4_difference_rad)},
                               {"max_residual_rad", v.best_residual.empty() ? nlohmann::ordered_json(nullptr)
-                                                                           : nlohmann::ordered_json(in.max_residual_rad)}});
+                                                                           : held(in.max_residual_rad)}});
+  }
   j["first_interval"] = v.first_interval ? nlohmann::ordered_json(*v.first_interval + 1) : nullptr;
   return j.dump(2) + "\n";
 }
@@ -144,6 +151,10 @@ std::string validation_text(const Validation& v, const Trajectory& theirs) {
   o += "    per mode interval:\n";
   for (std::size_t k = 0; k < v.intervals.size(); ++k) {
     const Interval& in = v.intervals[k];
+    if (in.samples == 0) {
+      o += fmt::format("      {} {:>6.0f} .. {:>6.0f} s  {:<6} no samples of theirs\n", k + 1, in.t0, in.t1, in.mode);
+      continue;
+    }
     o += fmt::format("      {} {:>6.0f} .. {:>6.0f} s  {:<6} max {:.3g} rad at {} s; from RK4 {:.3g}", k + 1, in.t0, in.t1,
                      in.mode, in.max_error_rad, in.max_at_s, in.max_rk4_difference_rad);
     if (!v.best_residual.empty()) o += fmt::format("; after the slips {:.3g}", in.max_residual_rad);
@@ -152,8 +163,11 @@ std::string validation_text(const Validation& v, const Trajectory& theirs) {
   if (v.mrp_set.samples_off_short == 0)
     o += "  MRP set: short (every sample |sigma_BN| <= 1, to their data's resolution)\n";
   else
-    o += fmt::format("  MRP set: {} ({} sample{} with |sigma_BN| > 1, the first at {} s)\n", v.mrp_set.convention,
-                     v.mrp_set.samples_off_short, v.mrp_set.samples_off_short == 1 ? "" : "s", *v.mrp_set.first_off_short_s);
+    o += fmt::format("  MRP set: {}{} ({} sample{} with |sigma_BN| > 1, the first at {} s, the largest 1 + {})\n",
+                     v.mrp_set.convention,
+                     v.mrp_set.threshold ? fmt::format(": they switch beyond |sigma_BN| = 1 + eps, eps >= {}", g(*v.mrp_set.threshold)) : "",
+                     v.mrp_set.samples_off_short, v.mrp_set.samples_off_short == 1 ? "" : "s", *v.mrp_set.first_off_short_s,
+                     g(v.mrp_set.largest_excess));
   o += fmt::format("  verdict: {}\n", v.verdict_text());
   if (v.verdict == "modelling") {
     if (v.first_interval) {

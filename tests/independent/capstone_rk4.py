@@ -160,7 +160,8 @@ class Mission:
         return np.concatenate([0.25 * b @ w, INV_INERTIA @ (-np.cross(w, INERTIA @ w) + u)])
 
     def switch(self, s):
-        return -s / (s @ s) if not self.a.no_switch and s @ s > 1 else s
+        # (a threshold eps: switched beyond |s| = 1 + eps, as real code writes it)
+        return -s / (s @ s) if not self.a.no_switch and s @ s > (1 + self.a.switch_threshold) ** 2 else s
 
     def run(self, out):
         a = self.a
@@ -220,6 +221,7 @@ if __name__ == "__main__":
     p.add_argument("--h", type=float, default=0.1)
     p.add_argument("--dr-reversed", action="store_true")
     p.add_argument("--no-switch", action="store_true")
+    p.add_argument("--switch-threshold", type=float, default=0.0, help="switch MRP sets beyond |s| = 1 + EPS")
     p.add_argument("--dt", type=float, default=1.0)
     p.add_argument("--final", type=float, default=6500.0)
     p.add_argument("--every-step", action="store_true", help="write a sample after every RK4 step")

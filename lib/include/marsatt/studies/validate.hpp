@@ -37,15 +37,19 @@ struct Interval {
   double max_error_rad = 0.0, max_at_s = 0.0;   ///< theirs against the truth
   double max_rk4_difference_rad = 0.0;          ///< theirs against marsatt's RK4 at dt
   double max_residual_rad = 0.0;                ///< theirs against the diagnosed slips (0: none)
+  std::size_t samples = 0;  ///< their samples in [t0, t1) (the last interval: [t0, t1]); 0: the maxima mean nothing
 };
 
 /// Which MRP set their samples hold, against the short set |sigma| <= 1.
 struct MrpSets {
   /// short (every sample |sigma| <= 1) | shadow-after-crossing (one sample beyond 1 at each
-  /// crossing, then the short set) | never (they stay on the set they start with)
+  /// crossing, then the short set) | threshold (they switch beyond 1 + eps: runs of samples just
+  /// beyond 1) | never (they stay on the set they start with: |sigma| well beyond 1, no switch)
   std::string convention = "short";
-  std::size_t samples_off_short = 0;      ///< samples with |sigma| > 1
+  std::size_t samples_off_short = 0;      ///< samples with |sigma| > 1 (beyond their resolution)
   std::optional<double> first_off_short_s;
+  double largest_excess = 0.0;            ///< the largest |sigma| - 1 of those samples (0: none)
+  std::optional<double> threshold;        ///< threshold: eps is at least this (largest_excess)
 };
 
 struct Validation {
