@@ -151,13 +151,14 @@ TEST_CASE("characters beyond ASCII: in strings and comments they load, elsewhere
 TEST_CASE("each known slip makes its own scenario and prints its parameter", "[validate]") {
   std::vector<std::string> names = studies::variant_names();
   names.push_back("no-mrp-switch");  // found from the MRP sets, not searched
-  CHECK(names.size() == 15);
+  CHECK(names.size() == 17);
   std::set<std::string> made;
   const std::string course = studies::dump_scenario(studies::Scenario{});
   for (const std::string& name : names) {
     INFO(name);
     // a parameter for each slip that takes one: h, dt or the hand-off 0.5 s; 4 decimals
-    const double p = name == "gains-rounded" ? 4.0 : 0.5;
+    // and a radius of 1000.5 km
+    const double p = name == "gains-rounded" ? 4.0 : name == "lmo-radius" || name == "gmo-radius" ? 1000.5 : 0.5;
     const std::string text = studies::dump_scenario(studies::with_variant(studies::Scenario{}, name, p));
     CHECK(text != course);
     CHECK(made.insert(text).second);  // no two slips make the same scenario
@@ -170,5 +171,11 @@ TEST_CASE("each known slip makes its own scenario and prints its parameter", "[v
   CHECK(Slip{"rk4-step", 0.125, "", false}.detail() == "dt = 0.125 s");
   CHECK(Slip{"segment-handoff", 0.5, "", false}.detail() == "dt = 0.5 s");
   CHECK(Slip{"gains-rounded", 4.0, "", false}.detail() == "decimals = 4");
+  CHECK(Slip{"rk4-step", 1.0 / 6.0, "", true}.detail() == "dt <= 0.167 s; every finer step fits as well, below what their data resolves");
+  CHECK(Slip{"gmo-radius", 20424.29, "", false}.detail() == "r = 20424.29 km");
+  CHECK(Slip{"lmo-radius", 3796.2, "", false}.detail() == "r = 3796.2 km");
+  // each radius slip moves its own orbit's radius to the parameter, nothing else
+  CHECK(studies::with_variant(studies::Scenario{}, "gmo-radius", 20424.29).gmo.radius_km == 20424.29);
+  CHECK(studies::with_variant(studies::Scenario{}, "lmo-radius", 3796.2).lmo.radius_km == 3796.2);
   CHECK(Slip{"mu-rates", std::nullopt, "", false}.detail().empty());
 }

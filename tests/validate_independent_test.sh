@@ -22,10 +22,9 @@ fi
 # made it (h within 1 %: the fit is a search; decimals and steps exactly), the [omega~] reading
 # of the independent solution's finite differences (W32, W13, W21: "vee") found too
 # Under the sanitizers (MARSATT_SANITIZED) a subset that runs each path of the search once: a
-# finite difference with its reading, roundoff, a slip without a parameter, a hand-off; two slips.
-# finite difference with its reading, roundoff, a slip without a parameter, a hand-off; two slips;
-# over the first 3300 s (sun, nadir and the start of the GMO interval).
-subset="correct gmo-backward-fd central-roundoff rate-frame segment-handoff two-frame-fd"
+# finite difference with its reading, roundoff, a slip without a parameter, a hand-off, a radius;
+# two slips; over the first 3300 s (sun, nadir and the start of the GMO interval).
+subset="correct gmo-backward-fd central-roundoff rate-frame segment-handoff two-frame-fd gmo-radius"
 printf '\n' > "$tmp/span.toml"
 [ -n "${MARSATT_SANITIZED:-}" ] && printf '[simulation]\nfinal_time_s = 3300.0\n' > "$tmp/span.toml"
 validate_json() {  # NAME OUT.json: their file (cut at 3300 s under the sanitizers) validated
@@ -65,6 +64,9 @@ check upper-reading "j['explained'] and j['diagnosis'][0]['variant'] == 'gmo-for
 check gains-rounded "j['explained'] and $d == [('gains-rounded', 5, None)]" "5 decimals"
 check segment-handoff "j['explained'] and $d == [('segment-handoff', 1.0, None)]" "the step (1 s) lost at each mode change"
 check rk4-step "j['explained'] and $d == [('rk4-step', 0.5, None)]" "dt = 0.5 s"
+# an orbit radius off in a late digit (issue 32.5), the stated rates kept: found with its value
+check lmo-radius "j['explained'] and $d == [('lmo-radius', 3796.2, None)] and j['diagnosis'][0]['detail'] == 'r = 3796.2 km'" "r_LMO = 3796.2 km"
+check gmo-radius "j['explained'] and $d == [('gmo-radius', 20424.29, None)] and j['diagnosis'][0]['detail'] == 'r = 20424.29 km'" "r_GMO = 20424.29 km"
 check no-mrp-switch "j['explained'] and $d == [('no-mrp-switch', None, None)] and j['mrp_set']['convention'] == 'never' and j['mrp_set']['largest_excess'] > 1e-3" "found from the sets"
 # switched beyond |sigma| = 1 + 5e-5 (review item 32.2): runs of samples just beyond 1, each ending
 # in a switch or coming back below 1 unswitched; the attitudes are RK4's, the convention is the

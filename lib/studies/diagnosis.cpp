@@ -25,6 +25,8 @@ enum class Param {
   rk4_step,   // RK4's step dt [s], among the divisors of the control period
   handoff_s,  // the hand-off's lead [s]: their dt and the control period's divisors
   decimals,   // the gains' decimals
+  lmo_radius_km,  // an orbit's radius [km], near the course's: a late digit off (20424.29 for 20424.2)
+  gmo_radius_km,
 };
 
 // A known slip: one entry. Its name (what validate prints and the tests read), the group of slips
@@ -65,6 +67,8 @@ const std::vector<SlipKind>& slip_kinds() {
        [](Scenario& s, double h, const std::string&) { s.segment_handoff_s = h; }},
       {"mrp-subtraction", 0, Param::none, [](Scenario& s, double, const std::string&) { s.sigma_BR = "subtraction"; }},
       {"rk4-step", 0, Param::rk4_step, [](Scenario& s, double dt, const std::string&) { s.dt_s = dt; }},
+      {"lmo-radius", 0, Param::lmo_radius_km, [](Scenario& s, double r, const std::string&) { s.lmo.radius_km = r; }},
+      {"gmo-radius", 0, Param::gmo_radius_km, [](Scenario& s, double r, const std::string&) { s.gmo.radius_km = r; }},
       {"no-mrp-switch", 0, Param::none, [](Scenario& s, double, const std::string&) { s.switch_mrp = false; }},
   };
   return kinds;
@@ -110,6 +114,8 @@ std::string Slip::detail() const {
       if (roundoff) return fmt::format("h ~ {:.0e} s, roundoff", p);
       return fmt::format("h = {:.3g} s{}", p, reading.empty() || reading == "antisymmetric" ? "" : ", " + reading + " reading");
     case Param::decimals: return fmt::format("decimals = {}", p);
+    case Param::lmo_radius_km:
+    case Param::gmo_radius_km: return fmt::format("r = {:.8g} km", p);
     default:
       if (roundoff) return fmt::format("dt <= {:.3g} s; every finer step fits as well, below what their data resolves", p);
       return fmt::format("dt = {:.6g} s", p);
@@ -228,6 +234,8 @@ struct Search {
       for (int n = 1; n <= 8; ++n)
         if (std::abs(tc / n - v.dt_s) > 1e-12 * v.dt_s) hs.push_back(tc / n);
       for (double h : hs) best.consider(Slip{name, h, "", false});
+    } else if (param == Param::lmo_radius_km || param == Param::gmo_radius_km) {
+      fit_radius(best, name, param == Param::lmo_radius_km ? base.lmo.radius_km : base.gmo.radius_km);
     } else if (param == Param::decimals) {
       // every count of decimals `run` accepts (control.gain_decimals up to 15; so few that K rounds
       // to 0 cannot run, which the score takes as explaining nothing): at 9 and 10 the rounding
@@ -259,6 +267,22 @@ struct Search {
       return fit(slip.variant, others);
     }
     return best.out;
+  }
+
+  // An orbit's radius r0 (1 + x): x over signed decades from 1e-8 to 1e-2 (a late digit of
+  // 20424.2 km is 5e-6), a golden-section search on x within a decade of the best, then r rounded
+  // to 0 to 3 decimals of a kilometre (their file writes 20424.29, not 20424.2897).
+  void fit_radius(Best& best, const std::string& name, double r0) const {
+    auto at = [&](double x) { return best.consider(Slip{name, r0 * (1.0 + x), "", false}); };
+    double best_x = 1e-8, best_r = kInf;
+    for (double sign : {1.0, -1.0})
+      for (int e = -8; e <= -2; ++e) {
+        const double x = sign * std::pow(10.0, e), r = at(x);
+        if (r < best_r) best_r = r, best_x = x;
+      }
+    golden(at, best_x / 10.0, best_x * 10.0, 14);
+    const double r = *best.out.fit.parameter;
+    for (double q : {1.0, 10.0, 100.0, 1000.0}) best.consider(Slip{name, std::round(r * q) / q, "", false});
   }
 
   // Golden-section search of f on [a, b], `iterations` times.

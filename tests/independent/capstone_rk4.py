@@ -80,8 +80,9 @@ def dcm_to_mrp(c):  # Shepperd's method, then the short set
 class Mission:
     def __init__(self, a):
         self.a = a
-        self.lmo = Orbit(LMO, a.mu_rates or a.mu_rate_lmo)
-        self.gmo = Orbit(GMO, a.mu_rates or a.mu_rate_gmo)
+        # an orbit radius off in a late digit (20424.29 km for 20424.2 km), the stated rate kept
+        self.lmo = Orbit(dict(LMO, r=a.lmo_radius or LMO["r"]), a.mu_rates or a.mu_rate_lmo)
+        self.gmo = Orbit(dict(GMO, r=a.gmo_radius or GMO["r"]), a.mu_rates or a.mu_rate_gmo)
         self.P = 2 * 10.0 / 120.0            # the slowest axis decays in 120 s
         self.K = self.P ** 2 / 5.0            # critical damping on the smallest moment
         if a.gains_decimals is not None:     # K = 0.00556, P = 0.16667 at 5
@@ -221,6 +222,8 @@ if __name__ == "__main__":
     p.add_argument("--h", type=float, default=0.1)
     p.add_argument("--dr-reversed", action="store_true")
     p.add_argument("--no-switch", action="store_true")
+    p.add_argument("--lmo-radius", type=float, help="the LMO radius [km] (3796.19)")
+    p.add_argument("--gmo-radius", type=float, help="the GMO radius [km] (20424.2)")
     p.add_argument("--switch-threshold", type=float, default=0.0, help="switch MRP sets beyond |s| = 1 + EPS")
     p.add_argument("--dt", type=float, default=1.0)
     p.add_argument("--final", type=float, default=6500.0)
