@@ -269,18 +269,19 @@ struct Search {
     return best.out;
   }
 
-  // An orbit's radius r0 (1 + x): x over signed decades from 1e-8 to 1e-2 (a late digit of
-  // 20424.2 km is 5e-6), a golden-section search on x within a decade of the best, then r rounded
-  // to 0 to 3 decimals of a kilometre (their file writes 20424.29, not 20424.2897).
+  // An orbit's radius r0 (1 + x): x over signed decades from 1e-7 to 1e-3 (a late digit of
+  // 20424.2 km is 5e-6), a golden-section search on x within a decade of the best (12 steps: x to
+  // 3 %, a metre of 20424.29 km), then r rounded to 0 to 3 decimals of a kilometre (their file
+  // writes 20424.29, not 20424.2897).
   void fit_radius(Best& best, const std::string& name, double r0) const {
     auto at = [&](double x) { return best.consider(Slip{name, r0 * (1.0 + x), "", false}); };
     double best_x = 1e-8, best_r = kInf;
     for (double sign : {1.0, -1.0})
-      for (int e = -8; e <= -2; ++e) {
+      for (int e = -7; e <= -3; ++e) {
         const double x = sign * std::pow(10.0, e), r = at(x);
         if (r < best_r) best_r = r, best_x = x;
       }
-    golden(at, best_x / 10.0, best_x * 10.0, 14);
+    golden(at, best_x / 10.0, best_x * 10.0, 12);
     const double r = *best.out.fit.parameter;
     for (double q : {1.0, 10.0, 100.0, 1000.0}) best.consider(Slip{name, std::round(r * q) / q, "", false});
   }
