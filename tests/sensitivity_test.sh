@@ -166,6 +166,10 @@ expect_error "arkode" "sensitivity: integrator.kind: sensitivities are taken thr
 expect_error "splitting exact" "exact's Euler-Poinsot flow" sensitivity --integrator splitting --method exact
 expect_error "splitting, continuous control" "splitting takes sampled control only" \
   sensitivity --integrator splitting --control continuous
+# validate's slips change the run, and the dual loop does not take them: refused, never ignored
+printf '[control]\nreference_offset_steps = 1\n' > "$tmp/offset.toml"
+expect_error "a reference offset" "control.reference_offset_steps: sensitivities are not taken through validate's slips" \
+  sensitivity "$tmp/offset.toml"
 # a run that cannot be differentiated where it goes: exit 1 (a failed run), with its one line
 expect_rc=1 expect_error "cvode, continuous control, past 180 degrees" "the tracking error passes 180 degrees at t = 4379" \
   sensitivity --integrator cvode --control continuous

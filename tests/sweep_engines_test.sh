@@ -75,6 +75,20 @@ inertia_rel_uniform = 0.3
 "control.law" = ["none", "constant"]
 "integrator.kind" = ["rk4", "erk"]
 TOML
+# a slip the batch engine does not take (the reference frames one step ahead), beside one it does
+# (nadir pointing: the sun frame is fixed, an offset moves nothing there)
+cat > "$tmp/offset.toml" <<'TOML'
+[simulation]
+final_time_s = 300.0
+[control]
+mode = "nadir"
+[sweep]
+cases = 5
+[sweep.dispersion]
+sigma_BN0 = "uniform"
+[sweep.grid]
+"control.reference_offset_steps" = [0.0, 1.0]
+TOML
 # grid points the batch engine does not take, between ones it does
 cat > "$tmp/mixed.toml" <<'TOML'
 [simulation]
@@ -137,6 +151,7 @@ same fixed "$tmp/fixed.toml"
 same erk "$tmp/erk.toml"
 same free "$tmp/free.toml"
 same mixed "$tmp/mixed.toml"
+same offset "$tmp/offset.toml"
 same continuous "$tmp/continuous.toml"
 
 # the default engine is the batch engine, and the summary names it with its width and target

@@ -151,14 +151,18 @@ TEST_CASE("characters beyond ASCII: in strings and comments they load, elsewhere
 TEST_CASE("each known slip makes its own scenario and prints its parameter", "[validate]") {
   std::vector<std::string> names = studies::variant_names();
   names.push_back("no-mrp-switch");  // found from the MRP sets, not searched
-  CHECK(names.size() == 17);
+  CHECK(names.size() == 18);
   std::set<std::string> made;
   const std::string course = studies::dump_scenario(studies::Scenario{});
   for (const std::string& name : names) {
     INFO(name);
     // a parameter for each slip that takes one: h, dt or the hand-off 0.5 s; 4 decimals
     // and a radius of 1000.5 km
-    const double p = name == "gains-rounded" ? 4.0 : name == "lmo-radius" || name == "gmo-radius" ? 1000.5 : 0.5;
+    // and an offset of 2 steps
+    const double p = name == "gains-rounded"                           ? 4.0
+                     : name == "lmo-radius" || name == "gmo-radius"    ? 1000.5
+                     : name == "reference-offset"                      ? 2.0
+                                                                       : 0.5;
     const std::string text = studies::dump_scenario(studies::with_variant(studies::Scenario{}, name, p));
     CHECK(text != course);
     CHECK(made.insert(text).second);  // no two slips make the same scenario
@@ -174,6 +178,10 @@ TEST_CASE("each known slip makes its own scenario and prints its parameter", "[v
   CHECK(Slip{"rk4-step", 1.0 / 6.0, "", true}.detail() == "dt <= 0.167 s; every finer step fits as well, below what their data resolves");
   CHECK(Slip{"gmo-radius", 20424.29, "", false}.detail() == "r = 20424.29 km");
   CHECK(Slip{"lmo-radius", 3796.2, "", false}.detail() == "r = 3796.2 km");
+  CHECK(Slip{"reference-offset", 1.0, "", false}.detail() == "+1 step");
+  CHECK(Slip{"reference-offset", -2.0, "", false}.detail() == "-2 steps");
+  // the offset is whole control periods: 2 steps of the course's 1 s
+  CHECK(studies::with_variant(studies::Scenario{}, "reference-offset", 2.0).simulation().reference_offset_s == 2.0);
   // each radius slip moves its own orbit's radius to the parameter, nothing else
   CHECK(studies::with_variant(studies::Scenario{}, "gmo-radius", 20424.29).gmo.radius_km == 20424.29);
   CHECK(studies::with_variant(studies::Scenario{}, "lmo-radius", 3796.2).lmo.radius_km == 3796.2);

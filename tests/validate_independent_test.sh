@@ -66,6 +66,16 @@ check segment-handoff "j['explained'] and $d == [('segment-handoff', 1.0, None)]
 check rk4-step "j['explained'] and $d == [('rk4-step', 0.5, None)]" "dt = 0.5 s"
 # an orbit radius off in a late digit (issue 32.5), the stated rates kept: found with its value
 check lmo-radius "j['explained'] and $d == [('lmo-radius', 3796.2, None)] and j['diagnosis'][0]['detail'] == 'r = 3796.2 km'" "r_LMO = 3796.2 km"
+# the reference frames of one control step ahead (1-based indexing) and two behind (issue 32.3),
+# 9.3e-4 rad from the mission: found with the offset; and given as the scenario they solved
+# (control.reference_offset_steps = 1), their data is marsatt's run of it: consistent
+check reference-offset "j['explained'] and $d == [('reference-offset', 1, None)] and j['diagnosis'][0]['detail'] == '+1 step'" "one step ahead"
+check reference-behind "j['explained'] and $d == [('reference-offset', -2, None)] and j['diagnosis'][0]['detail'] == '-2 steps'" "two steps behind"
+if [ -z "${MARSATT_SANITIZED:-}" ]; then
+  printf '[control]\nreference_offset_steps = 1\n[simulation]\nfinal_time_s = 4100.0\n' > "$tmp/offset.toml"
+  "$bin" validate "$dir/reference-offset.csv" "$tmp/offset.toml" --json > "$tmp/offset.json" || fail "validate with the offset scenario"
+  [ "$(json "$tmp/offset.json" 'j["verdict"]')" = consistent ] || fail "the offset scenario: $(json "$tmp/offset.json" 'j["verdict"], j["rk4_difference_rad"]')"
+fi
 check gmo-radius "j['explained'] and $d == [('gmo-radius', 20424.29, None)] and j['diagnosis'][0]['detail'] == 'r = 20424.29 km'" "r_GMO = 20424.29 km"
 check no-mrp-switch "j['explained'] and $d == [('no-mrp-switch', None, None)] and j['mrp_set']['convention'] == 'never' and j['mrp_set']['largest_excess'] > 1e-3" "found from the sets"
 # switched beyond |sigma| = 1 + 5e-5 (review item 32.2): runs of samples just beyond 1, each ending

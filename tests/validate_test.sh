@@ -71,6 +71,9 @@ mrp-switch-in-stages [integrator]\nswitch_mrp_in_stages = true
 gains-rounded [control]\ngain_decimals = 4
 segment-handoff [control]\nsegment_handoff_s = 1.0
 mrp-subtraction [control]\nsigma_BR = "subtraction"
+reference-offset [control]\nreference_offset_steps = -1
+gmo-radius [gmo]\nradius_km = 20424.29
+lmo-radius [lmo]\nradius_km = 3796.2
 LIST
 # the variants are scenario options that tasks takes too: from_mu moves Task 1's r_LMO by about
 # 5e-4 km (the spec's figure for the stated rates against sqrt(mu / r^3))

@@ -178,6 +178,12 @@ void SimulationConfig::validate() const {
   require(timing == ControlTiming::sampled || (segment_handoff_s == 0.0 && !sigma_BR_by_subtraction),
           segment_handoff_s > 0.0 ? "segment_handoff_s" : "sigma_BR_by_subtraction",
           "the segment hand-off and sigma_BR by subtraction are slips of sampled control");
+  const double offset_periods = reference_offset_s / control_period_s;
+  require(std::isfinite(reference_offset_s) && std::abs(offset_periods - std::round(offset_periods)) <= 1e-9 &&
+              std::abs(offset_periods) <= 10.0 + 1e-9,
+          "reference_offset_s", "the reference offset must be a whole number of control periods, at most 10");
+  require(timing == ControlTiming::sampled || reference_offset_s == 0.0, "reference_offset_s",
+          "the reference offset is a slip of sampled control");
   require(std::isfinite(geometry.gmo_rate_h_s) && geometry.gmo_rate_h_s > 0.0, "gmo_rate_h_s",
           "finite-difference step must be a finite number > 0");
   rules.validate();
@@ -283,7 +289,8 @@ SimulationResult simulate(const SimulationConfig& cfg, Integrator& integ, Sample
       const State& x = integ.state();
       check_finite(x, t);
       const Mat3 dcm_BN = mrp_to_dcm(x.head<3>());
-      const Reference ref = cfg.geometry.reference(mode, geo);
+      const Reference ref =
+          cfg.geometry.reference(mode, cfg.reference_offset_s == 0.0 ? geo : cfg.geometry.at(t + cfg.reference_offset_s));
       TrackingError e = tracking_error_from_dcm(dcm_BN, x.tail<3>(), ref);
       if (cfg.sigma_BR_by_subtraction) e.sigma_BR = mrp_short(sub_mrp_unguarded(x.head<3>(), dcm_to_mrp(ref.dcm_RN)));
       const Vec3 u = ctl.torque(e);

@@ -25,6 +25,7 @@ enum class Param {
   rk4_step,   // RK4's step dt [s], among the divisors of the control period
   handoff_s,  // the hand-off's lead [s]: their dt and the control period's divisors
   decimals,   // the gains' decimals
+  offset_steps,   // the reference frames' offset in control steps: -2, -1, +1, +2
   lmo_radius_km,  // an orbit's radius [km], near the course's: a late digit off (20424.29 for 20424.2)
   gmo_radius_km,
 };
@@ -67,6 +68,8 @@ const std::vector<SlipKind>& slip_kinds() {
        [](Scenario& s, double h, const std::string&) { s.segment_handoff_s = h; }},
       {"mrp-subtraction", 0, Param::none, [](Scenario& s, double, const std::string&) { s.sigma_BR = "subtraction"; }},
       {"rk4-step", 0, Param::rk4_step, [](Scenario& s, double dt, const std::string&) { s.dt_s = dt; }},
+      {"reference-offset", 0, Param::offset_steps,
+       [](Scenario& s, double n, const std::string&) { s.reference_offset_steps = n; }},
       {"lmo-radius", 0, Param::lmo_radius_km, [](Scenario& s, double r, const std::string&) { s.lmo.radius_km = r; }},
       {"gmo-radius", 0, Param::gmo_radius_km, [](Scenario& s, double r, const std::string&) { s.gmo.radius_km = r; }},
       {"no-mrp-switch", 0, Param::none, [](Scenario& s, double, const std::string&) { s.switch_mrp = false; }},
@@ -116,6 +119,7 @@ std::string Slip::detail() const {
     case Param::decimals: return fmt::format("decimals = {}", p);
     case Param::lmo_radius_km:
     case Param::gmo_radius_km: return fmt::format("r = {:.8g} km", p);
+    case Param::offset_steps: return fmt::format("{:+g} step{}", p, std::abs(p) == 1.0 ? "" : "s");
     default:
       if (roundoff) return fmt::format("dt <= {:.3g} s; every finer step fits as well, below what their data resolves", p);
       return fmt::format("dt = {:.6g} s", p);
@@ -234,6 +238,9 @@ struct Search {
       for (int n = 1; n <= 8; ++n)
         if (std::abs(tc / n - v.dt_s) > 1e-12 * v.dt_s) hs.push_back(tc / n);
       for (double h : hs) best.consider(Slip{name, h, "", false});
+    } else if (param == Param::offset_steps) {
+      // the 1-based-index mistake and its like: one or two control steps either way
+      for (double n : {-2.0, -1.0, 1.0, 2.0}) best.consider(Slip{name, n, "", false});
     } else if (param == Param::lmo_radius_km || param == Param::gmo_radius_km) {
       fit_radius(best, name, param == Param::lmo_radius_km ? base.lmo.radius_km : base.gmo.radius_km);
     } else if (param == Param::decimals) {

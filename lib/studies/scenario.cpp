@@ -97,6 +97,9 @@ std::vector<Section> bind(Scenario& s) {
          "0, or each mode segment started from the state this long before its start (a known slip) [s]", {},
          C::nonnegative},
         {"gain_decimals", &s.gain_decimals, "K and P rounded to this many decimals (a known slip)", {}, C::nonnegative},
+        {"reference_offset_steps", &s.reference_offset_steps,
+         "0, or the reference frames of this many control steps ahead (+) or behind (-): 1-based indexing into "
+         "frames computed beforehand (a known slip; a whole number, at most 10)"},
         {"gmo_dr", &s.gmo_dr,
          "GMO-frame dr: gmo_minus_lmo (the course's) | lmo_minus_gmo (the report's Task 5 sign: a known slip)",
          {"gmo_minus_lmo", "lmo_minus_gmo"}}}},
@@ -253,6 +256,7 @@ std::string key_of_setting(const std::string& setting) {
       {"gmo", "gmo"},
       {"gmo_rate_h_s", "control.gmo_rate_h_s"},
       {"segment_handoff_s", "control.segment_handoff_s"},
+      {"reference_offset_s", "control.reference_offset_steps"},
       {"sigma_BR_by_subtraction", "control.sigma_BR"},
       {"gmo_cone_deg", "control.gmo_cone_deg"},
       {"gains", "control.K"},
@@ -529,6 +533,7 @@ SimulationConfig Scenario::simulation() const {
   c.geometry.gmo_rate_mapped_with_BR = gmo_rate_map == "BRc";
   c.sigma_BR_by_subtraction = sigma_BR == "subtraction";
   c.segment_handoff_s = segment_handoff_s;
+  c.reference_offset_s = reference_offset_steps * control_period_s;
   // each orbit's (or one orbit's) Keplerian rate instead of the stated one
   for (const auto& [which, o] : {std::pair{"lmo", &c.geometry.lmo}, std::pair{"gmo", &c.geometry.gmo}})
     if (orbit_rates == "from_mu" || orbit_rates == std::string("from_mu_") + which)

@@ -139,7 +139,8 @@ class Mission:
         return "gmo" if cos_angle > math.cos(math.radians(35.0)) else "nadir"
 
     def torque(self, mode, t, x):
-        rn, w_rn = self.reference(mode, t)
+        # (a reference offset: the frames of n control steps ahead, as 1-based indexing does)
+        rn, w_rn = self.reference(mode, t + self.a.reference_offset * 1.0)
         bn = mrp_to_dcm(x[:3])
         if self.a.mrp_subtraction:            # the MRP subtraction formula, then the short set
             s1, s2 = x[:3], dcm_to_mrp(rn)
@@ -222,6 +223,7 @@ if __name__ == "__main__":
     p.add_argument("--h", type=float, default=0.1)
     p.add_argument("--dr-reversed", action="store_true")
     p.add_argument("--no-switch", action="store_true")
+    p.add_argument("--reference-offset", type=int, default=0, help="the reference frames of N control steps ahead")
     p.add_argument("--lmo-radius", type=float, help="the LMO radius [km] (3796.19)")
     p.add_argument("--gmo-radius", type=float, help="the GMO radius [km] (20424.2)")
     p.add_argument("--switch-threshold", type=float, default=0.0, help="switch MRP sets beyond |s| = 1 + EPS")

@@ -46,6 +46,10 @@ struct SimulationConfig {
   /// at t - segment_handoff_s, the step lost at each mode change; 0: off, else in (0, period].
   /// (The integrator restarts there: its statistics count from the last mode change.)
   double segment_handoff_s = 0.0;
+  /// The reference frame (and its rate) the control tracks at t taken at t + reference_offset_s:
+  /// whole control periods ahead (+) or behind (-), as 1-based indexing into precomputed frames
+  /// does; the mode is decided at t. 0: off.
+  double reference_offset_s = 0.0;
 
   void validate() const;  ///< throws std::invalid_argument naming the bad setting
   PdGains resolved_gains() const;

@@ -69,7 +69,9 @@ std::vector<Instant> guidance(const SimulationConfig& cfg) {
 
 bool batchable(const SimulationConfig& cfg, const IntegratorConfig& ic) {
   if (widths().empty()) return false;
-  if (cfg.timing != ControlTiming::sampled || cfg.segment_handoff_s != 0.0 || cfg.sigma_BR_by_subtraction) return false;
+  if (cfg.timing != ControlTiming::sampled || cfg.segment_handoff_s != 0.0 || cfg.sigma_BR_by_subtraction ||
+      cfg.reference_offset_s != 0.0)
+    return false;
   if (!(cfg.control_period_s > 0.0) || !(cfg.final_time_s > 0.0) || periods_of(cfg) + 1 > kMaxInstants) return false;
   return (ic.kind == IntegratorKind::rk4 && !ic.rk4.switch_in_stages) || ic.kind == IntegratorKind::erk;
 }

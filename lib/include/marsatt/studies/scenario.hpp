@@ -54,6 +54,7 @@ struct Scenario {
   std::string gmo_rate_map = "BN";                 // BN | BRc (a slip: N components mapped as Rc ones)
   std::string sigma_BR = "dcm";                    // dcm | subtraction (a slip: the unguarded formula)
   double segment_handoff_s = 0.0;                  // > 0: each mode segment starts from that much earlier (a slip)
+  double reference_offset_steps = 0.0;             // the reference frames of this many control steps ahead (a slip)
   std::optional<double> gain_decimals;             // K and P rounded to this many decimals (a slip)
 
   double final_time_s = 6500.0;
