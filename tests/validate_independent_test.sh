@@ -66,13 +66,14 @@ check segment-handoff "j['explained'] and $d == [('segment-handoff', 1.0, None)]
 check rk4-step "j['explained'] and $d == [('rk4-step', 0.5, None)]" "dt = 0.5 s"
 # an orbit radius off in a late digit (issue 32.5), the stated rates kept: found with its value
 check lmo-radius "j['explained'] and $d == [('lmo-radius', 3796.2, None)] and j['diagnosis'][0]['detail'] == 'r = 3796.2 km'" "r_LMO = 3796.2 km"
-# the reference frames of one control step ahead (1-based indexing) and two behind (issue 32.3),
+# the reference frames of one control step ahead (1-based indexing) and two behind (issue 32.3;
+# their files run to 2500 s: the offset acts from the first nadir interval, 1918 s),
 # 9.3e-4 rad from the mission: found with the offset; and given as the scenario they solved
 # (control.reference_offset_steps = 1), their data is marsatt's run of it: consistent
 check reference-offset "j['explained'] and $d == [('reference-offset', 1, None)] and j['diagnosis'][0]['detail'] == '+1 step'" "one step ahead"
 check reference-behind "j['explained'] and $d == [('reference-offset', -2, None)] and j['diagnosis'][0]['detail'] == '-2 steps'" "two steps behind"
 if [ -z "${MARSATT_SANITIZED:-}" ]; then
-  printf '[control]\nreference_offset_steps = 1\n[simulation]\nfinal_time_s = 4100.0\n' > "$tmp/offset.toml"
+  printf '[control]\nreference_offset_steps = 1\n[simulation]\nfinal_time_s = 2500.0\n' > "$tmp/offset.toml"
   "$bin" validate "$dir/reference-offset.csv" "$tmp/offset.toml" --json > "$tmp/offset.json" || fail "validate with the offset scenario"
   [ "$(json "$tmp/offset.json" 'j["verdict"]')" = consistent ] || fail "the offset scenario: $(json "$tmp/offset.json" 'j["verdict"], j["rk4_difference_rad"]')"
 fi

@@ -41,11 +41,13 @@ json "$tmp/mine12.json" 'j["max_rate_error_rad_s"] < 1e-9' | grep -q True || fai
 fi
 
 if want variants; then
-# 2. each variant's own output is diagnosed as that variant (under the sanitizers: one of each
-# kind of fit, a finite difference, a step, decimals, a hand-off, stagewise, the MRP sets, over
-# the first 3300 s: sun, nadir and the start of the GMO interval)
+# 2. each variant's own output is diagnosed as that variant, over the first 4100 s (sun, nadir, the
+# GMO interval and the start of the second nadir one: every mode and each kind of mode change,
+# where each slip acts; two thirds of the mission's cost). Under the sanitizers: one of each kind
+# of fit, a finite difference, a step, decimals, a hand-off, stagewise, the MRP sets, over the
+# first 3300 s: sun, nadir and the start of the GMO interval.
 sanitized_subset="mu-rates gmo-backward-fd rk4-step gains-rounded segment-handoff stagewise-control no-mrp-switch"
-span="" samples=6501
+span='\n[simulation]\nfinal_time_s = 4100.0' samples=4101
 if [ -n "${MARSATT_SANITIZED:-}" ]; then span='\n[simulation]\nfinal_time_s = 3300.0' samples=3301; fi
 printf "%b\n" "$span" > "$tmp/span.toml"
 while read -r name toml; do

@@ -20,6 +20,7 @@ LMO = dict(r=3796.19, rate=0.000884797, raan=20.0, inc=30.0, th0=60.0)
 GMO = dict(r=20424.2, rate=0.0000709003, raan=0.0, inc=0.0, th0=250.0)
 INERTIA = np.diag([10.0, 5.0, 7.5])
 INV_INERTIA = np.linalg.inv(INERTIA)
+EYE = np.eye(3)
 N3 = np.array([0.0, 0.0, 1.0])
 RS_N = np.array([[-1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0]])
 
@@ -46,6 +47,10 @@ class Orbit:
     def rv(self, t):
         hn = self.hn(t)
         return self.r * hn[0], self.r * self.rate * hn[1]
+
+
+def cross(a, b):  # a x b, written out (numpy.cross costs 60 % of f on 3-vectors)
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
 def tilde(v):
@@ -93,8 +98,8 @@ class Mission:
         r_g, _ = self.gmo.rv(t)
         dr = (r_l - r_g) if self.a.dr_reversed else (r_g - r_l)
         r1 = -dr / np.linalg.norm(dr)
-        r2 = np.cross(dr, N3) / np.linalg.norm(np.cross(dr, N3))
-        return np.array([r1, r2, np.cross(r1, r2)])
+        r2 = cross(dr, N3) / np.linalg.norm(cross(dr, N3))
+        return np.array([r1, r2, cross(r1, r2)])
 
     def reference(self, mode, t):
         if mode == "sun":
@@ -109,7 +114,7 @@ class Mission:
             dr, dv = r_g - r_l, v_g - v_l
             if self.a.dr_reversed:
                 dr, dv = -dr, -dv
-            w = np.cross(dr, dv) / (dr @ dr) + (np.cross(dv, N3) @ c[2]) / np.linalg.norm(np.cross(dr, N3)) * c[0]
+            w = cross(dr, dv) / (dr @ dr) + (cross(dv, N3) @ c[2]) / np.linalg.norm(cross(dr, N3)) * c[0]
             return c, w
         h = self.a.h
         if self.a.gmo_fd == "forward":
@@ -144,7 +149,7 @@ class Mission:
         bn = mrp_to_dcm(x[:3])
         if self.a.mrp_subtraction:            # the MRP subtraction formula, then the short set
             s1, s2 = x[:3], dcm_to_mrp(rn)
-            s_br = ((1 - s2 @ s2) * s1 - (1 - s1 @ s1) * s2 + 2 * np.cross(s1, s2)) / (1 + (s1 @ s1) * (s2 @ s2) + 2 * s1 @ s2)
+            s_br = ((1 - s2 @ s2) * s1 - (1 - s1 @ s1) * s2 + 2 * cross(s1, s2)) / (1 + (s1 @ s1) * (s2 @ s2) + 2 * s1 @ s2)
             if s_br @ s_br > 1:
                 s_br = -s_br / (s_br @ s_br)
         else:
@@ -158,8 +163,8 @@ class Mission:
     @staticmethod
     def f(x, u):
         s, w = x[:3], x[3:]
-        b = (1 - s @ s) * np.eye(3) + 2 * tilde(s) + 2 * np.outer(s, s)
-        return np.concatenate([0.25 * b @ w, INV_INERTIA @ (-np.cross(w, INERTIA @ w) + u)])
+        b = (1 - s @ s) * EYE + 2 * tilde(s) + 2 * np.outer(s, s)
+        return np.concatenate([0.25 * b @ w, INV_INERTIA @ (-cross(w, INERTIA @ w) + u)])
 
     def switch(self, s):
         # (a threshold eps: switched beyond |s| = 1 + eps, as real code writes it)

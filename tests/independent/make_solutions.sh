@@ -43,11 +43,11 @@ segment-handoff --final 4100 --segment-handoff
 mrp-subtraction --final 4100 --mrp-subtraction
 upper-reading --final 4100 --gmo-fd forward --h 0.01 --reading upper
 shadow-after-crossing --final 4100 --record-before-switch
-mrp-threshold --final 4100 --switch-threshold 5e-5
+mrp-threshold --final 2000 --switch-threshold 5e-5
 lmo-radius --final 4100 --lmo-radius 3796.2
 gmo-radius --final 4100 --gmo-radius 20424.29
-reference-offset --final 4100 --reference-offset 1
-reference-behind --final 4100 --reference-offset -2
+reference-offset --final 2500 --reference-offset 1
+reference-behind --final 2500 --reference-offset -2
 two-frame-fd --final 4100 --rate-frame --gmo-fd forward --h 1.0
 two-step-fd --final 4100 --dt 0.5 --gmo-fd backward --h 0.1 --reading upper
 three-frame-fd-mu --final 4100 --rate-frame --gmo-fd forward --h 1.0 --mu-rate-lmo
