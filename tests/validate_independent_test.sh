@@ -110,6 +110,40 @@ assert max(float(r["diagnosis_residual_rad"]) for r in rows) == j["residual_rad"
 assert j["residual_rad"] <= j["tolerance_rad"]
 PY
 
+# One slip hides another (issue 32.6): mu-rates' solution with sigma_BN_3's sign flipped over most
+# of the GMO interval (3100-4000 s), a difference no known slip makes and the largest there is.
+# mu-rates explains the nadir intervals on their own and is kept for them (by the overall maximum
+# alone it was rejected); the GMO interval stays unexplained. By the definitions, from the
+# per-sample CSV: a lone slip explains the intervals whose difference from RK4 is beyond the
+# tolerance and whose residual after it is within; the unexplained ones hold a residual beyond.
+if [ -z "${MARSATT_SANITIZED:-}" ]; then
+  awk -F, 'BEGIN { OFS = "," } NR > 1 && $1 >= 3100 && $1 < 4000 { $4 = -$4 } { print }' "$dir/mu-rates.csv" > "$tmp/hidden.csv"
+  "$bin" validate "$tmp/hidden.csv" "$tmp/span.toml" --json --out "$tmp/hidden.per.csv" > "$tmp/hidden.json" || fail "validate hidden"
+  "$bin" validate "$tmp/hidden.csv" "$tmp/span.toml" > "$tmp/hidden.txt" || fail "validate hidden (text)"
+  python3 - "$tmp/hidden.json" "$tmp/hidden.per.csv" <<'PY' || fail "a hidden slip: $(json "$tmp/hidden.json" 'j["diagnosis"], j["unexplained_intervals"]')"
+import csv, json, sys
+j = json.load(open(sys.argv[1]))
+rows = list(csv.DictReader(open(sys.argv[2])))
+tol, iv = j["tolerance_rad"], j["intervals"]
+def members(k):
+    last = k == len(iv) - 1
+    return [r for r in rows if iv[k]["t0"] <= float(r["t"]) < iv[k]["t1"] or (last and float(r["t"]) == iv[k]["t1"])]
+held = [k for k in range(len(iv)) if members(k)]
+rk4 = {k: max(float(r["rk4_difference_rad"]) for r in members(k)) for k in held}
+left = {k: max(float(r["diagnosis_residual_rad"]) for r in members(k)) for k in held}
+explains = [k + 1 for k in held if rk4[k] > tol and left[k] <= tol]
+unexplained = [k + 1 for k in held if left[k] > tol]
+d = j["diagnosis"]
+assert [x["variant"] for x in d] == ["mu-rates"] and not j["explained"], d
+assert d[0]["explains_intervals"] == explains == [2, 4], (d[0]["explains_intervals"], explains)
+assert j["unexplained_intervals"] == unexplained == [3], (j["unexplained_intervals"], unexplained)
+PY
+  grep -q "^    by interval: mu-rates explains intervals 2, 4; unexplained: interval 3$" "$tmp/hidden.txt" ||
+    fail "a hidden slip, text: $(grep 'by interval' "$tmp/hidden.txt")"
+  # a consistent run has no unexplained intervals to report (null)
+  check correct "j['unexplained_intervals'] is None" "a consistent run's unexplained_intervals"
+fi
+
 fi
 
 if want formats; then

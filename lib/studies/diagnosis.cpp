@@ -145,6 +145,7 @@ namespace {
 // sample counts, so one slip's parameter is not bent to offset another slip's worst sample).
 struct Score {
   double max = kInf, rms = kInf;
+  std::vector<double> by_interval;  // the largest in each mode interval (infinite: cannot run)
 };
 
 // A parameter near a round number is usually that number (h = 0.1 s, not 0.10004 s): the
@@ -172,16 +173,40 @@ struct Search {
   const Scenario& base;
   const Trajectory& theirs;
 
+  // The mode interval of each of their samples (v.intervals, from the truth's timeline).
+  std::vector<std::size_t> interval_of_sample() const {
+    std::vector<std::size_t> at(theirs.t.size(), 0);
+    for (std::size_t i = 0, k = 0; i < theirs.t.size(); ++i) {
+      while (k + 1 < v.intervals.size() && theirs.t[i] >= v.intervals[k + 1].t0) ++k;
+      at[i] = k;
+    }
+    return at;
+  }
+  std::vector<double> by_interval(const std::vector<double>& d) const {
+    std::vector<double> m(v.intervals.size(), 0.0);
+    for (std::size_t i = 0; i < d.size(); ++i) m[interval[i]] = std::max(m[interval[i]], d[i]);
+    return m;
+  }
+  const std::vector<std::size_t> interval = interval_of_sample();
+
   // Their data against RK4 at dt with these slips.
   Score score(const std::vector<Slip>& slips) const {
     try {
       const std::vector<double> d = attitude_errors(theirs.sigma_BN, run_at(with_slips(base, slips), theirs.t).x);
       double sq = 0.0;
       for (double x : d) sq += x * x;
-      return {max_of(d), std::sqrt(sq / static_cast<double>(std::max<std::size_t>(d.size(), 1)))};
+      return {max_of(d), std::sqrt(sq / static_cast<double>(std::max<std::size_t>(d.size(), 1))), by_interval(d)};
     } catch (const std::exception&) {  // a combination that cannot run explains nothing
-      return {};
+      return {kInf, kInf, std::vector<double>(v.intervals.size(), kInf)};
     }
+  }
+
+  // The intervals a score leaves beyond the tolerance (and holding samples).
+  std::vector<std::size_t> beyond(const std::vector<double>& by) const {
+    std::vector<std::size_t> out;
+    for (std::size_t k = 0; k < by.size(); ++k)
+      if (v.intervals[k].samples > 0 && !(by[k] <= v.tolerance_rad)) out.push_back(k);
+    return out;
   }
   double residual(const std::vector<Slip>& slips) const { return score(slips).max; }
 
@@ -195,7 +220,7 @@ struct Search {
       std::vector<Slip> all = others;
       all.push_back(s);
       const Score sc = search.score(all);
-      if (sc.rms < rms) rms = sc.rms, out.max_error_rad = sc.max, out.fit = s;
+      if (sc.rms < rms) rms = sc.rms, out.max_error_rad = sc.max, out.fit = s, out.interval_max_rad = sc.by_interval;
       return sc.rms;
     }
     void consider_round(const Slip& s) {  // s's parameter rounded to 1, 2, 3 digits
@@ -409,7 +434,8 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
   std::vector<Slip> found;
   // A run that never switches MRP sets is found from the sets, not from the attitudes.
   if (v.mrp_set.convention == "never" && scenario.switch_mrp) found.push_back(Slip{"no-mrp-switch", std::nullopt, "", false});
-  double left = found.empty() ? v.rk4_difference_rad : search.residual(found);
+  Score now = found.empty() ? Score{v.rk4_difference_rad, 0.0, search.by_interval(v.rk4_difference)} : search.score(found);
+  double left = now.max;
   for (int round = 0; round < 5 && left > v.tolerance_rad; ++round) {
     // Each slip not yet found, on top of those found, on its own thread (pure runs).
     std::vector<std::future<Variant>> jobs;
@@ -426,28 +452,65 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
     if (scores.empty()) break;
     const Variant best = *std::min_element(scores.begin(), scores.end(),
                                            [](const Variant& a, const Variant& b) { return a.max_error_rad < b.max_error_rad; });
-    // A slip is kept when it cuts what is left by a tenth or more; whether each is needed is
-    // checked at the end.
-    if (!(best.max_error_rad <= 0.9 * left)) break;
-    found.push_back(best.fit);
+    // A slip is kept when it cuts what is left by a tenth or more, or (issue 32.6: one slip hides
+    // another, which holds the maximum elsewhere) when it explains mode intervals on its own: it
+    // brings the most intervals from beyond the tolerance to within it, and no interval's
+    // difference grows by more than a tenth. Whether each is needed is checked at the end.
+    const Variant* keep = best.max_error_rad <= 0.9 * left ? &best : nullptr;
+    if (keep == nullptr) {
+      std::size_t most = 0;
+      for (const Variant& c : scores) {
+        if (c.interval_max_rad.size() != now.by_interval.size()) continue;
+        std::size_t explains = 0;
+        bool grows = false;
+        for (std::size_t k = 0; k < now.by_interval.size(); ++k) {
+          if (v.intervals[k].samples == 0) continue;
+          explains += now.by_interval[k] > v.tolerance_rad && c.interval_max_rad[k] <= v.tolerance_rad;
+          grows = grows || !(c.interval_max_rad[k] <= 1.1 * std::max(now.by_interval[k], v.tolerance_rad));
+        }
+        if (!grows && explains > most) most = explains, keep = &c;
+      }
+    }
+    if (keep == nullptr) break;
+    found.push_back(keep->fit);
     // The parameters refitted together: each slip's with the others fixed, a finite
     // difference's with its reading of [omega~] (one fitted while another slip was unknown
     // has taken up some of its effect).
     search.refit_together(found);
-    left = search.residual(found);
+    now = search.score(found);
+    left = now.max;
   }
-  // Each slip must be needed: without it (the others as fitted) what is left at least doubles.
-  // (no-mrp-switch stands: it was found from the sets, where the attitudes may agree.)
+  // Each slip must be needed: without it (the others as fitted) what is left at least doubles,
+  // or some interval it explains goes beyond the tolerance again. (no-mrp-switch stands: it was
+  // found from the sets, where the attitudes may agree.)
   for (std::size_t k = found.size(); k-- > 0;) {
     if (found.size() == 1) break;
     if (found[k].variant == "no-mrp-switch") continue;
     std::vector<Slip> others = without(found, k);
-    const double left_without = search.residual(others);
-    if (left_without < 2.0 * std::max(left, v.tolerance_rad)) {
+    const Score without_it = search.score(others);
+    bool explains = false;
+    for (std::size_t i = 0; i < now.by_interval.size() && i < without_it.by_interval.size(); ++i)
+      explains = explains || (v.intervals[i].samples > 0 && now.by_interval[i] <= v.tolerance_rad &&
+                              without_it.by_interval[i] > v.tolerance_rad);
+    if (without_it.max < 2.0 * std::max(left, v.tolerance_rad) && !explains) {
       found = std::move(others);
-      left = std::min(left, left_without);
+      if (without_it.max < left) now = without_it, left = without_it.max;
     }
   }
+  // The intervals each slip explains, and those that stay unexplained.
+  for (std::size_t k = 0; k < found.size() && found.size() > 1; ++k) {
+    const Score without_it = search.score(without(found, k));
+    for (std::size_t i = 0; i < now.by_interval.size(); ++i)
+      if (v.intervals[i].samples > 0 && now.by_interval[i] <= v.tolerance_rad && without_it.by_interval[i] > v.tolerance_rad)
+        found[k].explains.push_back(i);
+  }
+  if (found.size() == 1)  // alone, it explains what it brings within the tolerance
+    for (std::size_t i = 0; i < now.by_interval.size(); ++i) {
+      const double before = search.by_interval(v.rk4_difference)[i];
+      if (v.intervals[i].samples > 0 && now.by_interval[i] <= v.tolerance_rad && before > v.tolerance_rad)
+        found[0].explains.push_back(i);
+    }
+  v.unexplained_intervals = search.beyond(found.empty() ? search.by_interval(v.rk4_difference) : now.by_interval);
   // A central difference at h <= 1e-3 s moves sigma by its roundoff (eps / h; its truncation
   // error, h^2, is far below): named so, its reading meaningless there.
   std::vector<Slip> rerun = found;

@@ -15,6 +15,19 @@ namespace {
 
 std::string g(double v) { return fmt::format("{:.2g}", v); }
 
+// Interval indices (from 0) as the report numbers them (from 1): "1, 2, 4".
+std::string numbered(const std::vector<std::size_t>& ks) {
+  std::string o;
+  for (std::size_t k : ks) o += (o.empty() ? "" : ", ") + std::to_string(k + 1);
+  return o;
+}
+
+nlohmann::ordered_json numbered_json(const std::vector<std::size_t>& ks) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (std::size_t k : ks) a.push_back(k + 1);
+  return a;
+}
+
 }  // namespace
 
 std::string Validation::resolution_words() const {
@@ -112,10 +125,12 @@ std::string validation_json(const Validation& v) {
     if (!s.reading.empty() && s.reading != "antisymmetric") d["reading"] = s.reading;
     if (s.roundoff) d["roundoff"] = true;
     d["detail"] = s.detail();
+    d["explains_intervals"] = numbered_json(s.explains);
     j["diagnosis"].push_back(d);
   }
   j["residual_rad"] = v.verdict == "modelling" ? nlohmann::ordered_json(v.residual_rad) : nullptr;
   j["explained"] = v.explained;
+  j["unexplained_intervals"] = v.verdict == "modelling" ? numbered_json(v.unexplained_intervals) : nlohmann::ordered_json(nullptr);
   j["best_variant"] = v.best_variant ? nlohmann::ordered_json(*v.best_variant) : nullptr;
   j["variants"] = nlohmann::ordered_json::object();
   j["variant_parameters"] = nlohmann::ordered_json::object();
@@ -183,6 +198,16 @@ std::string validation_text(const Validation& v, const Trajectory& theirs) {
         o += fmt::format("    {:<20} {:>10.3g} rad{}\n", x.name, x.max_error_rad, x.fit.detail().empty() ? "" : "  (" + x.fit.detail() + ")");
     }
     o += "  " + v.diagnosis_text() + "\n";
+    // interval by interval: what each slip explains on its own, what none does (issue 32.6)
+    std::string by;
+    for (const Slip& s : v.diagnosis)
+      if (!s.explains.empty())
+        by += fmt::format("{}{} explains {} {}", by.empty() ? "" : "; ", s.variant, s.explains.size() == 1 ? "interval" : "intervals",
+                          numbered(s.explains));
+    if (!v.diagnosis.empty() && !v.unexplained_intervals.empty())
+      by += fmt::format("{}unexplained: {} {}", by.empty() ? "" : "; ", v.unexplained_intervals.size() == 1 ? "interval" : "intervals",
+                        numbered(v.unexplained_intervals));
+    if (!by.empty()) o += "    by interval: " + by + "\n";
   }
   return o;
 }
