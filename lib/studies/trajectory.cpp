@@ -78,9 +78,6 @@ double last_digit(const std::string& text) {
   return std::pow(10.0, exponent - decimals);
 }
 
-// A sample's time, checked (inside the run, after the previous one) and appended: the file's and
-// the arrays' one check. name: how the time is named ("file:7: t", "t[6]"); previous: how the
-// previous time is ("the previous sample's ", "t[5] = ").
 // The spacing of float32 values at x (0 when x is not one): an ulp of single precision.
 double float32_ulp(double x) {
   const auto f = static_cast<float>(x);
@@ -122,6 +119,9 @@ void read_precision(Trajectory& tr, const std::vector<Vec3>& omega_as_given, dou
   }
 }
 
+// A sample's time, checked (inside the run, after the previous one) and appended: the file's and
+// the arrays' one check. name: how the time is named ("file:7: t", "t[6]"); previous: how the
+// previous time is ("the previous sample's ", "t[5] = ").
 void add_time(Trajectory& tr, double t, double tf, const std::string& name, const std::string& previous) {
   if (t < -1e-9 || t > tf * (1.0 + 1e-12) + 1e-9)
     throw InputError(fmt::format("{} = {} s is outside the run (0 to {} s)", name, t, tf));
