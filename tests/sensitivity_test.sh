@@ -170,6 +170,9 @@ expect_error "splitting, continuous control" "splitting takes sampled control on
 printf '[control]\nreference_offset_steps = 1\n' > "$tmp/offset.toml"
 expect_error "a reference offset" "control.reference_offset_steps: sensitivities are not taken through validate's slips" \
   sensitivity "$tmp/offset.toml"
+printf '[control]\ntiming = "stagewise"\nstage_mode = "stage"\n' > "$tmp/per_stage.toml"
+expect_error "the mode per stage" "control.stage_mode: sensitivities are not taken through validate's slips" \
+  sensitivity "$tmp/per_stage.toml"
 # a run that cannot be differentiated where it goes: exit 1 (a failed run), with its one line
 expect_rc=1 expect_error "cvode, continuous control, past 180 degrees" "the tracking error passes 180 degrees at t = 4379" \
   sensitivity --integrator cvode --control continuous

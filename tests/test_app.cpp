@@ -246,6 +246,7 @@ std::map<std::string, double> fields(const Scenario& s) {
   f["sigma_BR_by_subtraction"] = c.sigma_BR_by_subtraction ? 1.0 : 0.0;
   f["segment_handoff"] = c.segment_handoff_s;
   f["reference_offset"] = c.reference_offset_s;
+  f["mode_per_stage"] = c.mode_per_stage ? 1.0 : 0.0;
   f["final_time"] = c.final_time_s;
   f["output_interval"] = c.output_interval_s;
   f["kind"] = static_cast<double>(i.kind);
@@ -331,6 +332,8 @@ TEST_CASE("every scenario key changes exactly its own fields", "[app][scenario]"
       {"[control]\nsegment_handoff_s = 0.5", {{"segment_handoff", 0.5}}},
       // whole control periods: -2 steps of the course's 1 s
       {"[control]\nreference_offset_steps = -2", {{"reference_offset", -2.0}}},
+      {"[control]\ntiming = \"stagewise\"\nstage_mode = \"stage\"",
+       {{"timing", static_cast<double>(ControlTiming::continuous)}, {"mode_per_stage", 1.0}}},
       // K = P^2 / 5 with P = 2 * 10 / 120 (max decay 120 s on I = 10, critical damping on I = 5)
       {"[control]\ngain_decimals = 5", {{"K", 0.00556}, {"P", 0.16667}}},
       {"[integrator]\nswitch_mrp_in_stages = true", {{"rk4.switch_in_stages", 1.0}}},

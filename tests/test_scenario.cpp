@@ -151,7 +151,7 @@ TEST_CASE("characters beyond ASCII: in strings and comments they load, elsewhere
 TEST_CASE("each known slip makes its own scenario and prints its parameter", "[validate]") {
   std::vector<std::string> names = studies::variant_names();
   names.push_back("no-mrp-switch");  // found from the MRP sets, not searched
-  CHECK(names.size() == 18);
+  CHECK(names.size() == 19);
   std::set<std::string> made;
   const std::string course = studies::dump_scenario(studies::Scenario{});
   for (const std::string& name : names) {

@@ -44,7 +44,7 @@ d='[(x["variant"], x["parameter"], x.get("reading")) for x in j["diagnosis"]]'
 near='lambda a, b: a is not None and abs(a / b - 1) < 0.01'
 
 if want slips; then
-for name in correct mu-rates stagewise-control gmo-backward-fd gmo-forward-fd gmo-central-fd gmo-dr-reversed no-mrp-switch rk4-step \
+for name in correct mu-rates stagewise-control stagewise-mode-per-stage gmo-backward-fd gmo-forward-fd gmo-central-fd gmo-dr-reversed no-mrp-switch rk4-step \
   mu-rate-lmo mu-rate-gmo rate-frame mrp-switch-in-stages gains-rounded segment-handoff mrp-subtraction; do
   if [ -n "${MARSATT_SANITIZED:-}" ] && [[ " $subset " != *" $name "* ]]; then continue; fi
   [ -s "$dir/$name.csv" ] || { fail "independent $name: no solution"; continue; }
@@ -55,7 +55,9 @@ for name in correct mu-rates stagewise-control gmo-backward-fd gmo-forward-fd gm
   [ "$got" = "$want" ] || fail "independent $name diagnosed as '$got'"
 done
 
-for name in mu-rates stagewise-control gmo-dr-reversed rate-frame mrp-switch-in-stages mrp-subtraction mu-rate-lmo mu-rate-gmo; do
+# (stagewise control both ways: the mode held over each step, marsatt's, and decided from each
+# stage's time, as code with the control inside f(t, x) does: 0.016 rad apart after 1918 s)
+for name in mu-rates stagewise-control stagewise-mode-per-stage gmo-dr-reversed rate-frame mrp-switch-in-stages mrp-subtraction mu-rate-lmo mu-rate-gmo; do
   check "$name" "j['explained'] and $d == [('$name', None, None)]" "not explained by $name alone"
 done
 check gmo-backward-fd "j['explained'] and ($near)(j['diagnosis'][0]['parameter'], 0.1) and j['diagnosis'][0]['reading'] == 'vee'" "h = 0.1 s, vee"
@@ -155,10 +157,11 @@ check shadow-after-crossing "j['verdict'] == 'consistent' and j['mrp_set']['conv
 formats="savetxt-header savetxt-default tab writematrix semicolon excel"
 # pandas' formats when the solutions' Python had pandas (scripts/dev installs it)
 if [ -s "$dir/format-pandas.csv" ]; then formats="$formats pandas pandas-index"; else echo "note: no pandas formats"; fi
+# (and in the short set to their resolution: a sample a printed digit beyond 1 is no other set)
 for f in $formats; do
-  check "format-$f" "j['verdict'] == 'consistent'" "not read as the correct solution"
+  check "format-$f" "j['verdict'] == 'consistent' and j['mrp_set']['convention'] == 'short'" "not read as the correct solution"
 done
-check format-dlmwrite "j['verdict'] == 'inconclusive' and j['digits_rad'] >= j['truncation_error_rad']" "5 digits: not inconclusive"
+check format-dlmwrite "j['verdict'] == 'inconclusive' and j['digits_rad'] >= j['truncation_error_rad'] and j['mrp_set']['convention'] == 'short'" "5 digits: not inconclusive"
 
 # samples between the control updates: their RK4 at dt = 0.25 s, written after every step
 "$bin" validate "$dir/quarter.csv" --dt 0.25 --json > "$tmp/i-quarter.json" || fail "validate off-grid samples"

@@ -60,6 +60,7 @@ while read -r name toml; do
 done <<'LIST'
 mu-rates [planet]\norbit_rates = "from_mu"
 stagewise-control [control]\ntiming = "stagewise"
+stagewise-mode-per-stage [control]\ntiming = "stagewise"\nstage_mode = "stage"
 gmo-backward-fd [control]\ngmo_rate = "backward"\ngmo_rate_h_s = 0.01
 gmo-forward-fd [control]\ngmo_rate = "forward"\ngmo_rate_h_s = 0.1
 gmo-central-fd [control]\ngmo_rate = "central"\ngmo_rate_h_s = 1.0

@@ -183,10 +183,11 @@ void check_sensitivity_supported(const SimulationConfig& cfg, const IntegratorCo
   if (cfg.timing != ControlTiming::sampled && ic.kind == IntegratorKind::splitting)
     throw InvalidSetting("control.timing", "sensitivities through splitting take sampled control (rk4, erk and cvode "
                                            "take continuous control too)");
-  if (cfg.sigma_BR_by_subtraction || cfg.segment_handoff_s > 0.0 || cfg.reference_offset_s != 0.0)
-    throw InvalidSetting(cfg.sigma_BR_by_subtraction   ? "control.sigma_BR"
-                         : cfg.segment_handoff_s > 0.0 ? "control.segment_handoff_s"
-                                                       : "control.reference_offset_steps",
+  if (cfg.sigma_BR_by_subtraction || cfg.segment_handoff_s > 0.0 || cfg.reference_offset_s != 0.0 || cfg.mode_per_stage)
+    throw InvalidSetting(cfg.sigma_BR_by_subtraction       ? "control.sigma_BR"
+                         : cfg.segment_handoff_s > 0.0     ? "control.segment_handoff_s"
+                         : cfg.reference_offset_s != 0.0   ? "control.reference_offset_steps"
+                                                           : "control.stage_mode",
                          "sensitivities are not taken through validate's slips");
 }
 

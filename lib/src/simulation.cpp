@@ -46,7 +46,11 @@ class ContinuousPd final : public ContinuousLaw {
   ContinuousPd(const Controller& c, std::vector<ModeSwitch>& log) : c_(c), log_(log) {}
 
   Vec3 torque(double t, const State& x) const override {
-    return c_.torque(branch_error(reference(c_.cfg.geometry.at(t)), x, nullptr));
+    const MissionGeometry::At geo = c_.cfg.geometry.at(t);
+    if (c_.cfg.mode_per_stage)  // the mode of this stage's time, sigma_B/R in the short set
+      return c_.torque(tracking_error_from_dcm(mrp_to_dcm(x.head<3>()), x.tail<3>(),
+                                               c_.cfg.geometry.reference(c_.mode_at(geo), geo)));
+    return c_.torque(branch_error(reference(geo), x, nullptr));
   }
   int num_events() const override { return 3; }
   void event_functions(double t, const State& x, double* g) const override {
@@ -184,6 +188,8 @@ void SimulationConfig::validate() const {
           "reference_offset_s", "the reference offset must be a whole number of control periods, at most 10");
   require(timing == ControlTiming::sampled || reference_offset_s == 0.0, "reference_offset_s",
           "the reference offset is a slip of sampled control");
+  require(timing == ControlTiming::continuous || !mode_per_stage, "mode_per_stage",
+          "the mode per stage is a slip of stagewise control");
   require(std::isfinite(geometry.gmo_rate_h_s) && geometry.gmo_rate_h_s > 0.0, "gmo_rate_h_s",
           "finite-difference step must be a finite number > 0");
   rules.validate();

@@ -34,7 +34,7 @@ enum class Param {
 // that cannot stand together (0: none), its parameter, and the scenario it makes from the course's.
 struct SlipKind {
   const char* name;
-  int group;  // 1: one finite difference of the GMO frame; 2: one set of orbit rates
+  int group;  // 1: one finite difference of the GMO frame; 2: one set of orbit rates; 3: one stagewise control
   Param param;
   void (*apply)(Scenario& s, double parameter, const std::string& reading);
 };
@@ -52,7 +52,9 @@ const std::vector<SlipKind>& slip_kinds() {
       {"mu-rates", 2, Param::none, [](Scenario& s, double, const std::string&) { s.orbit_rates = "from_mu"; }},
       {"mu-rate-lmo", 2, Param::none, [](Scenario& s, double, const std::string&) { s.orbit_rates = "from_mu_lmo"; }},
       {"mu-rate-gmo", 2, Param::none, [](Scenario& s, double, const std::string&) { s.orbit_rates = "from_mu_gmo"; }},
-      {"stagewise-control", 0, Param::none, [](Scenario& s, double, const std::string&) { s.timing = "stagewise"; }},
+      {"stagewise-control", 3, Param::none, [](Scenario& s, double, const std::string&) { s.timing = "stagewise"; }},
+      {"stagewise-mode-per-stage", 3, Param::none,
+       [](Scenario& s, double, const std::string&) { s.timing = "stagewise", s.stage_mode = "stage"; }},
       {"gmo-backward-fd", 1, Param::fd_h,
        [](Scenario& s, double h, const std::string& r) { finite_difference(s, "backward", h, r); }},
       {"gmo-forward-fd", 1, Param::fd_h,
@@ -235,7 +237,7 @@ struct Search {
   // Fits `name` on top of `others`, its parameter searched in full: a finite difference's h over
   // eight decades (read by the antisymmetric part), a step, a hand-off, decimals.
   Variant fit(const std::string& name, const std::vector<Slip>& others) const {
-    Best best{*this, others, Variant{name, kInf, Slip{name, std::nullopt, "", false}}};
+    Best best{*this, others, Variant{name, kInf, Slip{name, std::nullopt, "", false}, {}}};
     const Param param = kind(name).param;
     if (param == Param::fd_h) {
       auto at = [&](double x) { return best.consider(Slip{name, std::pow(10.0, x), "", false}); };
@@ -281,7 +283,7 @@ struct Search {
 
   // Refits a found slip near its parameter, the others fixed (cheaper than fit).
   Variant refit(const Slip& slip, const std::vector<Slip>& others, int iterations = 14) const {
-    Best best{*this, others, Variant{slip.variant, kInf, slip}};
+    Best best{*this, others, Variant{slip.variant, kInf, slip, {}}};
     best.consider(slip);
     if (!slip.parameter || best.rms == 0.0) return best.out;  // (their data to the bit: nothing to refit)
     const double p = *slip.parameter;
@@ -498,17 +500,18 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
     }
   }
   // The intervals each slip explains, and those that stay unexplained.
+  v.explains.assign(found.size(), {});
   for (std::size_t k = 0; k < found.size() && found.size() > 1; ++k) {
     const Score without_it = search.score(without(found, k));
     for (std::size_t i = 0; i < now.by_interval.size(); ++i)
       if (v.intervals[i].samples > 0 && now.by_interval[i] <= v.tolerance_rad && without_it.by_interval[i] > v.tolerance_rad)
-        found[k].explains.push_back(i);
+        v.explains[k].push_back(i);
   }
   if (found.size() == 1)  // alone, it explains what it brings within the tolerance
     for (std::size_t i = 0; i < now.by_interval.size(); ++i) {
       const double before = search.by_interval(v.rk4_difference)[i];
       if (v.intervals[i].samples > 0 && now.by_interval[i] <= v.tolerance_rad && before > v.tolerance_rad)
-        found[0].explains.push_back(i);
+        v.explains[0].push_back(i);
     }
   v.unexplained_intervals = search.beyond(found.empty() ? search.by_interval(v.rk4_difference) : now.by_interval);
   // A central difference at h <= 1e-3 s moves sigma by its roundoff (eps / h; its truncation
@@ -554,6 +557,7 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
     if (best_gap <= std::log(3.0)) found.push_back(Slip{"gmo-central-fd", best_h, "", true});
   }
   v.diagnosis = found;
+  v.explains.resize(found.size());  // (a central difference named for its roundoff explains none)
   v.residual_rad = left;
   v.explained = !found.empty() && left <= v.tolerance_rad;
   if (!found.empty()) {

@@ -70,6 +70,10 @@ std::vector<Section> bind(Scenario& s) {
          "sampled (zero-order hold) | continuous (u inside the RHS, events located; cvode, arkode) | stagewise (u "
          "recomputed at every stage of a fixed-step integrator: a known slip)",
          {"sampled", "continuous", "stagewise"}},
+        {"stage_mode", &s.stage_mode,
+         "stagewise control's mode: step (decided at each step's start and held over it) | stage (decided from "
+         "each stage's time, as code with the control inside f(t, x) does: a known slip)",
+         {"step", "stage"}},
         {"mode", &s.mode, "auto (the mode rules) | sun | nadir | gmo", {"auto", "sun", "nadir", "gmo"}},
         {"period_s", &s.control_period_s, "control period of the zero-order hold [s]", {}, C::positive},
         {"torque_Nm", &s.torque_Nm, "body torque for law = \"constant\" [N m]"},
@@ -257,6 +261,7 @@ std::string key_of_setting(const std::string& setting) {
       {"gmo_rate_h_s", "control.gmo_rate_h_s"},
       {"segment_handoff_s", "control.segment_handoff_s"},
       {"reference_offset_s", "control.reference_offset_steps"},
+      {"mode_per_stage", "control.stage_mode"},
       {"sigma_BR_by_subtraction", "control.sigma_BR"},
       {"gmo_cone_deg", "control.gmo_cone_deg"},
       {"gains", "control.K"},
@@ -553,6 +558,9 @@ SimulationConfig Scenario::simulation() const {
   c.x0 = make_state(sigma_BN0, omega_BN_B0_deg_s * (kPi / 180.0));
   c.law = law == "pd" ? ControlLaw::pd : law == "none" ? ControlLaw::none : ControlLaw::constant;
   c.timing = timing == "sampled" ? ControlTiming::sampled : ControlTiming::continuous;  // stagewise: u in the RHS
+  if (stage_mode == "stage" && timing != "stagewise")
+    throw error("control.stage_mode", "\"stage\" applies to stagewise control (control.timing = \"stagewise\")");
+  c.mode_per_stage = stage_mode == "stage";
   c.fixed_mode = mode == "auto" ? std::nullopt : mode_from_name(mode);
   c.control_period_s = control_period_s;
   c.constant_torque_B = torque_Nm;

@@ -119,13 +119,14 @@ std::string validation_json(const Validation& v) {
                   {"largest_excess", v.mrp_set.largest_excess},
                   {"threshold", v.mrp_set.threshold ? nlohmann::ordered_json(*v.mrp_set.threshold) : nullptr}};
   j["diagnosis"] = nlohmann::ordered_json::array();
-  for (const Slip& s : v.diagnosis) {
+  for (std::size_t k = 0; k < v.diagnosis.size(); ++k) {
+    const Slip& s = v.diagnosis[k];
     nlohmann::ordered_json d = {{"variant", s.variant},
                                 {"parameter", s.parameter ? nlohmann::ordered_json(*s.parameter) : nullptr}};
     if (!s.reading.empty() && s.reading != "antisymmetric") d["reading"] = s.reading;
     if (s.roundoff) d["roundoff"] = true;
     d["detail"] = s.detail();
-    d["explains_intervals"] = numbered_json(s.explains);
+    d["explains_intervals"] = numbered_json(k < v.explains.size() ? v.explains[k] : std::vector<std::size_t>{});
     j["diagnosis"].push_back(d);
   }
   j["residual_rad"] = v.verdict == "modelling" ? nlohmann::ordered_json(v.residual_rad) : nullptr;
@@ -200,10 +201,10 @@ std::string validation_text(const Validation& v, const Trajectory& theirs) {
     o += "  " + v.diagnosis_text() + "\n";
     // interval by interval: what each slip explains on its own, what none does (issue 32.6)
     std::string by;
-    for (const Slip& s : v.diagnosis)
-      if (!s.explains.empty())
-        by += fmt::format("{}{} explains {} {}", by.empty() ? "" : "; ", s.variant, s.explains.size() == 1 ? "interval" : "intervals",
-                          numbered(s.explains));
+    for (std::size_t k = 0; k < v.diagnosis.size() && k < v.explains.size(); ++k)
+      if (!v.explains[k].empty())
+        by += fmt::format("{}{} explains {} {}", by.empty() ? "" : "; ", v.diagnosis[k].variant,
+                          v.explains[k].size() == 1 ? "interval" : "intervals", numbered(v.explains[k]));
     if (!v.diagnosis.empty() && !v.unexplained_intervals.empty())
       by += fmt::format("{}unexplained: {} {}", by.empty() ? "" : "; ", v.unexplained_intervals.size() == 1 ? "interval" : "intervals",
                         numbered(v.unexplained_intervals));

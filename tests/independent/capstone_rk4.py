@@ -191,7 +191,9 @@ class Mission:
                 u = self.torque(mode, t, x)       # held over the control period
                 for j in range(steps):
                     t0 = t + j * a.dt
-                    if a.stagewise:
+                    if a.stagewise and a.mode_per_stage:  # the mode of each stage's time (control in f(t, x))
+                        g = lambda tt, xx: self.f(xx, self.torque(self.mode(tt), tt, xx))
+                    elif a.stagewise:
                         g = lambda tt, xx: self.f(xx, self.torque(mode, tt, xx))
                     else:
                         g = lambda tt, xx: self.f(xx, u)
@@ -224,6 +226,7 @@ if __name__ == "__main__":
     p.add_argument("--mrp-subtraction", action="store_true")
     p.add_argument("--record-before-switch", action="store_true")
     p.add_argument("--stagewise", action="store_true")
+    p.add_argument("--mode-per-stage", action="store_true", help="stagewise: the mode decided at each stage's time")
     p.add_argument("--gmo-fd", choices=["backward", "forward", "central"])
     p.add_argument("--h", type=float, default=0.1)
     p.add_argument("--dr-reversed", action="store_true")

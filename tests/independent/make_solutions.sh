@@ -26,6 +26,7 @@ done <<'LIST'
 correct --final 4100
 mu-rates --final 4100 --mu-rates
 stagewise-control --final 4100 --stagewise
+stagewise-mode-per-stage --final 4100 --stagewise --mode-per-stage
 gmo-backward-fd --final 4100 --gmo-fd backward --h 0.1
 gmo-forward-fd --final 4100 --gmo-fd forward --h 0.01
 gmo-central-fd --final 4100 --gmo-fd central --h 0.1

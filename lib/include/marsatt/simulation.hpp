@@ -50,6 +50,10 @@ struct SimulationConfig {
   /// whole control periods ahead (+) or behind (-), as 1-based indexing into precomputed frames
   /// does; the mode is decided at t. 0: off.
   double reference_offset_s = 0.0;
+  /// Continuous control on a fixed-step integrator (stagewise): the mode and its reference decided
+  /// from each stage's time, not held from the step's start (code with the control inside f(t, x);
+  /// a slip). Its sigma_B/R is the short set of [BN][RN]^T at each stage.
+  bool mode_per_stage = false;
 
   void validate() const;  ///< throws std::invalid_argument naming the bad setting
   PdGains resolved_gains() const;

@@ -39,6 +39,7 @@ struct Scenario {
 
   std::string law = "pd";         // pd | none | constant
   std::string timing = "sampled"; // sampled | continuous | stagewise
+  std::string stage_mode = "step";  // stagewise: the mode held over each step | decided at each stage (a slip)
   std::string mode = "auto";      // auto | sun | nadir | gmo
   double control_period_s = 1.0;
   Vec3 torque_Nm = Vec3::Zero();

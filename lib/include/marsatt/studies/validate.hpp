@@ -20,9 +20,6 @@ struct Slip {
   std::optional<double> parameter;  ///< h, dt or decimals where the slip has one (unrounded)
   std::string reading;              ///< finite differences: how [omega~] is read (empty: antisymmetric)
   bool roundoff = false;            ///< a central difference named for the size of its roundoff only
-  /// the mode intervals (from 0) it explains: within the tolerance with every slip found, beyond it
-  /// without this one (the others as fitted); set by the diagnosis
-  std::vector<std::size_t> explains;
   /// "h = 0.1 s", "h = 0.01 s, vee reading", "decimals = 5", "h ~ 1e-04 s, roundoff" (empty: none)
   std::string detail() const;
 };
@@ -85,6 +82,10 @@ struct Validation {
   std::vector<Slip> diagnosis;
   double residual_rad = 0.0;           ///< the largest attitude difference left after them all
   bool explained = false;              ///< residual within the tolerance
+  /// per slip of the diagnosis, the mode intervals (from 0) it explains: within the tolerance with
+  /// every slip found and beyond it without this one (the others as fitted; a lone slip: beyond it
+  /// from RK4)
+  std::vector<std::vector<std::size_t>> explains;
   /// the mode intervals (from 0) holding samples beyond the tolerance after every slip found
   /// (with no slip found: those beyond it from RK4)
   std::vector<std::size_t> unexplained_intervals;
