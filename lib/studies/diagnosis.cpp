@@ -210,7 +210,6 @@ struct Search {
       if (v.intervals[k].samples > 0 && !(by[k] <= v.tolerance_rad)) out.push_back(k);
     return out;
   }
-  double residual(const std::vector<Slip>& slips) const { return score(slips).max; }
 
   // The best fit so far of one slip on top of others, by rms.
   struct Best {
@@ -436,7 +435,10 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
   std::vector<Slip> found;
   // A run that never switches MRP sets is found from the sets, not from the attitudes.
   if (v.mrp_set.convention == "never" && scenario.switch_mrp) found.push_back(Slip{"no-mrp-switch", std::nullopt, "", false});
-  Score now = found.empty() ? Score{v.rk4_difference_rad, 0.0, search.by_interval(v.rk4_difference)} : search.score(found);
+  // their difference from RK4 in each interval, as validate measured it
+  std::vector<double> rk4_by_interval;
+  for (const Interval& in : v.intervals) rk4_by_interval.push_back(in.max_rk4_difference_rad);
+  Score now = found.empty() ? Score{v.rk4_difference_rad, 0.0, rk4_by_interval} : search.score(found);
   double left = now.max;
   for (int round = 0; round < 5 && left > v.tolerance_rad; ++round) {
     // Each slip not yet found, on top of those found, on its own thread (pure runs).
@@ -508,12 +510,10 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
         v.explains[k].push_back(i);
   }
   if (found.size() == 1)  // alone, it explains what it brings within the tolerance
-    for (std::size_t i = 0; i < now.by_interval.size(); ++i) {
-      const double before = search.by_interval(v.rk4_difference)[i];
-      if (v.intervals[i].samples > 0 && now.by_interval[i] <= v.tolerance_rad && before > v.tolerance_rad)
+    for (std::size_t i = 0; i < now.by_interval.size(); ++i)
+      if (v.intervals[i].samples > 0 && now.by_interval[i] <= v.tolerance_rad && rk4_by_interval[i] > v.tolerance_rad)
         v.explains[0].push_back(i);
-    }
-  v.unexplained_intervals = search.beyond(found.empty() ? search.by_interval(v.rk4_difference) : now.by_interval);
+  v.unexplained_intervals = search.beyond(found.empty() ? rk4_by_interval : now.by_interval);
   // A central difference at h <= 1e-3 s moves sigma by its roundoff (eps / h; its truncation
   // error, h^2, is far below): named so, its reading meaningless there.
   std::vector<Slip> rerun = found;

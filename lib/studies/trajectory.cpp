@@ -102,9 +102,8 @@ void read_precision(Trajectory& tr, const std::vector<Vec3>& omega_as_given, dou
       all_float = all_float && u > 0.0;
       ulps[static_cast<std::size_t>(k)].push_back(u);
     }
-  tr.float32 = all_float && nonzero >= 10;
   tr.float32_spacing = 0.0;
-  if (!tr.float32) return;
+  if (!(all_float && nonzero >= 10)) return;
   for (auto& u : ulps) {
     if (u.empty()) continue;
     std::nth_element(u.begin(), u.begin() + static_cast<long>(u.size() / 2), u.end());

@@ -17,10 +17,9 @@ struct Trajectory {
   std::vector<Vec3> omega_BN_B;  ///< empty without rate columns
   std::vector<long> line;        ///< each sample's line in the file
   double quantum = 0.0;          ///< the coarsest last printed digit of sigma (for the noise floor)
-  /// every non-zero sigma component (ten or more) a float32 value: stored or computed in single
-  /// precision, however many digits print it; float32_spacing is then the coarsest column's median
-  /// spacing of floats at its values (6e-8 for values in [0.5, 1)), 0 otherwise
-  bool float32 = false;
+  /// where every non-zero sigma component (ten or more) is a float32 value (stored or computed in
+  /// single precision, however many digits print it): the coarsest column's median spacing of
+  /// floats at its values (6e-8 for values in [0.5, 1)); 0 otherwise
   double float32_spacing = 0.0;
   /// per sample, the coarsest last printed digit of its omega_BN_B components [rad/s] (empty:
   /// exact values, or no rates): a %g format's digits follow each value's size
