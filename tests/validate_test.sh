@@ -444,12 +444,62 @@ expect_error "names without a header" "no header line, so --columns must give po
 # refused, where the fifth and sixth were dropped without a word (review R4-10); --columns reads them
 cut -d, -f1,3-6 "$tmp/mine.csv" | tail -n +2 > "$tmp/five.csv"
 cut -d, -f1,3-7 "$tmp/mine.csv" | tail -n +2 > "$tmp/six.csv"
-expect_error "5 columns without a header" "five.csv:1: a file without a header is read as t, sigma_BN_1..3 (4 columns) or t, sigma_BN_1..3, omega_BN_B_1..3 (7); this one has 5 (comma-separated), as t and a quaternion would (validate reads MRPs): give a header line or --columns" \
+expect_error "5 columns without a header" "five.csv:1: a file without a header is read as t, sigma_BN_1..3 (4 columns) or t, sigma_BN_1..3, omega_BN_B_1..3 (7); this one has 5 (comma-separated), as t and a quaternion would (for one: a header t,beta_BN_0,beta_BN_1,beta_BN_2,beta_BN_3, the scalar first, or --columns t=1,beta_BN_0=2,beta_BN_1=3,beta_BN_2=4,beta_BN_3=5): give a header line or --columns" \
   validate "$tmp/five.csv" --out "$tmp/out.csv"
 expect_error "6 columns without a header" "six.csv:1: a file without a header .*; this one has 6 (comma-separated): give a header line or --columns" \
   validate "$tmp/six.csv" --out "$tmp/out.csv"
 "$bin" validate "$tmp/five.csv" --columns t=1,sigma_BN_1=2,sigma_BN_2=3,sigma_BN_3=4 --json > "$tmp/five.json" ||
   fail "5 columns with --columns positions refused"
+# A quaternion attitude (review R4-10), read where the file says so: beta_BN_0..3 in the header
+# (no sigma_BN_1), or --columns. Made here from marsatt's run by the definition, beta_0 =
+# (1 - |s|^2) / (1 + |s|^2), beta_i = 2 s_i / (1 + |s|^2), every third row negated (beta and -beta
+# are one attitude: either sign). It is the same attitude as the MRPs: consistent, each sample's
+# error against the converged solution the MRP file's to roundoff (1e-15 rad: |s| <= 1 through
+# two conversions), and the report says what it read.
+python3 - "$tmp/mine.csv" "$tmp/quat.csv" "$tmp/quat_bare.csv" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+def beta(r, k):
+    s = [float(r["sigma_BN_%d" % i]) for i in (1, 2, 3)]
+    n = sum(x * x for x in s)
+    b = [(1 - n) / (1 + n)] + [2 * x / (1 + n) for x in s]
+    return [-x for x in b] if k % 3 == 2 else b
+with open(sys.argv[2], "w") as f, open(sys.argv[3], "w") as bare:
+    f.write("t,beta_BN_0,beta_BN_1,beta_BN_2,beta_BN_3,omega_BN_B_1,omega_BN_B_2,omega_BN_B_3\n")
+    for k, r in enumerate(rows):
+        w = [r["omega_BN_B_%d" % i] for i in (1, 2, 3)]
+        f.write(",".join([r["t"]] + [repr(x) for x in beta(r, k)] + w) + "\n")
+        bare.write(",".join([r["t"]] + [repr(x) for x in beta(r, k)]) + "\n")
+PY
+"$bin" validate "$tmp/quat.csv" --json --out "$tmp/quat.per.csv" > "$tmp/quat.json" || fail "validate a quaternion file"
+"$bin" validate "$tmp/mine.csv" --out "$tmp/mine.per.csv" > /dev/null || fail "validate mine --out"
+python3 - "$tmp/quat.json" "$tmp/quat.per.csv" "$tmp/mine.per.csv" <<'PY' || fail "a quaternion file: $(json "$tmp/quat.json" 'j["verdict"], j["attitude_columns"], j["max_attitude_error_rad"]')"
+import csv, json, sys
+j = json.load(open(sys.argv[1]))
+q, m = list(csv.DictReader(open(sys.argv[2]))), list(csv.DictReader(open(sys.argv[3])))
+assert j["verdict"] == "consistent" and j["attitude_columns"] == "beta_BN", (j["verdict"], j["attitude_columns"])
+assert j["mrp_set"]["samples_off_short"] == 0  # the short set, whichever sign each row has
+assert len(q) == len(m)
+worst = max(abs(float(a["attitude_error_rad"]) - float(b["attitude_error_rad"])) for a, b in zip(q, m))
+assert worst < 1e-15, worst
+PY
+"$bin" validate "$tmp/quat.csv" | grep -q "^  their attitude: a quaternion (beta_BN_0..3), read as sigma_BN in the short set: printed digits" ||
+  fail "a quaternion file: the text does not say what it read"
+[ "$(json "$tmp/mine.json" 'j["attitude_columns"]')" = sigma_BN ] || fail "an MRP file's attitude_columns"
+"$bin" validate "$tmp/quat_bare.csv" --columns t=1,beta_BN_0=2,beta_BN_1=3,beta_BN_2=4,beta_BN_3=5 --json > "$tmp/quat_bare.json" &&
+  [ "$(json "$tmp/quat_bare.json" 'j["verdict"], j["attitude_columns"]')" = "consistent beta_BN" ] ||
+  fail "a quaternion without a header, by --columns positions"
+# beta printed to 10 decimals: sigma's resolution is two of their digits (sigma = beta_1..3 / (1 +
+# beta_0), beta_0 >= 0: a digit of each beta moves sigma by up to two)
+awk -F, 'BEGIN { OFS = "," } NR > 1 { for (k = 2; k <= 5; ++k) $k = sprintf("%.10f", $k) } { print }' "$tmp/quat.csv" > "$tmp/quat10.csv"
+"$bin" validate "$tmp/quat10.csv" --json > "$tmp/quat10.json" || fail "validate a 10-decimal quaternion"
+json "$tmp/quat10.json" 'abs(j["sigma_resolution"] / 2e-10 - 1) < 1e-9 and j["resolution_from"] == "printed digits"' | grep -q True ||
+  fail "a 10-decimal quaternion's resolution: $(json "$tmp/quat10.json" 'j["sigma_resolution"], j["resolution_from"]')"
+expect_error "three of four quaternion columns" "quat_bare.csv: a quaternion needs all four of beta_BN_0..3 in --columns (it has no beta_BN_3)" \
+  validate "$tmp/quat_bare.csv" --columns t=1,beta_BN_0=2,beta_BN_1=3,beta_BN_2=4 --out "$tmp/out.csv"
+awk -F, 'BEGIN { OFS = "," } NR == 5 { $2 = $2 * 1.1 } { print }' "$tmp/quat.csv" > "$tmp/quat_bad.csv"
+expect_error "not a unit quaternion" "quat_bad.csv:5: |beta_BN| = .* is not 1: not a unit quaternion (beta_BN_0 the scalar, first)" \
+  validate "$tmp/quat_bad.csv" --out "$tmp/out.csv"
 printf 't\tsigma_BN_1\tsigma_BN_2\tsigma_BN_3\n0\t0.3\t-0.4\t0.5\n1\t0.3\t-0.4\n' > "$tmp/short_row.tsv"
 expect_error "short row" ":3: the row has 3 fields, the header 4 (the file looks tab-separated)" validate "$tmp/short_row.tsv" --out "$tmp/out.csv"
 expect_error "dt not dividing the period" "--dt: their RK4 step (0.3 s) must divide the control period (1 s)" validate "$tmp/mine.csv" --dt 0.3 --out "$tmp/out.csv"

@@ -14,7 +14,11 @@ namespace marsatt::studies {
 
 namespace {
 
-const char* const kColumns[] = {"t", "sigma_BN_1", "sigma_BN_2", "sigma_BN_3", "omega_BN_B_1", "omega_BN_B_2", "omega_BN_B_3"};
+// marsatt's names of their columns: t, the MRPs, the rates, and a quaternion (beta_0 the scalar),
+// read where their file has it in place of the MRPs
+const char* const kColumns[] = {"t",          "sigma_BN_1",   "sigma_BN_2",   "sigma_BN_3",
+                                "omega_BN_B_1", "omega_BN_B_2", "omega_BN_B_3", "beta_BN_0",
+                                "beta_BN_1",  "beta_BN_2",    "beta_BN_3"};
 
 std::string trim(const std::string& s) {
   const auto a = s.find_first_not_of(" \t\r\"'");
@@ -144,7 +148,7 @@ std::map<std::string, std::string> parse_column_map(const std::string& spec) {
     if (eq == std::string::npos || trim(item.substr(eq + 1)).empty())
       throw InputError("--columns: \"" + item + "\" is not NAME=THEIRS (for example t=time,sigma_BN_1=s1, or t=1,sigma_BN_1=2 by position)");
     if (std::find(std::begin(kColumns), std::end(kColumns), key) == std::end(kColumns))
-      throw InputError("--columns: \"" + key + "\" is not one of t, sigma_BN_1..3, omega_BN_B_1..3");
+      throw InputError("--columns: \"" + key + "\" is not one of t, sigma_BN_1..3, omega_BN_B_1..3, beta_BN_0..3");
     const std::string theirs = trim(item.substr(eq + 1));
     if (all_digits(theirs) && std::stol(theirs) < 1) throw InputError("--columns: " + key + "=" + theirs + ": positions count from 1");
     if (m.count(key)) throw InputError("--columns: \"" + key + "\" is given twice");
@@ -225,7 +229,10 @@ Trajectory read_trajectory(const std::string& path, const ReadOptions& o, const 
       if (m != o.columns.end())
         throw InputError(fmt::format("{}: the file has no header line, so --columns must give positions ({}=1, ...)",
                                      path, kColumns[0]));
-      // marsatt's order: t, sigma_BN_1..3, omega_BN_B_1..3
+      // marsatt's order: t, sigma_BN_1..3, omega_BN_B_1..3 (a quaternion only where --columns says)
+      if (k >= 7 && required)
+        throw InputError(fmt::format("{}: a quaternion needs all four of beta_BN_0..3 in --columns (it has no {})", path, name));
+      if (k >= 7) return -1;
       if (static_cast<std::size_t>(k) < header.size() && (k < 4 || header.size() >= 7)) return k;
       if (required)
         throw InputError(fmt::format("{}:{}: a file without a header needs at least t and sigma_BN_1..3 (4 columns), "
@@ -250,13 +257,33 @@ Trajectory read_trajectory(const std::string& path, const ReadOptions& o, const 
         "{}:{}: a file without a header is read as t, sigma_BN_1..3 (4 columns) or t, sigma_BN_1..3, omega_BN_B_1..3 "
         "(7); this one has {} ({}){}: give a header line or --columns",
         path, data + 1, header.size(), delim.name(),
-        header.size() == 5 ? ", as t and a quaternion would (validate reads MRPs)" : ""));
-  int ci[7];
-  for (int k = 0; k < 4; ++k) ci[k] = column(k, true);
+        header.size() == 5 ? ", as t and a quaternion would (for one: a header t,beta_BN_0,beta_BN_1,beta_BN_2,beta_BN_3, "
+                             "the scalar first, or --columns t=1,beta_BN_0=2,beta_BN_1=3,beta_BN_2=4,beta_BN_3=5)"
+                           : ""));
+  // The attitude: the MRPs, or a quaternion (all four columns then) where --columns maps one and
+  // no MRP, or where their header has beta_BN_0..3 and no sigma_BN_1.
+  auto asked = [&](int from, int to) {
+    for (int k = from; k < to; ++k)
+      if (o.columns.count(kColumns[k])) return true;
+    return false;
+  };
+  int ci[11];
+  ci[0] = column(0, true);
+  for (int k = 7; k < 11; ++k) ci[k] = column(k, false);
+  const bool quaternion =
+      !asked(1, 4) && (asked(7, 11) || (named && column(1, false) < 0 &&
+                                        std::any_of(ci + 7, ci + 11, [](int c) { return c >= 0; })));
+  if (quaternion)
+    for (int k = 7; k < 11; ++k) ci[k] = column(k, true);
+  for (int k = 1; k < 4 && !quaternion; ++k) ci[k] = column(k, true);
   for (int k = 4; k < 7; ++k) ci[k] = column(k, false);
+  tr.attitude = quaternion ? "beta_BN" : "sigma_BN";
+  // the columns a row is read from: t, the attitude (3 or 4), the rates
+  std::vector<int> read = {0};
+  for (int k : quaternion ? std::vector<int>{7, 8, 9, 10} : std::vector<int>{1, 2, 3}) read.push_back(k);
   const bool any_rate = ci[4] >= 0 || ci[5] >= 0 || ci[6] >= 0;
   if (any_rate)
-    for (int k = 4; k < 7; ++k) (void)column(k, true);  // all three or none
+    for (int k = 4; k < 7; ++k) (void)column(k, true), read.push_back(k);  // all three or none
   const SimulationConfig cfg = scenario.simulation();
   const double scale = o.rate_deg_s ? kPi / 180.0 : 1.0;
   std::vector<Vec3> omega_as_given;  // their rates as printed (the float32 reading)
@@ -266,9 +293,9 @@ Trajectory read_trajectory(const std::string& path, const ReadOptions& o, const 
     const std::string& line = lines[li];
     if (trim(line).empty() || is_comment(line)) continue;
     const std::vector<std::string> f = delim.split(line);
-    double v[7] = {};
+    double v[11] = {};
     double row_rate_digit = 0.0;  // the coarsest last printed digit of this row's rates
-    for (int k = 0; k < (any_rate ? 7 : 4); ++k) {
+    for (int k : read) {
       const auto c = static_cast<std::size_t>(ci[k]);
       if (c >= f.size())
         throw InputError(fmt::format("{}:{}: the row has {} field{}, the header {} (the file looks {})", path, n, f.size(),
@@ -280,11 +307,22 @@ Trajectory read_trajectory(const std::string& path, const ReadOptions& o, const 
                                      f[c].find(',') != std::string::npos ? " (a decimal comma? write numbers with a point)" : ""));
       if (!std::isfinite(v[k])) throw InputError(fmt::format("{}:{}: {} = {} is not finite", path, n, header[c], f[c]));
       // an exact zero printed as "0" or "0.0" says nothing about the precision
-      if (k >= 1 && k <= 3 && v[k] != 0.0) digits[k - 1].push_back(last_digit(f[c]));
+      if (((k >= 1 && k <= 3) || k >= 8) && v[k] != 0.0) digits[(k - 1) % 7].push_back(last_digit(f[c]));
       if (k >= 4 && v[k] != 0.0) row_rate_digit = std::max(row_rate_digit, last_digit(f[c]));
     }
     add_time(tr, v[0], cfg.final_time_s, fmt::format("{}:{}: t", path, n), "the previous sample's ");
-    tr.sigma_BN.emplace_back(v[1], v[2], v[3]);  // either set: an attitude (validate finds which set they hold)
+    if (quaternion) {
+      // a unit quaternion to its printed digits; either sign (beta and -beta are one attitude),
+      // read as the MRPs of the short set
+      const Eigen::Vector4d b(v[7], v[8], v[9], v[10]);
+      if (!(std::abs(b.norm() - 1.0) <= 1e-6 + 10.0 * last_digit(f[static_cast<std::size_t>(ci[7])])))
+        throw InputError(fmt::format("{}:{}: |beta_BN| = {} is not 1: not a unit quaternion (beta_BN_0 the scalar, first)",
+                                     path, n, b.norm()));
+      const Eigen::Vector4d u = (b[0] < 0.0 ? -b : b) / b.norm();
+      tr.sigma_BN.push_back(u.tail<3>() / (1.0 + u[0]));
+    } else {
+      tr.sigma_BN.emplace_back(v[1], v[2], v[3]);  // either set: an attitude (validate finds which set they hold)
+    }
     if (any_rate) tr.omega_BN_B.push_back(Vec3(v[4], v[5], v[6]) * scale);
     if (any_rate) omega_as_given.emplace_back(v[4], v[5], v[6]);
     if (any_rate) tr.rate_digit.push_back(row_rate_digit * scale);
@@ -300,6 +338,8 @@ Trajectory read_trajectory(const std::string& path, const ReadOptions& o, const 
     std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
     tr.quantum = std::max(tr.quantum, d[d.size() / 2]);
   }
+  // (sigma = beta_1..3 / (1 + beta_0), beta_0 >= 0: a digit of beta moves sigma by up to two)
+  if (quaternion) tr.quantum *= 2.0;
   read_precision(tr, omega_as_given, scale);
   return tr;
 }

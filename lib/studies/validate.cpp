@@ -213,6 +213,7 @@ Validation validate(const Scenario& scenario, const Trajectory& theirs, double d
   v.attitude_error = attitude_errors(theirs.sigma_BN, truth.x);
   v.rk4_difference = attitude_errors(theirs.sigma_BN, rk4.x);
   // their data's real resolution (review R4-02): printed digits, float32 values, noise
+  v.attitude = theirs.attitude;
   v.sigma_resolution = theirs.quantum;
   v.resolution_from = theirs.quantum > 0.0 ? "printed digits" : "exact";
   if (theirs.float32_spacing > v.sigma_resolution) v.sigma_resolution = theirs.float32_spacing, v.resolution_from = "float32";

@@ -111,6 +111,7 @@ std::string validation_json(const Validation& v) {
   j["digits_rad"] = v.digits_rad;
   j["sigma_resolution"] = v.sigma_resolution;
   j["resolution_from"] = v.resolution_from;
+  j["attitude_columns"] = v.attitude;
   j["dt_s"] = v.dt_s;
   j["verdict"] = v.verdict;
   j["mrp_set"] = {{"convention", v.mrp_set.convention},
@@ -157,7 +158,11 @@ std::string validation_json(const Validation& v) {
 std::string validation_text(const Validation& v, const Trajectory& theirs) {
   std::string o = fmt::format("marsatt validate: {} ({} samples, {} to {} s)\n", theirs.source, theirs.t.size(),
                               theirs.t.front(), theirs.t.back());
-  o += fmt::format("  their sigma_BN: {}\n", v.resolution_words());
+  if (v.attitude == "beta_BN")
+    o += fmt::format("  their attitude: a quaternion (beta_BN_0..3), read as sigma_BN in the short set: {}\n",
+                     v.resolution_words());
+  else
+    o += fmt::format("  their sigma_BN: {}\n", v.resolution_words());
   o += fmt::format("  against the converged solution (erk fehlberg8, h = control period / 8):\n");
   o += fmt::format("    attitude error: max {:.3g} rad at t = {} s\n", v.max_attitude_error_rad, v.max_at_s);
   if (v.max_rate_error_rad_s) o += fmt::format("    rate error:     max {:.3g} rad/s\n", *v.max_rate_error_rad_s);

@@ -14,6 +14,9 @@ struct Trajectory {
   std::string source;
   std::vector<double> t;
   std::vector<Vec3> sigma_BN;
+  /// their attitude columns: "sigma_BN" (MRPs, either set) or "beta_BN" (a quaternion, read as the
+  /// MRPs of the short set)
+  std::string attitude = "sigma_BN";
   std::vector<Vec3> omega_BN_B;  ///< empty without rate columns
   std::vector<long> line;        ///< each sample's line in the file
   double quantum = 0.0;          ///< the coarsest last printed digit of sigma (for the noise floor)

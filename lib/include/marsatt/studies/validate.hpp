@@ -75,6 +75,9 @@ struct Validation {
   /// "printed digits", "float32", "noise".
   double sigma_resolution = 0.0;
   std::string resolution_from = "exact";
+  /// their attitude columns (Trajectory::attitude): "sigma_BN", or "beta_BN" (a quaternion, read
+  /// as the MRPs of the short set: no MRP set to read)
+  std::string attitude = "sigma_BN";
   std::string verdict = "modelling";   ///< consistent | modelling | inconclusive
   bool consistent = false;             ///< verdict == consistent
   MrpSets mrp_set;
