@@ -136,8 +136,37 @@ TEST_CASE("the readings of a finite-difference [omega~] are the elements they na
   // and on an exactly skew matrix all four agree
   for (TildeReading r : {TildeReading::vee, TildeReading::upper, TildeReading::lower})
     CHECK(read_tilde(tilde(a), r) == a);
-  for (TildeReading r : {TildeReading::antisymmetric, TildeReading::vee, TildeReading::upper, TildeReading::lower})
+  for (TildeReading r :
+       {TildeReading::antisymmetric, TildeReading::vee, TildeReading::upper, TildeReading::lower, TildeReading::inertial})
     CHECK(tilde_reading_from_name(tilde_reading_name(r)) == r);
+  CHECK(read_tilde(W, TildeReading::inertial) == read_tilde(W, TildeReading::vee));  // W formed in N by the caller
+}
+
+// The difference left in N (issue 32.4): [omega~]_N = -[RN]^T d[RN]/dt, its elements W32, W13, W21
+// taken as N components. The same rate as the antisymmetric R-frame reading for an exact
+// derivative; for a forward difference both are first order in h, and apart by the symmetric part
+// of the truncation error that the inertial reading's elements pick up.
+TEST_CASE("the inertial reading takes the difference of [RcN] in N and its elements as N components", "[frames]") {
+  for (double t : {3100.0, 3600.0}) {
+    INFO(t);
+    const double h = 1.0;
+    auto dcm = [&](double tt) { return gmo_dcm_RN(geo.lmo.position_N(tt), geo.gmo.position_N(tt)); };
+    const Mat3 c = dcm(t), cdot = (dcm(t + h) - c) / h;
+    const Mat3 W_N = -c.transpose() * cdot;  // written out here from eq. 18
+    const Vec3 by_hand(W_N(2, 1), W_N(0, 2), W_N(1, 0));
+    const Reference r = gmo_reference(geo.lmo, geo.gmo, t, RateMethod::forward, h, false, TildeReading::inertial);
+    CHECK(r.dcm_RN == c);
+    CHECK(max_abs_diff(r.omega_RN_N, by_hand) < 1e-18);  // |omega| ~ 1e-3 rad/s: a few ulps
+    // a different reading from the R-frame vee one mapped to N (the symmetric error mixes in)
+    const Vec3 vee_R = gmo_reference(geo.lmo, geo.gmo, t, RateMethod::forward, h, false, TildeReading::vee).omega_RN_N;
+    CHECK(max_abs_diff(r.omega_RN_N, vee_R) > 1e-12);
+    // first order: h / 10 cuts its error from the closed form tenfold (to 10 %)
+    const Vec3 exact = gmo_reference(geo.lmo, geo.gmo, t).omega_RN_N;
+    const double e1 = max_abs_diff(r.omega_RN_N, exact);
+    const double e01 = max_abs_diff(
+        gmo_reference(geo.lmo, geo.gmo, t, RateMethod::forward, h / 10, false, TildeReading::inertial).omega_RN_N, exact);
+    CHECK(e1 / e01 == Approx(10.0).epsilon(0.1));
+  }
 }
 
 TEST_CASE("the rate-frame slip maps the GMO frame's rate with [B Rc]: omega_BR = omega_BN - [BN][RcN]^T N_omega", "[frames]") {

@@ -151,7 +151,7 @@ TEST_CASE("characters beyond ASCII: in strings and comments they load, elsewhere
 TEST_CASE("each known slip makes its own scenario and prints its parameter", "[validate]") {
   std::vector<std::string> names = studies::variant_names();
   names.push_back("no-mrp-switch");  // found from the MRP sets, not searched
-  CHECK(names.size() == 19);
+  CHECK(names.size() == 20);
   std::set<std::string> made;
   const std::string course = studies::dump_scenario(studies::Scenario{});
   for (const std::string& name : names) {
@@ -186,4 +186,14 @@ TEST_CASE("each known slip makes its own scenario and prints its parameter", "[v
   CHECK(studies::with_variant(studies::Scenario{}, "gmo-radius", 20424.29).gmo.radius_km == 20424.29);
   CHECK(studies::with_variant(studies::Scenario{}, "lmo-radius", 3796.2).lmo.radius_km == 3796.2);
   CHECK(Slip{"mu-rates", std::nullopt, "", false}.detail().empty());
+  // the control period (issue 32.9): the torque held over it, RK4 at it where their step does not
+  // divide it (the course's dt = 1 s), their step kept where it does (0.05 s in 0.1 s)
+  CHECK(Slip{"control-period", 0.1, "", false}.detail() == "period = 0.1 s");
+  const studies::Scenario at_period = studies::with_variant(studies::Scenario{}, "control-period", 0.1);
+  CHECK(at_period.control_period_s == 0.1);
+  CHECK(at_period.dt_s == 0.1);
+  studies::Scenario finer;
+  finer.dt_s = 0.05;
+  CHECK(studies::with_variant(finer, "control-period", 0.1).dt_s == 0.05);
+  CHECK(studies::with_variant(finer, "control-period", 0.125).dt_s == 0.125);  // 0.05 does not divide 0.125
 }

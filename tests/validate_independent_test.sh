@@ -60,6 +60,13 @@ done
 for name in mu-rates stagewise-control stagewise-mode-per-stage gmo-dr-reversed rate-frame mrp-switch-in-stages mrp-subtraction mu-rate-lmo mu-rate-gmo; do
   check "$name" "j['explained'] and $d == [('$name', None, None)]" "not explained by $name alone"
 done
+# continuous control is no control period: on their first samples no period fits better than the
+# torque recomputed at every stage (the limit T -> 0), so none is run over the mission (null: no fit)
+check stagewise-control "'control-period' in j['variants'] and j['variants']['control-period'] is None and 'control-period' not in j['variant_parameters']" "a control period fitted to continuous control"
+if [ -z "${MARSATT_SANITIZED:-}" ]; then
+  "$bin" validate "$dir/stagewise-control.csv" "$tmp/span.toml" | grep -q "^    control-period           no fit  (no period fits better than control at every stage)$" ||
+    fail "continuous control: the text does not say no period fits"
+fi
 check gmo-backward-fd "j['explained'] and ($near)(j['diagnosis'][0]['parameter'], 0.1) and j['diagnosis'][0]['reading'] == 'vee'" "h = 0.1 s, vee"
 check gmo-forward-fd "j['explained'] and ($near)(j['diagnosis'][0]['parameter'], 0.01) and j['diagnosis'][0]['reading'] == 'vee'" "h = 0.01 s, vee"
 check upper-reading "j['explained'] and j['diagnosis'][0]['variant'] == 'gmo-forward-fd' and ($near)(j['diagnosis'][0]['parameter'], 0.01) and j['diagnosis'][0]['reading'] == 'upper'" "h = 0.01 s, upper"
@@ -79,6 +86,20 @@ if [ -z "${MARSATT_SANITIZED:-}" ]; then
   "$bin" validate "$dir/reference-offset.csv" "$tmp/offset.toml" --json > "$tmp/offset.json" || fail "validate with the offset scenario"
   [ "$(json "$tmp/offset.json" 'j["verdict"]')" = consistent ] || fail "the offset scenario: $(json "$tmp/offset.json" 'j["verdict"], j["rk4_difference_rad"]')"
 fi
+# the torque recomputed at every step of a finer RK4 (issue 32.9): a control period of 0.1 s with
+# RK4 at 0.1 s, 0.011 rad from the mission; found with the step from their samples alone (their dt
+# read as 1 s); and with their step of 0.05 s given (--dt), the period found over it, the step kept
+check control-period "j['explained'] and $d == [('control-period', 0.1, None)] and j['diagnosis'][0]['detail'] == 'period = 0.1 s'" "period 0.1 s"
+if [ -z "${MARSATT_SANITIZED:-}" ]; then
+  printf '[simulation]\nfinal_time_s = 1000.0\n' > "$tmp/1000.toml"
+  "$bin" validate "$dir/control-period-finer-step.csv" "$tmp/1000.toml" --dt 0.05 --json > "$tmp/finer.json" || fail "validate control-period --dt 0.05"
+  json "$tmp/finer.json" "j['explained'] and $d == [('control-period', 0.1, None)] and j['dt_s'] == 0.05" | grep -q True ||
+    fail "control period 0.1 s over RK4 at 0.05 s: $(json "$tmp/finer.json" 'j["diagnosis"], j["residual_rad"], j["tolerance_rad"]')"
+fi
+# a forward difference of [RcN] left in N (issue 32.4), its elements read as N components: h = 1 s
+# found as it is, with its reading (without that reading, the issue saw an R-frame reading fit
+# it with h biased to 1.01 s)
+check inertial-reading "j['explained'] and ($near)(j['diagnosis'][0]['parameter'], 1.0) and j['diagnosis'][0]['variant'] == 'gmo-forward-fd' and j['diagnosis'][0]['reading'] == 'inertial'" "h = 1 s, inertial"
 check gmo-radius "j['explained'] and $d == [('gmo-radius', 20424.29, None)] and j['diagnosis'][0]['detail'] == 'r = 20424.29 km'" "r_GMO = 20424.29 km"
 check no-mrp-switch "j['explained'] and $d == [('no-mrp-switch', None, None)] and j['mrp_set']['convention'] == 'never' and j['mrp_set']['largest_excess'] > 1e-3" "found from the sets"
 # switched beyond |sigma| = 1 + 5e-5 (review item 32.2): runs of samples just beyond 1, each ending
@@ -100,6 +121,10 @@ check two-frame-fd "j['explained'] and len(j['diagnosis']) == 2 and {x['variant'
 check two-step-fd "j['explained'] and sorted($d) == [('gmo-backward-fd', 0.1, 'upper'), ('rk4-step', 0.5, None)]" "gmo-backward-fd (h = 0.1 s, upper) + rk4-step (dt = 0.5 s)"
 check three-frame-fd-mu "j['explained'] and {x['variant'] for x in j['diagnosis']} == {'rate-frame', 'gmo-forward-fd', 'mu-rate-lmo'}" "rate-frame + gmo-forward-fd + mu-rate-lmo"
 check three-gains-handoff-subtraction "j['explained'] and sorted($d) == [('gains-rounded', 5, None), ('mrp-subtraction', None, None), ('segment-handoff', 1.0, None)]" "gains-rounded + segment-handoff + mrp-subtraction"
+# four coupled (issue 32.7): RK4 at 0.1 s with the torque held for 1 s, each segment handed on one
+# RK4 step early, the orbit rates from mu, a forward difference at 1e-3 s: each named, with its
+# parameter (the hand-off was found alone, at 0.125 s, the nearest of the eighths of 1 s)
+check four-step-handoff-mu-fd "j['explained'] and sorted((x['variant'], x['parameter']) for x in j['diagnosis'] if x['variant'] != 'gmo-forward-fd') == [('mu-rates', None), ('rk4-step', 0.1), ('segment-handoff', 0.1)] and [($near)(x['parameter'], 1e-3) for x in j['diagnosis'] if x['variant'] == 'gmo-forward-fd'] == [True]" "rk4-step 0.1 + segment-handoff 0.1 + mu-rates + gmo-forward-fd 1e-3"
 # the best variant is the first found; the residual is the largest difference left (the CSV's column)
 "$bin" validate "$([ -n "${MARSATT_SANITIZED:-}" ] && echo "$tmp/two-frame-fd.short.csv" || echo "$dir/two-frame-fd.csv")" \
   "$tmp/span.toml" --out "$tmp/two.csv" > /dev/null || fail "validate --out two slips"

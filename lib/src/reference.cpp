@@ -29,12 +29,14 @@ std::string_view tilde_reading_name(TildeReading r) {
     case TildeReading::vee: return "vee";
     case TildeReading::upper: return "upper";
     case TildeReading::lower: return "lower";
+    case TildeReading::inertial: return "inertial";
   }
   return "?";
 }
 
 std::optional<TildeReading> tilde_reading_from_name(std::string_view name) {
-  for (TildeReading r : {TildeReading::antisymmetric, TildeReading::vee, TildeReading::upper, TildeReading::lower})
+  for (TildeReading r :
+       {TildeReading::antisymmetric, TildeReading::vee, TildeReading::upper, TildeReading::lower, TildeReading::inertial})
     if (name == tilde_reading_name(r)) return r;
   return std::nullopt;
 }
@@ -43,7 +45,8 @@ Vec3 read_tilde(const Mat3& W, TildeReading reading) {
   // [a~] = [[0, -a3, a2], [a3, 0, -a1], [-a2, a1, 0]]
   switch (reading) {
     case TildeReading::antisymmetric: return untilde(W);
-    case TildeReading::vee: return Vec3(W(2, 1), W(0, 2), W(1, 0));
+    case TildeReading::vee:
+    case TildeReading::inertial: return Vec3(W(2, 1), W(0, 2), W(1, 0));
     case TildeReading::upper: return Vec3(-W(1, 2), W(0, 2), -W(0, 1));
     case TildeReading::lower: return Vec3(W(2, 1), -W(2, 0), W(1, 0));
   }
@@ -108,7 +111,13 @@ Reference gmo_reference(const CircularOrbit& lmo, const CircularOrbit& gmo, doub
                                                         : Mat3((dcm(t + h) - dcm(t - h)) / (2.0 * h));
   // Eq. 18: d[RN]/dt = -[omega~][RN], omega in R components; eq. 19 solves for it. The
   // antisymmetric part is taken by default, which removes the symmetric part of the truncation
-  // error; the other readings are slips seen in course code.
+  // error; the other readings are slips seen in course code. The inertial one takes the
+  // difference in N, [omega~]_N = [RN]^T [omega~] [RN] = -[RN]^T d[RN]/dt, and reads its elements as
+  // N components: the same rate for an exact derivative, not for a difference's symmetric error.
+  if (reading == TildeReading::inertial) {
+    r.omega_RN_N = read_tilde(-r.dcm_RN.transpose() * dcm_dot, reading);
+    return r;
+  }
   const Vec3 omega_RN_R = read_tilde(-dcm_dot * r.dcm_RN.transpose(), reading);
   r.omega_RN_N = r.dcm_RN.transpose() * omega_RN_R;
   return r;

@@ -28,13 +28,15 @@ enum class Param {
   offset_steps,   // the reference frames' offset in control steps: -2, -1, +1, +2
   lmo_radius_km,  // an orbit's radius [km], near the course's: a late digit off (20424.29 for 20424.2)
   gmo_radius_km,
+  control_period_s,  // the control period [s]: the course's divided by 2 to 1000, RK4's step matching
+                     // it where their step does not divide it
 };
 
 // A known slip: one entry. Its name (what validate prints and the tests read), the group of slips
 // that cannot stand together (0: none), its parameter, and the scenario it makes from the course's.
 struct SlipKind {
   const char* name;
-  int group;  // 1: one finite difference of the GMO frame; 2: one set of orbit rates; 3: one stagewise control
+  int group;  // 1: one finite difference of the GMO frame; 2: one set of orbit rates; 3: one timing of the control
   Param param;
   void (*apply)(Scenario& s, double parameter, const std::string& reading);
 };
@@ -43,6 +45,14 @@ void finite_difference(Scenario& s, const char* scheme, double h, const std::str
   s.gmo_rate = scheme;
   s.gmo_rate_h_s = h;
   s.gmo_rate_reading = reading.empty() ? "antisymmetric" : reading;
+}
+
+// The torque updated every `period` seconds (code that recomputes it at every step of a finer
+// RK4: issue 32.9), RK4 at that step unless their step divides the period.
+void control_period(Scenario& s, double period) {
+  const double n = std::round(period / s.dt_s);
+  if (!(n >= 1.0 && std::abs(n * s.dt_s - period) <= 1e-9 * period)) s.dt_s = period;
+  s.control_period_s = period;
 }
 
 // The table, in the order the search tries the slips (its ties go to the first); no-mrp-switch
@@ -55,6 +65,7 @@ const std::vector<SlipKind>& slip_kinds() {
       {"stagewise-control", 3, Param::none, [](Scenario& s, double, const std::string&) { s.timing = "stagewise"; }},
       {"stagewise-mode-per-stage", 3, Param::none,
        [](Scenario& s, double, const std::string&) { s.timing = "stagewise", s.stage_mode = "stage"; }},
+      {"control-period", 3, Param::control_period_s, [](Scenario& s, double p, const std::string&) { control_period(s, p); }},
       {"gmo-backward-fd", 1, Param::fd_h,
        [](Scenario& s, double h, const std::string& r) { finite_difference(s, "backward", h, r); }},
       {"gmo-forward-fd", 1, Param::fd_h,
@@ -122,6 +133,7 @@ std::string Slip::detail() const {
     case Param::lmo_radius_km:
     case Param::gmo_radius_km: return fmt::format("r = {:.8g} km", p);
     case Param::offset_steps: return fmt::format("{:+g} step{}", p, std::abs(p) == 1.0 ? "" : "s");
+    case Param::control_period_s: return fmt::format("period = {:.6g} s", p);
     default:
       if (roundoff) return fmt::format("dt <= {:.3g} s; every finer step fits as well, below what their data resolves", p);
       return fmt::format("dt = {:.6g} s", p);
@@ -259,16 +271,21 @@ struct Search {
       walk_steps(best, std::lround(std::clamp(scenario.control_period_s / guess, 1.0, 1000.0)));
       below_roundoff(best);
     } else if (param == Param::handoff_s) {
+      // one RK4 step early: their dt and the divisors of the control period down to a twentieth
+      // (0.1 s: issue 32.7, where their dt read from the samples is 1 s)
       const double tc = scenario.control_period_s;
       std::vector<double> hs = {v.dt_s};
-      for (int n = 1; n <= 8; ++n)
-        if (std::abs(tc / n - v.dt_s) > 1e-12 * v.dt_s) hs.push_back(tc / n);
+      for (int n = 1; n <= 20; ++n) hs.push_back(tc / n);
+      std::sort(hs.begin(), hs.end());
+      hs.erase(std::unique(hs.begin(), hs.end(), [](double a, double b) { return std::abs(a - b) <= 1e-12 * b; }), hs.end());
       for (double h : hs) best.consider(Slip{name, h, "", false});
     } else if (param == Param::offset_steps) {
       // the 1-based-index mistake and its like: one or two control steps either way
       for (double n : {-2.0, -1.0, 1.0, 2.0}) best.consider(Slip{name, n, "", false});
     } else if (param == Param::lmo_radius_km || param == Param::gmo_radius_km) {
       fit_radius(best, name, param == Param::lmo_radius_km ? base.lmo.radius_km : base.gmo.radius_km);
+    } else if (param == Param::control_period_s) {
+      fit_period(best, name, 0);
     } else if (param == Param::decimals) {
       // every count of decimals `run` accepts (control.gain_decimals up to 15; so few that K rounds
       // to 0 cannot run, which the score takes as explaining nothing): at 9 and 10 the rounding
@@ -293,6 +310,8 @@ struct Search {
       best.consider_round(best.out.fit);
     } else if (param == Param::rk4_step) {
       walk_steps(best, std::lround(scenario.control_period_s / p));
+    } else if (param == Param::control_period_s) {
+      fit_period(best, slip.variant, std::lround(scenario.control_period_s / p));
     } else if (param == Param::decimals) {
       for (double d : {p - 1.0, p + 1.0})
         if (d >= 1.0 && d <= 15.0) best.consider(Slip{slip.variant, d, "", false});
@@ -317,6 +336,68 @@ struct Search {
     golden(at, best_x / 10.0, best_x * 10.0, 12);
     const double r = *best.out.fit.parameter;
     for (double q : {1.0, 10.0, 100.0, 1000.0}) best.consider(Slip{name, std::round(r * q) / q, "", false});
+  }
+
+  // The rms difference of their first m samples from RK4 with these slips, run to the last of them.
+  double prefix_rms(const std::vector<Slip>& slips, std::size_t m) const {
+    try {
+      Scenario s = with_slips(base, slips);
+      s.final_time_s = theirs.t[m - 1];
+      const std::vector<double> t(theirs.t.begin(), theirs.t.begin() + static_cast<long>(m));
+      const std::vector<Vec3> sigma(theirs.sigma_BN.begin(), theirs.sigma_BN.begin() + static_cast<long>(m));
+      double sq = 0.0;
+      for (double x : attitude_errors(sigma, run_at(s, t).x)) sq += x * x;
+      return std::sqrt(sq / static_cast<double>(m));
+    } catch (const std::exception&) {
+      return kInf;
+    }
+  }
+
+  // The control period T = tc / n, n from 2 to 1000 (every divisor of the course's 1 s down to
+  // 1 ms). The mode switches fall on the control grid, so past the first one the fit jumps with n;
+  // before it the hold's effect goes smoothly as T. So n is searched on their samples of the first
+  // mode interval (at most 300 s: the detumbling, where the hold acts most, and at 1 ms a tenth of
+  // a second per try): a golden-section
+  // search on log n (16 steps: n to 0.4 %), n rounded, then a walk to the neighbours while that
+  // fit improves; from n0 > 0 (a refit), the walk alone. The best is scored on all their samples,
+  // unless continuous control fits those first samples at least as well.
+  void fit_period(Best& best, const std::string& name, long n0) const {
+    const double tc = scenario.control_period_s;
+    std::size_t m = 0;
+    const double until = std::min(v.intervals.size() > 1 ? v.intervals[1].t0 : kInf, theirs.t.front() + 100.0);
+    while (m < theirs.t.size() && theirs.t[m] <= until) ++m;
+    if (m < 2) m = theirs.t.size();
+    std::map<long, double> seen;
+    auto slip = [&](long n) { return Slip{name, tc / static_cast<double>(n), "", false}; };
+    auto r_of = [&](long n) {
+      n = std::clamp(n, 2L, 1000L);
+      const auto it = seen.find(n);
+      if (it != seen.end()) return it->second;
+      std::vector<Slip> all = best.others;
+      all.push_back(slip(n));
+      return seen[n] = prefix_rms(all, m);
+    };
+    if (n0 <= 0) {
+      golden([&](double x) { return r_of(std::lround(std::exp(x))); }, std::log(2.0), std::log(1000.0), 16);
+      n0 = std::min_element(seen.begin(), seen.end(), [](const auto& a, const auto& b) { return a.second < b.second; })->first;
+    }
+    for (int dir : {-1, 1}) {
+      long n = n0;
+      while (n + dir >= 2 && n + dir <= 1000 && r_of(n + dir) < r_of(n)) n += dir;
+    }
+    const auto at = std::min_element(seen.begin(), seen.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+    // A period that fits their first samples no better than the torque recomputed at every stage
+    // (the limit T -> 0) is no period of theirs: their control is continuous, and the run over all
+    // their samples (4e6 steps at 1 ms, a second) is spared. It then explains nothing (null in
+    // the JSON: no fit).
+    std::vector<Slip> limit = best.others;
+    limit.push_back(Slip{"stagewise-control", std::nullopt, "", false});
+    if (!(at->second < prefix_rms(limit, m))) {
+      best.out.fit = slip(at->first);
+      best.out.no_fit = "no period fits better than control at every stage";
+      return;
+    }
+    best.consider(slip(at->first));
   }
 
   // Golden-section search of f on [a, b], `iterations` times.
@@ -414,7 +495,7 @@ struct Search {
   void refit_reading(std::vector<Slip>& found, std::size_t k) const {
     const std::vector<Slip> others = without(found, k);
     std::vector<std::future<Variant>> jobs;  // the four readings side by side
-    for (const char* reading : {"antisymmetric", "vee", "upper", "lower"}) {
+    for (const char* reading : {"antisymmetric", "vee", "upper", "lower", "inertial"}) {
       Slip s = found[k];
       s.reading = reading;
       jobs.push_back(side_by_side([this, s, &others] { return refit(s, others); }));

@@ -89,8 +89,9 @@ std::vector<Section> bind(Scenario& s) {
         {"gmo_rate_h_s", &s.gmo_rate_h_s, "finite-difference step h [s]", {}, C::positive},
         {"gmo_rate_reading", &s.gmo_rate_reading,
          "finite differences: the rate read off [omega~] by its antisymmetric part | vee (W32, W13, W21) | upper "
-         "(-W23, W13, -W12) | lower (W32, -W31, W21) (the last three: known slips)",
-         {"antisymmetric", "vee", "upper", "lower"}},
+         "(-W23, W13, -W12) | lower (W32, -W31, W21) | inertial (the difference left in N, -[RN]^T d[RN]/dt, its "
+         "W32, W13, W21 as N components) (the last four: known slips)",
+         {"antisymmetric", "vee", "upper", "lower", "inertial"}},
         {"gmo_rate_map", &s.gmo_rate_map,
          "GMO frame's rate into B with BN (the course's) | BRc (N components mapped as if Rc ones: a known slip)",
          {"BN", "BRc"}},

@@ -43,17 +43,22 @@ struct GridSink final : SampleSink {
 Run run_at(const Scenario& s, const std::vector<double>& times) {
   SimulationConfig cfg = s.simulation();
   const double tc = cfg.control_period_s;
-  // Sampled control: a sample every control period, and a time between two updates reached by
-  // the same integrator from the last update with the torque held (the step sequence the run
-  // takes). Control inside the steps (stagewise): the torque is not held, so the run itself
-  // records at their cadence when their times are a regular grid.
+  // Sampled control: a sample every control period (or at their cadence, where that is a whole
+  // number of periods), and a time between two updates reached by the same integrator from the
+  // last update with the torque held (the step sequence the run takes). Control inside the steps
+  // (stagewise): the torque is not held, so the run itself records at their cadence when their
+  // times are a regular grid.
   double every = tc;
-  if (cfg.timing != ControlTiming::sampled && times.size() > 1) {
+  if (times.size() > 1) {
     double d = 0.0;
     for (std::size_t i = 1; i < times.size(); ++i) d = i == 1 ? times[1] - times[0] : std::min(d, times[i] - times[i - 1]);
     bool regular = d > 0.0;
     for (double t : times) regular = regular && std::abs(std::round(t / d) * d - t) <= 1e-9 * std::max(1.0, t);
-    if (regular) every = d;
+    // (sampled: their regular cadence where it is a whole number of control periods, so that a
+    // control period of 1 ms does not record 4e6 samples for 4100 of theirs)
+    const double periods = std::round(d / tc);
+    if (regular && (cfg.timing != ControlTiming::sampled || (periods >= 1.0 && std::abs(periods * tc - d) <= 1e-9 * d)))
+      every = cfg.timing == ControlTiming::sampled ? periods * tc : d;
   }
   cfg.output_interval_s = every;
   const IntegratorConfig ic = s.integrator_config();
@@ -212,8 +217,8 @@ Validation validate(const Scenario& scenario, const Trajectory& theirs, double d
   const Run truth = truth_job.get();
   v.attitude_error = attitude_errors(theirs.sigma_BN, truth.x);
   v.rk4_difference = attitude_errors(theirs.sigma_BN, rk4.x);
-  // their data's real resolution (review R4-02): printed digits, float32 values, noise
   v.attitude = theirs.attitude;
+  // their data's real resolution (review R4-02): printed digits, float32 values, noise
   v.sigma_resolution = theirs.quantum;
   v.resolution_from = theirs.quantum > 0.0 ? "printed digits" : "exact";
   if (theirs.float32_spacing > v.sigma_resolution) v.sigma_resolution = theirs.float32_spacing, v.resolution_from = "float32";

@@ -138,7 +138,7 @@ std::string validation_json(const Validation& v) {
   j["variant_parameters"] = nlohmann::ordered_json::object();
   for (const Variant& x : v.variants) {
     j["variants"][x.name] = std::isfinite(x.max_error_rad) ? nlohmann::ordered_json(x.max_error_rad) : nullptr;
-    if (!x.fit.detail().empty()) j["variant_parameters"][x.name] = x.fit.detail();
+    if (!x.fit.detail().empty() && std::isfinite(x.max_error_rad)) j["variant_parameters"][x.name] = x.fit.detail();
   }
   j["intervals"] = nlohmann::ordered_json::array();
   for (const Interval& in : v.intervals) {
@@ -201,7 +201,10 @@ std::string validation_text(const Validation& v, const Trajectory& theirs) {
       std::vector<Variant> sorted = v.variants;
       std::stable_sort(sorted.begin(), sorted.end(), [](const Variant& a, const Variant& b) { return a.max_error_rad < b.max_error_rad; });
       for (const Variant& x : sorted)
-        o += fmt::format("    {:<20} {:>10.3g} rad{}\n", x.name, x.max_error_rad, x.fit.detail().empty() ? "" : "  (" + x.fit.detail() + ")");
+        o += std::isfinite(x.max_error_rad)
+                 ? fmt::format("    {:<20} {:>10.3g} rad{}\n", x.name, x.max_error_rad,
+                               x.fit.detail().empty() ? "" : "  (" + x.fit.detail() + ")")
+                 : fmt::format("    {:<20}     no fit  ({})\n", x.name, x.no_fit);
     }
     o += "  " + v.diagnosis_text() + "\n";
     // interval by interval: what each slip explains on its own, what none does (issue 32.6)

@@ -5,10 +5,12 @@ writes: t, sigma_BN_1..3, omega_BN_B_1..3 every second. tests/validate_test.sh f
 to `marsatt validate` and checks the verdict and the diagnosis against what produced it.
 
     capstone_rk4.py OUT.csv [--mu-rates | --mu-rate-lmo | --mu-rate-gmo] [--stagewise]
-                    [--gmo-fd backward|forward|central --h H --reading vee|upper|lower|antisymmetric]
+                    [--gmo-fd backward|forward|central --h H --reading vee|upper|lower|antisymmetric|inertial]
                     [--dr-reversed] [--no-switch] [--dt DT] [--final T] [--every-step]
                     [--rate-frame] [--switch-in-stages] [--gains-decimals D] [--segment-handoff]
-                    [--mrp-subtraction] [--record-before-switch]
+                    [--mrp-subtraction] [--record-before-switch] [--control-period TC]
+                    [--handoff-lead LEAD]
+    capstone_rk4.py --many < LIST     one solution per line of LIST, "OUT.csv [options]"
 """
 import argparse
 import math
@@ -123,6 +125,9 @@ class Mission:
             cdot = (c - self.rcn(t - h)) / h
         else:
             cdot = (self.rcn(t + h) - self.rcn(t - h)) / (2 * h)
+        if self.a.reading == "inertial":      # the difference left in N: [w~]_N = -[RN]^T d[RN]/dt
+            w_n = -c.T @ cdot
+            return c, np.array([w_n[2, 1], w_n[0, 2], w_n[1, 0]])
         w_tilde = -cdot @ c.T                 # eq. 19: [w~] in R components
         if self.a.reading == "vee":           # one element each, as [w~] is written
             w_r = np.array([w_tilde[2, 1], w_tilde[0, 2], w_tilde[1, 0]])
@@ -145,7 +150,7 @@ class Mission:
 
     def torque(self, mode, t, x):
         # (a reference offset: the frames of n control steps ahead, as 1-based indexing does)
-        rn, w_rn = self.reference(mode, t + self.a.reference_offset * 1.0)
+        rn, w_rn = self.reference(mode, t + self.a.reference_offset * self.a.control_period)
         bn = mrp_to_dcm(x[:3])
         if self.a.mrp_subtraction:            # the MRP subtraction formula, then the short set
             s1, s2 = x[:3], dcm_to_mrp(rn)
@@ -173,23 +178,29 @@ class Mission:
     def run(self, out):
         a = self.a
         x = np.concatenate([[0.3, -0.4, 0.5], np.radians([1.0, 1.75, -2.2])])
-        steps = round(1.0 / a.dt)
-        x_before, mode_before = x.copy(), None
+        tc = a.control_period                 # the torque held over tc, RK4 at dt within it
+        per_second = round(1.0 / tc)          # control updates per sample (a sample every second)
+        steps = round(tc / a.dt)
+        lead = round((a.handoff_lead if a.handoff_lead is not None else tc) / a.dt)  # hand-off: steps back
+        starts, mode_before = [x.copy()] * steps, None
         with open(out, "w") as f:
             f.write("t,sigma_BN_1,sigma_BN_2,sigma_BN_3,omega_BN_B_1,omega_BN_B_2,omega_BN_B_3\n")
-            for k in range(int(a.final) + 1):
-                t = float(k)
+            last = int(a.final) * per_second
+            for c in range(last + 1):
+                t = c * tc
                 mode = self.mode(t)
                 if a.segment_handoff and mode_before is not None and mode != mode_before:
-                    x = x_before.copy()           # the new mode's segment starts one step back
-                x_before, mode_before = x.copy(), mode
-                f.write(",".join(repr(float(v)) for v in [t, *x]) + "\n")
-                if k == int(a.final):
+                    x = starts[steps - lead].copy()  # the new mode's segment starts `lead` steps back
+                mode_before = mode
+                if c % per_second == 0 or a.every_step:
+                    f.write(",".join(repr(float(v)) for v in [c // per_second if c % per_second == 0 else t, *x]) + "\n")
+                if c == last:
                     break
                 if a.record_before_switch:        # the set switched after the sample is written
                     x[:3] = self.switch(x[:3])
                 u = self.torque(mode, t, x)       # held over the control period
                 for j in range(steps):
+                    starts[j] = x.copy()
                     t0 = t + j * a.dt
                     if a.stagewise and a.mode_per_stage:  # the mode of each stage's time (control in f(t, x))
                         g = lambda tt, xx: self.f(xx, self.torque(self.mode(tt), tt, xx))
@@ -211,14 +222,13 @@ class Mission:
                     if a.every_step and j + 1 < steps:  # the samples between control updates
                         f.write(",".join(repr(float(v)) for v in [t0 + a.dt, *x]) + "\n")
 
-
-if __name__ == "__main__":
+def parser():
     p = argparse.ArgumentParser()
     p.add_argument("out")
     p.add_argument("--mu-rates", action="store_true")
     p.add_argument("--mu-rate-lmo", action="store_true")
     p.add_argument("--mu-rate-gmo", action="store_true")
-    p.add_argument("--reading", choices=["vee", "upper", "lower", "antisymmetric"], default="vee")
+    p.add_argument("--reading", choices=["vee", "upper", "lower", "antisymmetric", "inertial"], default="vee")
     p.add_argument("--rate-frame", action="store_true")
     p.add_argument("--switch-in-stages", action="store_true")
     p.add_argument("--gains-decimals", type=int)
@@ -236,6 +246,20 @@ if __name__ == "__main__":
     p.add_argument("--gmo-radius", type=float, help="the GMO radius [km] (20424.2)")
     p.add_argument("--switch-threshold", type=float, default=0.0, help="switch MRP sets beyond |s| = 1 + EPS")
     p.add_argument("--dt", type=float, default=1.0)
+    p.add_argument("--control-period", type=float, default=1.0, help="the torque updated every TC s (1 / TC whole)")
+    p.add_argument("--handoff-lead", type=float, help="--segment-handoff from LEAD s back (a multiple of dt; default TC)")
     p.add_argument("--final", type=float, default=6500.0)
     p.add_argument("--every-step", action="store_true", help="write a sample after every RK4 step")
-    Mission(p.parse_args()).run(p.parse_args().out)
+    return p
+
+
+if __name__ == "__main__":
+    import sys
+    if sys.argv[1:2] == ["--many"]:  # one solution per line of stdin, "OUT.csv ARGS...": NumPy imported once
+        for line in sys.stdin:
+            if line.split():
+                a = parser().parse_args(line.split())
+                Mission(a).run(a.out)
+    else:
+        a = parser().parse_args()
+        Mission(a).run(a.out)

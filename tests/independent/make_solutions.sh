@@ -18,11 +18,25 @@ mkdir -p "$out"
 rm -f "$out"/*.csv
 tmp=$(mktemp -d "$out/.making.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
-pids=()
-while read -r name args; do
-  # shellcheck disable=SC2086
-  "$python" "$indep" "$tmp/$name.csv" $args & pids+=($!)
-done <<'LIST'
+# Two workers (the CI machine's cores), each one Python process for its share (NumPy imported once,
+# not once per solution: 0.1 s each), shared by the RK4 steps each solution takes (final / dt,
+# four times that with control at every stage), the dearest first to the lighter worker.
+split() {
+  awk -v dir="$tmp" '{
+      final = 6500; dt = 1; stages = 1
+      for (k = 2; k <= NF; ++k) {
+        if ($k == "--final") final = $(k + 1)
+        if ($k == "--dt") dt = $(k + 1)
+        if ($k == "--stagewise") stages = 4
+      }
+      line = dir "/" $1 ".csv"; for (k = 2; k <= NF; ++k) line = line " " $k
+      printf "%.0f\t%s\n", final / dt * stages, line
+    }' | sort -rn | awk -v dir="$tmp" -F'\t' '{
+      w = (load[0] <= load[1]) ? 0 : 1; load[w] += $1
+      print $2 > (dir "/.worker" w)
+    }'
+}
+split <<'LIST'
 correct --final 4100
 mu-rates --final 4100 --mu-rates
 stagewise-control --final 4100 --stagewise
@@ -49,12 +63,23 @@ lmo-radius --final 4100 --lmo-radius 3796.2
 gmo-radius --final 4100 --gmo-radius 20424.29
 reference-offset --final 2500 --reference-offset 1
 reference-behind --final 2500 --reference-offset -2
+control-period --final 2500 --dt 0.1 --control-period 0.1
+control-period-finer-step --final 1000 --dt 0.05 --control-period 0.1
+inertial-reading --final 4100 --gmo-fd forward --h 1.0 --reading inertial
 two-frame-fd --final 4100 --rate-frame --gmo-fd forward --h 1.0
 two-step-fd --final 4100 --dt 0.5 --gmo-fd backward --h 0.1 --reading upper
 three-frame-fd-mu --final 4100 --rate-frame --gmo-fd forward --h 1.0 --mu-rate-lmo
 three-gains-handoff-subtraction --final 4100 --gains-decimals 5 --segment-handoff --mrp-subtraction
+four-step-handoff-mu-fd --final 4100 --dt 0.1 --segment-handoff --handoff-lead 0.1 --mu-rates --gmo-fd forward --h 1e-3
 LIST
-for p in "${pids[@]}"; do wait "$p"; done
+pids=()
+for w in 0 1; do
+  [ -s "$tmp/.worker$w" ] && { "$python" "$indep" --many < "$tmp/.worker$w" & pids+=($!); }
+done
+status=0
+for p in "${pids[@]}"; do wait "$p" || status=1; done
+[ "$status" -eq 0 ] || { echo "make_solutions: an independent solution failed"; exit 1; }
+rm -f "$tmp"/.worker*
 # the correct solution as the files people write: numpy.savetxt with a "# " header, its default
 # (spaces, no header), tab-separated, MATLAB's writematrix (no header, 15 digits) and dlmwrite
 # (5 digits), semicolons, Excel's "CSV UTF-8" (a byte-order mark, CRLF)

@@ -29,8 +29,10 @@ enum class TildeReading {
   vee,            ///< (W32, W13, W21), one element each, as [a~] is written (a slip)
   upper,          ///< (-W23, W13, -W12), the upper off-diagonal (a slip)
   lower,          ///< (W32, -W31, W21), the lower off-diagonal (a slip)
+  inertial,       ///< the difference left in N: [omega~]_N = -[RN]^T d[RN]/dt by its elements
+                  ///< (W32, W13, W21), N components (a slip); read_tilde reads W as vee
 };
-std::string_view tilde_reading_name(TildeReading r);  ///< "antisymmetric", "vee", "upper", "lower"
+std::string_view tilde_reading_name(TildeReading r);  ///< "antisymmetric", "vee", "upper", "lower", "inertial"
 std::optional<TildeReading> tilde_reading_from_name(std::string_view name);
 /// The vector read off a nearly skew-symmetric W by the given reading.
 Vec3 read_tilde(const Mat3& W, TildeReading reading);

@@ -27,9 +27,10 @@ struct Slip {
 /// A known slip tried alone on RK4 at their dt: its largest attitude difference from their data.
 struct Variant {
   std::string name;          ///< mu-rates, stagewise-control, gmo-backward-fd, ...
-  double max_error_rad = 0;  ///< infinity when it cannot run
+  double max_error_rad = 0;  ///< infinity when it cannot run, or does not fit (no_fit says why)
   Slip fit;                  ///< the fitted slip (its parameter, reading)
   std::vector<double> interval_max_rad;  ///< with it, the largest difference in each mode interval
+  std::string no_fit = "it cannot run";  ///< why max_error_rad is infinite
 };
 
 struct Interval {
