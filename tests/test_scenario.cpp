@@ -173,7 +173,7 @@ TEST_CASE("each known slip makes its own scenario and prints its parameter", "[v
   CHECK(Slip{"gmo-forward-fd", 1.0, "antisymmetric", false}.detail() == "h = 1 s");
   CHECK(Slip{"gmo-central-fd", 2.1e-6, "", true}.detail() == "h ~ 2e-06 s, roundoff");
   CHECK(Slip{"rk4-step", 0.125, "", false}.detail() == "dt = 0.125 s");
-  CHECK(Slip{"segment-handoff", 0.5, "", false}.detail() == "dt = 0.5 s");
+  CHECK(Slip{"segment-handoff", 0.5, "", false}.detail() == "lead = 0.5 s");  // the state that much before the switch
   CHECK(Slip{"gains-rounded", 4.0, "", false}.detail() == "decimals = 4");
   CHECK(Slip{"rk4-step", 1.0 / 6.0, "", true}.detail() == "dt <= 0.167 s; every finer step fits as well, below what their data resolves");
   CHECK(Slip{"gmo-radius", 20424.29, "", false}.detail() == "r = 20424.29 km");

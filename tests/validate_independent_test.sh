@@ -64,7 +64,7 @@ done
 # torque recomputed at every stage (the limit T -> 0), so none is run over the mission (null: no fit)
 check stagewise-control "'control-period' in j['variants'] and j['variants']['control-period'] is None and 'control-period' not in j['variant_parameters']" "a control period fitted to continuous control"
 if [ -z "${MARSATT_SANITIZED:-}" ]; then
-  "$bin" validate "$dir/stagewise-control.csv" "$tmp/span.toml" | grep -q "^    control-period           no fit  (no period fits better than control at every stage)$" ||
+  "$bin" validate "$dir/stagewise-control.csv" "$tmp/span.toml" | grep -q "^    control-period               no fit  (no period fits better than control at every stage)$" ||
     fail "continuous control: the text does not say no period fits"
 fi
 check gmo-backward-fd "j['explained'] and ($near)(j['diagnosis'][0]['parameter'], 0.1) and j['diagnosis'][0]['reading'] == 'vee'" "h = 0.1 s, vee"

@@ -134,6 +134,7 @@ std::string Slip::detail() const {
     case Param::gmo_radius_km: return fmt::format("r = {:.8g} km", p);
     case Param::offset_steps: return fmt::format("{:+g} step{}", p, std::abs(p) == 1.0 ? "" : "s");
     case Param::control_period_s: return fmt::format("period = {:.6g} s", p);
+    case Param::handoff_s: return fmt::format("lead = {:.6g} s", p);
     default:
       if (roundoff) return fmt::format("dt <= {:.3g} s; every finer step fits as well, below what their data resolves", p);
       return fmt::format("dt = {:.6g} s", p);

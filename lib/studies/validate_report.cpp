@@ -202,9 +202,9 @@ std::string validation_text(const Validation& v, const Trajectory& theirs) {
       std::stable_sort(sorted.begin(), sorted.end(), [](const Variant& a, const Variant& b) { return a.max_error_rad < b.max_error_rad; });
       for (const Variant& x : sorted)
         o += std::isfinite(x.max_error_rad)
-                 ? fmt::format("    {:<20} {:>10.3g} rad{}\n", x.name, x.max_error_rad,
+                 ? fmt::format("    {:<24} {:>10.3g} rad{}\n", x.name, x.max_error_rad,
                                x.fit.detail().empty() ? "" : "  (" + x.fit.detail() + ")")
-                 : fmt::format("    {:<20}     no fit  ({})\n", x.name, x.no_fit);
+                 : fmt::format("    {:<24}     no fit  ({})\n", x.name, x.no_fit);
     }
     o += "  " + v.diagnosis_text() + "\n";
     // interval by interval: what each slip explains on its own, what none does (issue 32.6)
