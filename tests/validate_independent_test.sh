@@ -101,7 +101,7 @@ fi
 # it with h biased to 1.01 s)
 check inertial-reading "j['explained'] and ($near)(j['diagnosis'][0]['parameter'], 1.0) and j['diagnosis'][0]['variant'] == 'gmo-forward-fd' and j['diagnosis'][0]['reading'] == 'inertial'" "h = 1 s, inertial"
 check gmo-radius "j['explained'] and $d == [('gmo-radius', 20424.29, None)] and j['diagnosis'][0]['detail'] == 'r = 20424.29 km'" "r_GMO = 20424.29 km"
-check no-mrp-switch "j['explained'] and $d == [('no-mrp-switch', None, None)] and j['mrp_set']['convention'] == 'never' and j['mrp_set']['largest_excess'] > 1e-3" "found from the sets"
+check no-mrp-switch "j['explained'] and $d == [('no-mrp-switch', None, None)] and j['mrp_set']['convention'] == 'never' and j['mrp_set']['largest_excess'] > 1e-3 and j['diagnosis'][0]['rerun'] is True and j['residual_rad'] < j['rk4_difference_rad']" "found from the sets, rerun in the long set (nearer their attitudes)"
 # switched beyond |sigma| = 1 + 5e-5 (review item 32.2): runs of samples just beyond 1, each ending
 # in a switch or coming back below 1 unswitched; the attitudes are RK4's, the convention is the
 # threshold, at least the largest excess seen and no more than 5e-5, and no slip is named
@@ -176,6 +176,30 @@ fi
 if want formats; then
 # the MRP set written one sample after each crossing: consistent, and the set named
 check shadow-after-crossing "j['verdict'] == 'consistent' and j['mrp_set']['convention'] == 'shadow-after-crossing' and j['mrp_set']['samples_off_short'] > 0" "consistent, the convention found"
+
+# A continuous MRP path written from a switching integration (issue 32.2): the correct solution
+# with each sample in the set nearest the one before (its shadow where that is nearer), made here.
+# The sets say never; the attitudes are the switching run's, and the rerun in the long set would
+# move them by RK4's error there (5e-12 rad): named from the sets, not rerun, and what is left is
+# by definition their difference from RK4 at dt
+python3 - "$dir/correct.csv" "$tmp/continuous.csv" <<'PY'
+import csv, sys
+rows = list(csv.reader(open(sys.argv[1])))
+with open(sys.argv[2], "w") as out:
+    out.write(",".join(rows[0]) + "\n")
+    prev = None
+    for r in rows[1:]:
+        s = [float(x) for x in r[1:4]]
+        q = sum(x * x for x in s)
+        shadow = [-x / q for x in s]
+        if prev is not None and sum((a - b) ** 2 for a, b in zip(shadow, prev)) < sum((a - b) ** 2 for a, b in zip(s, prev)):
+            s = shadow
+        prev = s
+        out.write(",".join([r[0]] + [repr(x) for x in s] + r[4:]) + "\n")
+PY
+"$bin" validate "$tmp/continuous.csv" "$tmp/span.toml" --json > "$tmp/continuous.json" || fail "validate a continuous MRP path"
+json "$tmp/continuous.json" "j['mrp_set']['convention'] == 'never' and $d == [('no-mrp-switch', None, None)] and j['diagnosis'][0]['rerun'] is False and j['diagnosis'][0]['detail'] == \"from the sets; the attitudes are a switching run's\" and j['residual_rad'] == j['rk4_difference_rad'] <= j['tolerance_rad'] and j['explained']" |
+  grep -q True || fail "a continuous MRP path: $(json "$tmp/continuous.json" 'j["diagnosis"], j["residual_rad"], j["rk4_difference_rad"]')"
 
 # the correct solution in the formats people write: each read, each consistent; five
 # significant digits (dlmwrite's default) cannot tell RK4 at 1 s from the exact solution

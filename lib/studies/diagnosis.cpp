@@ -515,8 +515,14 @@ struct Search {
 void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, const Trajectory& theirs) {
   const Search search{v, scenario, base, theirs};
   std::vector<Slip> found;
-  // A run that never switches MRP sets is found from the sets, not from the attitudes.
-  if (v.mrp_set.convention == "never" && scenario.switch_mrp) found.push_back(Slip{"no-mrp-switch", std::nullopt, "", false});
+  // A run that never switches MRP sets is found from the sets, not from the attitudes. It is rerun
+  // (RK4 in the long set, whose error is not the short set's: 5e-12 rad over the mission) only
+  // where that brings the attitudes nearer theirs: a continuous MRP path written from a switching
+  // integration has the switching run's attitudes, and the rerun would move them (issue 32.2).
+  const bool unswitched = v.mrp_set.convention == "never" && scenario.switch_mrp;
+  const Slip no_switch{"no-mrp-switch", std::nullopt, "", false};
+  if (unswitched && search.score({no_switch}).max < v.rk4_difference_rad) found.push_back(no_switch);
+  v.no_mrp_switch_rerun = !found.empty();
   // their difference from RK4 in each interval, as validate measured it
   std::vector<double> rk4_by_interval;
   for (const Interval& in : v.intervals) rk4_by_interval.push_back(in.max_rk4_difference_rad);
@@ -568,7 +574,7 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
   }
   // Each slip must be needed: without it (the others as fitted) what is left at least doubles,
   // or some interval it explains goes beyond the tolerance again. (no-mrp-switch stands: it was
-  // found from the sets, where the attitudes may agree.)
+  // found from the sets, where the attitudes may agree, and is rerun only where it brings them nearer.)
   for (std::size_t k = found.size(); k-- > 0;) {
     if (found.size() == 1) break;
     if (found[k].variant == "no-mrp-switch") continue;
@@ -640,11 +646,15 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
   }
   v.diagnosis = found;
   v.explains.resize(found.size());  // (a central difference named for its roundoff explains none)
+  if (unswitched && !v.no_mrp_switch_rerun) {  // named from the sets, first; the attitudes left as they are
+    v.diagnosis.insert(v.diagnosis.begin(), no_switch);
+    v.explains.insert(v.explains.begin(), std::vector<std::size_t>{});
+  }
   v.residual_rad = left;
-  v.explained = !found.empty() && left <= v.tolerance_rad;
-  if (!found.empty()) {
-    v.best_variant = found.front().variant;
-    v.best_residual = residual;
+  v.explained = !v.diagnosis.empty() && left <= v.tolerance_rad;
+  if (!v.diagnosis.empty()) {
+    v.best_variant = v.diagnosis.front().variant;
+    v.best_residual = found.empty() ? v.rk4_difference : residual;
   }
 }
 

@@ -28,6 +28,13 @@ nlohmann::ordered_json numbered_json(const std::vector<std::size_t>& ks) {
   return a;
 }
 
+// A slip's detail as the reports print it: no-mrp-switch named from the sets alone (their
+// attitudes a switching run's, not rerun) says so.
+std::string detail_of(const Validation& v, const Slip& s) {
+  if (s.variant == "no-mrp-switch" && !v.no_mrp_switch_rerun) return "from the sets; the attitudes are a switching run's";
+  return s.detail();
+}
+
 }  // namespace
 
 std::string Validation::resolution_words() const {
@@ -78,7 +85,8 @@ std::string Validation::diagnosis_text() const {
   std::string names;
   for (const Slip& s : diagnosis) {
     if (!names.empty()) names += " + ";
-    names += s.variant + (s.detail().empty() ? "" : " (" + s.detail() + ")");
+    const std::string d = detail_of(*this, s);
+    names += s.variant + (d.empty() ? "" : " (" + d + ")");
   }
   const bool one = diagnosis.size() == 1;
   std::string o = fmt::format("likely slip{}: {}", one ? "" : "s", names);
@@ -126,7 +134,8 @@ std::string validation_json(const Validation& v) {
                                 {"parameter", s.parameter ? nlohmann::ordered_json(*s.parameter) : nullptr}};
     if (!s.reading.empty() && s.reading != "antisymmetric") d["reading"] = s.reading;
     if (s.roundoff) d["roundoff"] = true;
-    d["detail"] = s.detail();
+    d["detail"] = detail_of(v, s);
+    if (s.variant == "no-mrp-switch") d["rerun"] = v.no_mrp_switch_rerun;
     d["explains_intervals"] = numbered_json(k < v.explains.size() ? v.explains[k] : std::vector<std::size_t>{});
     j["diagnosis"].push_back(d);
   }

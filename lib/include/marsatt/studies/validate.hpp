@@ -79,6 +79,9 @@ struct Validation {
   /// their attitude columns (Trajectory::attitude): "sigma_BN", or "beta_BN" (a quaternion, read
   /// as the MRPs of the short set: no MRP set to read)
   std::string attitude = "sigma_BN";
+  /// no-mrp-switch named from the sets: rerun (RK4 in the long set) because that brings the
+  /// attitudes nearer theirs; false: their attitudes are a switching run's, left as they are
+  bool no_mrp_switch_rerun = true;
   std::string verdict = "modelling";   ///< consistent | modelling | inconclusive
   bool consistent = false;             ///< verdict == consistent
   MrpSets mrp_set;
