@@ -95,6 +95,10 @@ if [ -z "${MARSATT_SANITIZED:-}" ]; then
   "$bin" validate "$dir/control-period-finer-step.csv" "$tmp/1000.toml" --dt 0.05 --json > "$tmp/finer.json" || fail "validate control-period --dt 0.05"
   json "$tmp/finer.json" "j['explained'] and $d == [('control-period', 0.1, None)] and j['dt_s'] == 0.05" | grep -q True ||
     fail "control period 0.1 s over RK4 at 0.05 s: $(json "$tmp/finer.json" 'j["diagnosis"], j["residual_rad"], j["tolerance_rad"]')"
+  # and without --dt, a period of 0.2 s over RK4 at 0.1 s: the period, then the step within it
+  "$bin" validate "$dir/control-period-and-step.csv" "$tmp/1000.toml" --json > "$tmp/and-step.json" || fail "validate control-period-and-step"
+  json "$tmp/and-step.json" "j['explained'] and sorted($d) == [('control-period', 0.2, None), ('rk4-step', 0.1, None)]" | grep -q True ||
+    fail "control period 0.2 s over RK4 at 0.1 s: $(json "$tmp/and-step.json" 'j["diagnosis"], j["residual_rad"], j["tolerance_rad"]')"
 fi
 # a forward difference of [RcN] left in N (issue 32.4), its elements read as N components: h = 1 s
 # found as it is, with its reading (without that reading, the issue saw an R-frame reading fit
@@ -156,7 +160,10 @@ def members(k):
     last = k == len(iv) - 1
     return [r for r in rows if iv[k]["t0"] <= float(r["t"]) < iv[k]["t1"] or (last and float(r["t"]) == iv[k]["t1"])]
 held = [k for k in range(len(iv)) if members(k)]
+# each interval's samples are theirs in [t0, t1) (the last [t0, t1]): a sample at a switch is the new mode's
+assert [x["samples"] for x in iv] == [len(members(k)) for k in range(len(iv))], [x["samples"] for x in iv]
 rk4 = {k: max(float(r["rk4_difference_rad"]) for r in members(k)) for k in held}
+assert all(iv[k]["max_rk4_difference_rad"] == rk4[k] for k in held)
 left = {k: max(float(r["diagnosis_residual_rad"]) for r in members(k)) for k in held}
 explains = [k + 1 for k in held if rk4[k] > tol and left[k] <= tol]
 unexplained = [k + 1 for k in held if left[k] > tol]
@@ -218,6 +225,9 @@ check format-dlmwrite "j['verdict'] == 'inconclusive' and j['digits_rad'] >= j['
   fail "samples every 0.25 s: $(json "$tmp/i-quarter.json" 'j["verdict"], j["rk4_difference_rad"]')"
 
 fi
+
+# every document made here, each key held to its definition (tests/validate_definitions.py)
+python3 "$(dirname "$0")/validate_definitions.py" "$tmp"/*.json || fail "validate --json: a key beyond its definition ($part)"
 
 if [ "$fails" -ne 0 ]; then echo "$fails independent validate check(s) failed ($part)"; exit 1; fi
 echo "all independent validate checks passed ($part)"

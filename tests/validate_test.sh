@@ -506,5 +506,8 @@ expect_error "dt not dividing the period" "--dt: their RK4 step (0.3 s) must div
 
 fi
 
+# every document made here, each key held to its definition (tests/validate_definitions.py)
+python3 "$(dirname "$0")/validate_definitions.py" "$tmp"/*.json || fail "validate --json: a key beyond its definition ($part)"
+
 if [ "$fails" -ne 0 ]; then echo "$fails validate check(s) failed ($part)"; exit 1; fi
 echo "all validate checks passed ($part)"

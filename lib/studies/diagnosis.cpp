@@ -188,21 +188,13 @@ struct Search {
   const Scenario& base;
   const Trajectory& theirs;
 
-  // The mode interval of each of their samples (v.intervals, from the truth's timeline).
-  std::vector<std::size_t> interval_of_sample() const {
-    std::vector<std::size_t> at(theirs.t.size(), 0);
-    for (std::size_t i = 0, k = 0; i < theirs.t.size(); ++i) {
-      while (k + 1 < v.intervals.size() && theirs.t[i] >= v.intervals[k + 1].t0) ++k;
-      at[i] = k;
-    }
-    return at;
-  }
   std::vector<double> by_interval(const std::vector<double>& d) const {
     std::vector<double> m(v.intervals.size(), 0.0);
     for (std::size_t i = 0; i < d.size(); ++i) m[interval[i]] = std::max(m[interval[i]], d[i]);
     return m;
   }
-  const std::vector<std::size_t> interval = interval_of_sample();
+  // the mode interval of each of their samples (v.intervals, from the truth's timeline)
+  const std::vector<std::size_t> interval = interval_of_each(v.intervals, theirs.t);
 
   // Their data against RK4 at dt with these slips.
   Score score(const std::vector<Slip>& slips) const {
@@ -269,7 +261,12 @@ struct Search {
         if (v.truncation[i] > v.truncation[at]) at = i;
       const double err = v.truncation.empty() ? v.max_attitude_error_rad : v.attitude_error[at];
       const double guess = v.dt_s * std::pow(std::max(err, 1e-300) / std::max(v.truncation_error_rad, 1e-300), 0.25);
-      walk_steps(best, std::lround(std::clamp(scenario.control_period_s / guess, 1.0, 1000.0)));
+      walk_steps(best, std::lround(std::clamp(scenario.control_period_s / guess, 1.0, 1000.0)), scenario.control_period_s);
+      // On top of another control period (control-period found) no divisor of the course's need
+      // divide it, and their error against the truth is the hold's: the divisors of theirs, from
+      // half of it (a period of 0.2 s over RK4 at 0.1 s: issue 32.9, the step found with the period)
+      const double tc_theirs = with_slips(base, others).control_period_s;
+      if (!(best.rms < kInf) && tc_theirs != scenario.control_period_s) walk_steps(best, 2, tc_theirs);
       below_roundoff(best);
     } else if (param == Param::handoff_s) {
       // one RK4 step early: their dt and the divisors of the control period down to a twentieth
@@ -310,7 +307,8 @@ struct Search {
              std::log10(p) - 0.3, std::log10(p) + 0.3, iterations);
       best.consider_round(best.out.fit);
     } else if (param == Param::rk4_step) {
-      walk_steps(best, std::lround(scenario.control_period_s / p));
+      const double tc_theirs = with_slips(base, others).control_period_s;
+      walk_steps(best, std::lround(tc_theirs / p), tc_theirs);
     } else if (param == Param::control_period_s) {
       fit_period(best, slip.variant, std::lround(scenario.control_period_s / p));
     } else if (param == Param::decimals) {
@@ -357,11 +355,10 @@ struct Search {
   // The control period T = tc / n, n from 2 to 1000 (every divisor of the course's 1 s down to
   // 1 ms). The mode switches fall on the control grid, so past the first one the fit jumps with n;
   // before it the hold's effect goes smoothly as T. So n is searched on their samples of the first
-  // mode interval (at most 300 s: the detumbling, where the hold acts most, and at 1 ms a tenth of
-  // a second per try): a golden-section
-  // search on log n (16 steps: n to 0.4 %), n rounded, then a walk to the neighbours while that
-  // fit improves; from n0 > 0 (a refit), the walk alone. The best is scored on all their samples,
-  // unless continuous control fits those first samples at least as well.
+  // mode interval (at most 100 s: the detumbling, where the hold acts most; at 1 ms, 1e5 steps a
+  // try): a golden-section search on log n (16 steps: n to 0.4 %), n rounded, then a walk to the
+  // neighbours while that fit improves; from n0 > 0 (a refit), the walk alone. The best is scored
+  // on all their samples, unless continuous control fits those first samples at least as well.
   void fit_period(Best& best, const std::string& name, long n0) const {
     const double tc = scenario.control_period_s;
     std::size_t m = 0;
@@ -413,10 +410,9 @@ struct Search {
     }
   }
 
-  // Every RK4 step that divides the control period is a candidate: from n0 steps per period,
+  // Every RK4 step that divides the control period tc is a candidate: from n0 steps per period,
   // walk while the fit improves (a true 0.1 s comes out 0.1 s).
-  void walk_steps(Best& best, long n0) const {
-    const double tc = scenario.control_period_s;
+  void walk_steps(Best& best, long n0, double tc) const {
     std::map<long, double> seen;
     auto r_of = [&](long n) {
       const auto it = seen.find(n);
@@ -495,7 +491,7 @@ struct Search {
   // The reading of a found finite difference's [omega~]: each refitted, the best kept.
   void refit_reading(std::vector<Slip>& found, std::size_t k) const {
     const std::vector<Slip> others = without(found, k);
-    std::vector<std::future<Variant>> jobs;  // the four readings side by side
+    std::vector<std::future<Variant>> jobs;  // the five readings side by side
     for (const char* reading : {"antisymmetric", "vee", "upper", "lower", "inertial"}) {
       Slip s = found[k];
       s.reading = reading;
@@ -522,7 +518,7 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
   const bool unswitched = v.mrp_set.convention == "never" && scenario.switch_mrp;
   const Slip no_switch{"no-mrp-switch", std::nullopt, "", false};
   if (unswitched && search.score({no_switch}).max < v.rk4_difference_rad) found.push_back(no_switch);
-  v.no_mrp_switch_rerun = !found.empty();
+  if (unswitched) v.no_mrp_switch_rerun = !found.empty();
   // their difference from RK4 in each interval, as validate measured it
   std::vector<double> rk4_by_interval;
   for (const Interval& in : v.intervals) rk4_by_interval.push_back(in.max_rk4_difference_rad);

@@ -99,6 +99,15 @@ std::vector<double> attitude_errors(const std::vector<Vec3>& theirs, const std::
 
 double max_of(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); }
 
+std::vector<std::size_t> interval_of_each(const std::vector<Interval>& intervals, const std::vector<double>& t) {
+  std::vector<std::size_t> at(t.size(), 0);
+  for (std::size_t i = 0, k = 0; i < t.size(); ++i) {
+    while (k + 1 < intervals.size() && t[i] >= intervals[k + 1].t0) ++k;
+    at[i] = k;
+  }
+  return at;
+}
+
 }  // namespace detail
 
 using namespace detail;
@@ -281,13 +290,9 @@ Validation validate(const Scenario& scenario, const Trajectory& theirs, double d
                 std::string(mode_name(truth.switches[k].mode))};
     v.intervals.push_back(in);
   }
-  auto interval_of = [&](double t) {
-    std::size_t k = 0;
-    while (k + 1 < v.intervals.size() && t >= v.intervals[k + 1].t0) ++k;
-    return k;
-  };
+  const std::vector<std::size_t> interval_of = interval_of_each(v.intervals, theirs.t);
   for (std::size_t i = 0; i < theirs.t.size(); ++i) {
-    Interval& in = v.intervals[interval_of(theirs.t[i])];
+    Interval& in = v.intervals[interval_of[i]];
     ++in.samples;
     if (v.attitude_error[i] > in.max_error_rad) in.max_error_rad = v.attitude_error[i], in.max_at_s = theirs.t[i];
     in.max_rk4_difference_rad = std::max(in.max_rk4_difference_rad, v.rk4_difference[i]);
@@ -304,15 +309,15 @@ Validation validate(const Scenario& scenario, const Trajectory& theirs, double d
     if (!v.best_residual.empty()) {
       std::size_t worst_i = 0;
       for (std::size_t i = 0; i < theirs.t.size(); ++i) {
-        Interval& in = v.intervals[interval_of(theirs.t[i])];
+        Interval& in = v.intervals[interval_of[i]];
         in.max_residual_rad = std::max(in.max_residual_rad, v.best_residual[i]);
         if (v.best_residual[i] > v.best_residual[worst_i]) worst_i = i;
       }
       if (!v.explained) {
-        const std::size_t k = interval_of(theirs.t[worst_i]);
+        const std::size_t k = interval_of[worst_i];
         v.residual_interval = k;
         for (std::size_t i = 0; i < theirs.t.size(); ++i)
-          if (interval_of(theirs.t[i]) == k && v.best_residual[i] > v.tolerance_rad) {
+          if (interval_of[i] == k && v.best_residual[i] > v.tolerance_rad) {
             v.residual_from_s = theirs.t[i];
             break;
           }

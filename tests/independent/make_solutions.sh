@@ -65,6 +65,7 @@ reference-offset --final 2500 --reference-offset 1
 reference-behind --final 2500 --reference-offset -2
 control-period --final 2500 --dt 0.1 --control-period 0.1
 control-period-finer-step --final 1000 --dt 0.05 --control-period 0.1
+control-period-and-step --final 1000 --dt 0.1 --control-period 0.2
 inertial-reading --final 4100 --gmo-fd forward --h 1.0 --reading inertial
 two-frame-fd --final 4100 --rate-frame --gmo-fd forward --h 1.0
 two-step-fd --final 4100 --dt 0.5 --gmo-fd backward --h 0.1 --reading upper
