@@ -10,7 +10,7 @@ to `marsatt validate` and checks the verdict and the diagnosis against what prod
                     [--rate-frame] [--switch-in-stages] [--gains-decimals D] [--segment-handoff]
                     [--mrp-subtraction] [--record-before-switch] [--control-period TC]
                     [--handoff-lead LEAD]
-    capstone_rk4.py --many < LIST     one solution per line of LIST, "OUT.csv [options]"
+    capstone_rk4.py --many DIR < LIST one solution per line of LIST, "NAME [options]": DIR/NAME.csv
 """
 import argparse
 import math
@@ -255,10 +255,12 @@ def parser():
 
 if __name__ == "__main__":
     import sys
-    if sys.argv[1:2] == ["--many"]:  # one solution per line of stdin, "OUT.csv ARGS...": NumPy imported once
+    if sys.argv[1:2] == ["--many"]:  # one solution per line of stdin, "NAME ARGS...": NumPy imported once
+        import os
         for line in sys.stdin:
             if line.split():
-                a = parser().parse_args(line.split())
+                name, *args = line.split()
+                a = parser().parse_args([os.path.join(sys.argv[2], name + ".csv"), *args])
                 Mission(a).run(a.out)
     else:
         a = parser().parse_args()

@@ -22,15 +22,14 @@ trap 'rm -rf "$tmp"' EXIT
 # not once per solution: 0.1 s each), shared by the RK4 steps each solution takes (final / dt,
 # four times that with control at every stage), the dearest first to the lighter worker.
 split() {
-  awk -v dir="$tmp" '{
+  awk '{
       final = 6500; dt = 1; stages = 1
       for (k = 2; k <= NF; ++k) {
         if ($k == "--final") final = $(k + 1)
         if ($k == "--dt") dt = $(k + 1)
         if ($k == "--stagewise") stages = 4
       }
-      line = dir "/" $1 ".csv"; for (k = 2; k <= NF; ++k) line = line " " $k
-      printf "%.0f\t%s\n", final / dt * stages, line
+      printf "%.0f\t%s\n", final / dt * stages, $0
     }' | sort -rn | awk -v dir="$tmp" -F'\t' '{
       w = (load[0] <= load[1]) ? 0 : 1; load[w] += $1
       print $2 > (dir "/.worker" w)
@@ -75,7 +74,7 @@ four-step-handoff-mu-fd --final 4100 --dt 0.1 --segment-handoff --handoff-lead 0
 LIST
 pids=()
 for w in 0 1; do
-  [ -s "$tmp/.worker$w" ] && { "$python" "$indep" --many < "$tmp/.worker$w" & pids+=($!); }
+  [ -s "$tmp/.worker$w" ] && { "$python" "$indep" --many "$tmp" < "$tmp/.worker$w" & pids+=($!); }
 done
 status=0
 for p in "${pids[@]}"; do wait "$p" || status=1; done
