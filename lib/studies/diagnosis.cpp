@@ -176,6 +176,13 @@ std::vector<double> round_values(double x) {
   return out;
 }
 
+// The root-mean-square of the differences (0 for none).
+double rms(const std::vector<double>& d) {
+  double sq = 0.0;
+  for (double x : d) sq += x * x;
+  return std::sqrt(sq / static_cast<double>(std::max<std::size_t>(d.size(), 1)));
+}
+
 // The slips but the k-th.
 std::vector<Slip> without(std::vector<Slip> slips, std::size_t k) {
   slips.erase(slips.begin() + static_cast<long>(k));
@@ -200,9 +207,7 @@ struct Search {
   Score score(const std::vector<Slip>& slips) const {
     try {
       const std::vector<double> d = attitude_errors(theirs.sigma_BN, run_at(with_slips(base, slips), theirs.t).x);
-      double sq = 0.0;
-      for (double x : d) sq += x * x;
-      return {max_of(d), std::sqrt(sq / static_cast<double>(std::max<std::size_t>(d.size(), 1))), by_interval(d)};
+      return {max_of(d), rms(d), by_interval(d)};
     } catch (const std::exception&) {  // a combination that cannot run explains nothing
       return {kInf, kInf, std::vector<double>(v.intervals.size(), kInf)};
     }
@@ -344,9 +349,7 @@ struct Search {
       s.final_time_s = theirs.t[m - 1];
       const std::vector<double> t(theirs.t.begin(), theirs.t.begin() + static_cast<long>(m));
       const std::vector<Vec3> sigma(theirs.sigma_BN.begin(), theirs.sigma_BN.begin() + static_cast<long>(m));
-      double sq = 0.0;
-      for (double x : attitude_errors(sigma, run_at(s, t).x)) sq += x * x;
-      return std::sqrt(sq / static_cast<double>(m));
+      return rms(attitude_errors(sigma, run_at(s, t).x));
     } catch (const std::exception&) {
       return kInf;
     }
@@ -375,15 +378,18 @@ struct Search {
       all.push_back(slip(n));
       return seen[n] = prefix_rms(all, m);
     };
+    auto best_seen = [&] {
+      return std::min_element(seen.begin(), seen.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+    };
     if (n0 <= 0) {
       golden([&](double x) { return r_of(std::lround(std::exp(x))); }, std::log(2.0), std::log(1000.0), 16);
-      n0 = std::min_element(seen.begin(), seen.end(), [](const auto& a, const auto& b) { return a.second < b.second; })->first;
+      n0 = best_seen()->first;
     }
     for (int dir : {-1, 1}) {
       long n = n0;
       while (n + dir >= 2 && n + dir <= 1000 && r_of(n + dir) < r_of(n)) n += dir;
     }
-    const auto at = std::min_element(seen.begin(), seen.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+    const auto at = best_seen();
     // A period that fits their first samples no better than the torque recomputed at every stage
     // (the limit T -> 0) is no period of theirs: their control is continuous, and the run over all
     // their samples (4e6 steps at 1 ms, a second) is spared. It then explains nothing (null in

@@ -10,6 +10,8 @@
 #include <limits>
 #include <sstream>
 
+#include "marsatt/kinematics.hpp"
+
 namespace marsatt::studies {
 
 namespace {
@@ -318,8 +320,7 @@ Trajectory read_trajectory(const std::string& path, const ReadOptions& o, const 
       if (!(std::abs(b.norm() - 1.0) <= 1e-6 + 10.0 * last_digit(f[static_cast<std::size_t>(ci[7])])))
         throw InputError(fmt::format("{}:{}: |beta_BN| = {} is not 1: not a unit quaternion (beta_BN_0 the scalar, first)",
                                      path, n, b.norm()));
-      const Eigen::Vector4d u = (b[0] < 0.0 ? -b : b) / b.norm();
-      tr.sigma_BN.push_back(u.tail<3>() / (1.0 + u[0]));
+      tr.sigma_BN.push_back(quat_to_mrp(b / b.norm()));
     } else {
       tr.sigma_BN.emplace_back(v[1], v[2], v[3]);  // either set: an attitude (validate finds which set they hold)
     }
