@@ -1,16 +1,10 @@
 # The physics core. The web build (MARSATT_WEB) has no SUNDIALS: no cvode, arkode or sensitivities.
-set(marsatt_sundials_sources
-  src/sensitivity.cpp
-  src/sensitivity/dual_rk4.cpp
-  src/sensitivity/dual_erk.cpp
-  src/sensitivity/dual_split.cpp
-  src/sensitivity/cvodes.cpp
-  src/integrators/sundials.cpp
-  src/integrators/cvode.cpp
-  src/integrators/arkode.cpp
-)
+set(marsatt_sundials_integrators src/integrators/sundials.cpp src/integrators/cvode.cpp src/integrators/arkode.cpp)
+set(marsatt_sensitivity_sources src/sensitivity.cpp src/sensitivity/dual_rk4.cpp src/sensitivity/dual_erk.cpp
+    src/sensitivity/dual_split.cpp src/sensitivity/cvodes.cpp)
 if(MARSATT_WEB)
-  set(marsatt_sundials_sources)
+  set(marsatt_sundials_integrators)
+  set(marsatt_sensitivity_sources)
 endif()
 # erk's Butcher tables: generated from ARKODE at build time by a native program; a cross build is
 # handed the header a native build made (MARSATT_ERK_TABLES_HEADER, cmake/web.cmake).
@@ -28,7 +22,12 @@ else()
 endif()
 add_custom_target(marsatt_erk_tables_header DEPENDS ${marsatt_erk_tables})  # scripts/web builds this alone
 
-add_library(marsatt
+# The library marsatt is two sets of objects, each compiled once: the physics core (frames,
+# dynamics, control, the mission, every integrator) and, above it, the sensitivities' dual runs and
+# the batch engine. marsatt holds both; marsatt_core (the build tree's only) the core alone, which
+# the core's tests link: a change to a core header (equations.hpp, the steppers) rebuilds the core's
+# objects for them, not the dual runs and the batch kernels (scripts/mutants builds what a test needs).
+set(marsatt_core_sources
   src/kinematics.cpp
   src/orbit.cpp
   src/reference.cpp
@@ -46,52 +45,69 @@ add_library(marsatt
   src/integrators/erk.cpp
   src/integrators/splitting.cpp
   src/integrators/settings.cpp
-  ${marsatt_sundials_sources}
-  ${marsatt_erk_tables}
+  ${marsatt_sundials_integrators}
 )
-target_include_directories(marsatt PRIVATE ${marsatt_generated})
-target_include_directories(marsatt PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# Boost is header-only and used inside src/ only: it stays out of the installed package.
-target_link_libraries(marsatt PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:Boost::headers> $<BUILD_INTERFACE:marsatt_fmt>)
-# One order of summation for every number type, everywhere marsatt is used. Eigen sums a double
-# 3-vector by SSE2 packets, (t0 + t1) + t2, but a product's third row and any other number type by
-# its unroller, t0 + (t1 + t2). With its SIMD off and its unroller off, every sum is Eigen's plain
-# loop, ((t0 + t1) + t2), which GCC unrolls without reordering (no -ffast-math): double and the
-# batch engine's SIMD lanes (lib/src/batch) give the same bits, in the order NumPy and a course
-# solution's loops sum in (validate's diagnosis matches their slips to rounding).
-# Its SIMD off also turns off its alignment of fixed-size matrices, which follows the instruction set
-# a source is compiled for (16, 32 or 64 bytes): the batch kernels (AVX2, AVX-512) lay out every
-# struct as the rest of marsatt does (kernel.hpp checks it).
-target_compile_definitions(marsatt PUBLIC EIGEN_DONT_VECTORIZE EIGEN_UNROLLING_LIMIT=0)
-set_target_properties(marsatt PROPERTIES EXPORT_NAME marsatt)
-# Only src/integrators and src/sensitivity see SUNDIALS (the adapters); the rest of the library
-# is plain C++ and Eigen.
-# Linked statically: a program that uses marsatt loads no SUNDIALS shared library at start-up.
-if(MARSATT_WEB)
-  target_compile_definitions(marsatt PUBLIC MARSATT_NO_SUNDIALS)
-else()
-  target_link_libraries(marsatt PRIVATE SUNDIALS::cvodes_static SUNDIALS::arkode_static SUNDIALS::nvecserial_static)
-endif()
 # The batch engine (src/batch): one kernel per instruction set, each source compiled for its own
 # set alone, with no contraction into FMAs so that every width gives the scalar run's bits.
-# xsimd is header-only: the programs load no library more for it.
 # The web build has the entry points (batch.cpp) and no kernel: every case runs scalar there.
-target_sources(marsatt PRIVATE src/batch/batch.cpp)
+set(marsatt_upper_sources ${marsatt_sensitivity_sources} src/batch/batch.cpp)
+if(NOT MARSATT_WEB)
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+    list(APPEND marsatt_upper_sources src/batch/kernel_sse2.cpp src/batch/kernel_avx2.cpp src/batch/kernel_avx512f.cpp)
+  elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
+    list(APPEND marsatt_upper_sources src/batch/kernel_neon64.cpp)
+  endif()
+endif()
+add_library(marsatt_core_objects OBJECT ${marsatt_core_sources})
+add_library(marsatt_upper_objects OBJECT ${marsatt_upper_sources})
+add_library(marsatt $<TARGET_OBJECTS:marsatt_core_objects> $<TARGET_OBJECTS:marsatt_upper_objects>)
+add_library(marsatt_core STATIC $<TARGET_OBJECTS:marsatt_core_objects>)
+# What compiling marsatt's sources takes (the objects') and what using the library takes (marsatt's
+# and marsatt_core's): one place for both.
+foreach(target marsatt_core_objects marsatt_upper_objects marsatt marsatt_core)
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  # One order of summation for every number type, everywhere marsatt is used. Eigen sums a double
+  # 3-vector by SSE2 packets, (t0 + t1) + t2, but a product's third row and any other number type by
+  # its unroller, t0 + (t1 + t2). With its SIMD off and its unroller off, every sum is Eigen's plain
+  # loop, ((t0 + t1) + t2), which GCC unrolls without reordering (no -ffast-math): double and the
+  # batch engine's SIMD lanes (lib/src/batch) give the same bits, in the order NumPy and a course
+  # solution's loops sum in (validate's diagnosis matches their slips to rounding).
+  # Its SIMD off also turns off its alignment of fixed-size matrices, which follows the instruction set
+  # a source is compiled for (16, 32 or 64 bytes): the batch kernels (AVX2, AVX-512) lay out every
+  # struct as the rest of marsatt does (kernel.hpp checks it).
+  target_compile_definitions(${target} PUBLIC EIGEN_DONT_VECTORIZE EIGEN_UNROLLING_LIMIT=0)
+  # Boost is header-only and used inside src/ only: it stays out of the installed package.
+  target_link_libraries(${target} PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:Boost::headers> $<BUILD_INTERFACE:marsatt_fmt>)
+  # Only src/integrators and src/sensitivity see SUNDIALS (the adapters); the rest of the library
+  # is plain C++ and Eigen.
+  # Linked statically: a program that uses marsatt loads no SUNDIALS shared library at start-up.
+  if(MARSATT_WEB)
+    target_compile_definitions(${target} PUBLIC MARSATT_NO_SUNDIALS)
+  else()
+    target_link_libraries(${target} PRIVATE SUNDIALS::cvodes_static SUNDIALS::arkode_static SUNDIALS::nvecserial_static)
+  endif()
+endforeach()
+foreach(target marsatt_core_objects marsatt_upper_objects)
+  target_include_directories(${target} PRIVATE ${marsatt_generated})
+endforeach()
+# (the generated tables, made by one target before either set compiles)
+add_dependencies(marsatt_core_objects marsatt_erk_tables_header)
+add_dependencies(marsatt_upper_objects marsatt_erk_tables_header)
+set_target_properties(marsatt PROPERTIES EXPORT_NAME marsatt)
+# xsimd is header-only: the programs load no library more for it.
 if(NOT MARSATT_WEB)
   # its headers only: the CMake target would also link xtl, which the kernels do not use
-  target_include_directories(marsatt PRIVATE $<TARGET_PROPERTY:xsimd,INTERFACE_INCLUDE_DIRECTORIES>)
+  target_include_directories(marsatt_upper_objects PRIVATE $<TARGET_PROPERTY:xsimd,INTERFACE_INCLUDE_DIRECTORIES>)
   if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-    target_sources(marsatt PRIVATE src/batch/kernel_sse2.cpp src/batch/kernel_avx2.cpp src/batch/kernel_avx512f.cpp)
-    target_compile_definitions(marsatt PRIVATE MARSATT_BATCH_X86=1)
+    target_compile_definitions(marsatt_upper_objects PRIVATE MARSATT_BATCH_X86=1)
     set_source_files_properties(src/batch/kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
     # -Wno-uninitialized: GCC 12's own avx512fintrin.h (_mm512_sqrt_pd's `__m512d __Y = __Y;`)
     set_source_files_properties(src/batch/kernel_avx512f.cpp PROPERTIES COMPILE_OPTIONS
                                 "-mavx512f;-mavx512dq;-mavx512cd;-mavx512bw;-mavx512vl;-ffp-contract=off;-Wno-uninitialized")
     set_source_files_properties(src/batch/kernel_sse2.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
   elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
-    target_sources(marsatt PRIVATE src/batch/kernel_neon64.cpp)
-    target_compile_definitions(marsatt PRIVATE MARSATT_BATCH_NEON=1)
+    target_compile_definitions(marsatt_upper_objects PRIVATE MARSATT_BATCH_NEON=1)
     set_source_files_properties(src/batch/kernel_neon64.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
   endif()
 endif()

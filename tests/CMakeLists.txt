@@ -10,7 +10,6 @@ target_link_libraries(marsatt_catch_main PRIVATE Catch2::Catch2)
 # -O1: the runner's own code (Catch2's main, its reporters and command line) was the suite's costliest
 # compile at -O3 (32 s of CPU, scripts/build-times); the tests' code keeps the build type's flags.
 set_source_files_properties(test_main.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized;-O1")
-# the physics core's tests link the core only; the studies' and the CLI parts' link those
 # Under the sanitizers (10 to 30 times slower) a test may run its slowest numerics at a smaller size
 # (MARSATT_SANITIZED, read by the test, which says what it keeps); the plain build runs them whole.
 set(marsatt_sanitized_env "")
@@ -22,7 +21,11 @@ function(marsatt_test_program unit)
   target_link_libraries(test_${unit} PRIVATE marsatt_catch_main Catch2::Catch2 ${ARGN})
   catch_discover_tests(test_${unit} PROPERTIES ${marsatt_sanitized_env})
 endfunction()
-foreach(unit kinematics frames dynamics control cvode euler_poinsot erk splitting sensitivity batch)
+# (the core's own tests link the core alone: a core header's change rebuilds no dual run for them)
+foreach(unit kinematics frames dynamics control cvode euler_poinsot erk splitting)
+  marsatt_test_program(${unit} marsatt_core)
+endforeach()
+foreach(unit sensitivity batch)
   marsatt_test_program(${unit} marsatt)
 endforeach()
 # test_erk holds the generated tables against ARKODE's own
