@@ -5,14 +5,16 @@
 # if it keeps the AVX-512 one, the baseline code calls it, and a machine without AVX-512 dies of
 # an illegal instruction. This checks each linked program: every function holding a VEX or EVEX
 # instruction (a mnemonic starting with v, which baseline x86-64 code never has) must be lane
-# code of a wide target (xsimd::avx2, xsimd::avx512f) or one of the sensitivities' own clones.
+# code of a wide target (xsimd::avx2, xsimd::avx512f) or one of the sensitivities' own wide runs
+# (lib/src/sensitivity/loop.hpp: run_avx2, run_avx512, internal to their translation units).
 #   batch_symbols.sh PROGRAM...
 set -uo pipefail
 fails=0
 for prog in "$@"; do
   leaked=$(objdump -d --no-show-raw-insn -C "$prog" |
     awk '/^[0-9a-f]+ <.*>:$/ { fn = $0; next } $2 ~ /^v[a-z]/ { if (!(fn in seen)) { seen[fn] = 1; print fn } }' |
-    grep -v -e 'xsimd::avx2' -e 'xsimd::avx512f' -e 'sensitivity_detail::run_dual(')
+    grep -v -e 'xsimd::avx2' -e 'xsimd::avx512f' -e 'sensitivity_detail::(anonymous namespace)::run_avx2<' \
+      -e 'sensitivity_detail::(anonymous namespace)::run_avx512<')
   wide=$(objdump -d --no-show-raw-insn -C "$prog" | grep -c 'run_lanes<xsimd::avx512f>')
   if [ "$wide" -eq 0 ]; then
     echo "FAIL: $prog: no AVX-512 kernel to check against (was the batch engine built?)"

@@ -250,11 +250,18 @@ bool sensitivity_detail::wide_lanes() {
 #endif
 }
 
+bool sensitivity_detail::avx2_lanes() {
+#if MARSATT_HAS_WIDE_DUAL
+  static const bool has = __builtin_cpu_supports("x86-64-v3");
+  return has;
+#else
+  return false;
+#endif
+}
+
 std::string_view sensitivity_vectors() {
   if (wide_lanes()) return "AVX-512";
-#if MARSATT_HAS_WIDE_DUAL
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return "AVX2";
-#endif
+  if (avx2_lanes()) return "AVX2";
   return "baseline";
 }
 

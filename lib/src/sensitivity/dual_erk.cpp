@@ -1,17 +1,15 @@
-// The dual runs of erk (every table: 7, 8 and 13 stages), for AVX2 (and the baseline) and for AVX-512 (loop.hpp).
+// The dual runs of erk (every table: 7, 8 and 13 stages), for AVX2 or the baseline and for AVX-512 (loop.hpp).
 #include "loop.hpp"
 
 namespace marsatt::sensitivity_detail {
 
-MARSATT_DUAL_AVX2 std::vector<CheckpointT<D>> run_dual(const SimulationConfig& cfg, const Params<D>& p,
-                                                       RkStepper<D, true>& s) {
-  return run<D>(cfg, p, s);
+std::vector<CheckpointT<D>> run_dual(const SimulationConfig& cfg, const Params<D>& p, RkStepper<D, true>& s) {
+  return run_chosen(cfg, p, s);
 }
 
 #if MARSATT_HAS_WIDE_DUAL
-MARSATT_DUAL_AVX512 std::vector<CheckpointT<DWide>> run_dual(const SimulationConfig& cfg, const Params<DWide>& p,
-                                                             RkStepper<DWide, true>& s) {
-  return run<DWide>(cfg, p, s);
+std::vector<CheckpointT<DWide>> run_dual(const SimulationConfig& cfg, const Params<DWide>& p, RkStepper<DWide, true>& s) {
+  return run_avx512(cfg, p, s);
 }
 #endif
 

@@ -289,30 +289,60 @@ std::vector<CheckpointT<T>> run(const SimulationConfig& cfg, const Params<T>& p,
   return out;
 }
 
-// The dual runs, each in its own translation unit: D's cloned for AVX2 and the baseline
-// (MARSATT_DUAL_AVX2), DWide's compiled for AVX-512 (MARSATT_DUAL_AVX512) and called only where
-// the machine has it (wide_lanes()).
+// The dual runs, each in its own translation unit: D's compiled for AVX2 (MARSATT_DUAL_AVX2) and
+// called where the machine has it (avx2_lanes()), else for the baseline; DWide's compiled for
+// AVX-512 (MARSATT_DUAL_AVX512) and called only where the machine has it (wide_lanes()).
 std::vector<CheckpointT<D>> run_dual(const SimulationConfig& cfg, const Params<D>& p, RkStepper<D, false>& s);
 std::vector<CheckpointT<D>> run_dual(const SimulationConfig& cfg, const Params<D>& p, RkStepper<D, true>& s);
 std::vector<CheckpointT<D>> run_dual(const SimulationConfig& cfg, const Params<D>& p, SplitStepper<D>& s);
 std::vector<CheckpointT<D>> run_cvodes(const SimulationConfig& cfg, const CvodeSettings& s, const Params<D>& p);
 
-// GCC's target_clones picks a clone at load time, target compiles for one instruction set; flatten
-// inlines the whole run into it, so that the dual's chunks stay in registers across operations.
-// -ffp-contract=off (lib/CMakeLists.txt) keeps every variant's results the baseline's bits.
-// MARSATT_ONE_DUAL (lib/CMakeLists.txt) keeps the baseline alone.
+// target compiles a function for one instruction set; flatten inlines the whole run into it, so
+// that the dual's chunks stay in registers across operations (without it the runs take 2 to 6
+// times as long: docs/sensitivity.md, "Cost"). The baseline's run is run<D> as it stands, not
+// flattened: a flattened copy for it was the largest of the three (its chunks of 4 emulated in
+// SSE2's pairs) and half of the dual runs' compile time (docs/reliability.md, "Build cost"), for
+// machines that predate AVX2. -ffp-contract=off (lib/CMakeLists.txt) keeps every variant's results
+// the baseline's bits. MARSATT_ONE_DUAL (lib/CMakeLists.txt) keeps the baseline alone.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) && \
     !defined(MARSATT_ONE_DUAL)
-#define MARSATT_DUAL_AVX2 __attribute__((target_clones("arch=x86-64-v3", "default"), flatten))
+#define MARSATT_DUAL_AVX2 __attribute__((target("arch=x86-64-v3"), flatten))
 #define MARSATT_DUAL_AVX512 __attribute__((target("arch=x86-64-v4"), flatten))
 #define MARSATT_HAS_WIDE_DUAL 1
 std::vector<CheckpointT<DWide>> run_dual(const SimulationConfig& cfg, const Params<DWide>& p, RkStepper<DWide, false>& s);
 std::vector<CheckpointT<DWide>> run_dual(const SimulationConfig& cfg, const Params<DWide>& p, RkStepper<DWide, true>& s);
 std::vector<CheckpointT<DWide>> run_dual(const SimulationConfig& cfg, const Params<DWide>& p, SplitStepper<DWide>& s);
 #else
-#define MARSATT_DUAL_AVX2
 #define MARSATT_HAS_WIDE_DUAL 0
 #endif
+
+/// Whether this machine runs the AVX2 dual runs (x86-64-v3: AVX2, FMA, BMI2 and the rest).
+bool avx2_lanes();
+
+// Internal to each dual run's translation unit (a template with external linkage compiled for
+// AVX2 would be a weak symbol that tests/batch_symbols.sh rightly refuses).
+namespace {
+#if MARSATT_HAS_WIDE_DUAL
+template <class Stepper>
+MARSATT_DUAL_AVX2 std::vector<CheckpointT<D>> run_avx2(const SimulationConfig& cfg, const Params<D>& p, Stepper& s) {
+  return run<D>(cfg, p, s);
+}
+template <class Stepper>
+MARSATT_DUAL_AVX512 std::vector<CheckpointT<DWide>> run_avx512(const SimulationConfig& cfg, const Params<DWide>& p,
+                                                               Stepper& s) {
+  return run<DWide>(cfg, p, s);
+}
+#endif
+
+/// D's run on AVX2 where the machine has it, else on the baseline.
+template <class Stepper>
+std::vector<CheckpointT<D>> run_chosen(const SimulationConfig& cfg, const Params<D>& p, Stepper& s) {
+#if MARSATT_HAS_WIDE_DUAL
+  if (avx2_lanes()) return run_avx2(cfg, p, s);
+#endif
+  return run<D>(cfg, p, s);
+}
+}  // namespace
 
 /// Whether this machine runs the AVX-512 dual runs (x86-64-v4: AVX-512 F, BW, CD, DQ and VL).
 bool wide_lanes();
