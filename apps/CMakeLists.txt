@@ -5,11 +5,15 @@
 add_library(marsatt_cli_parts STATIC output.cpp compare_cmd.cpp plots.cpp)
 target_include_directories(marsatt_cli_parts PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(marsatt_cli_parts PUBLIC marsatt_studies marsatt_fmt)
+set_target_properties(marsatt_cli_parts PROPERTIES UNITY_BUILD ${MARSATT_UNITY})
 
 # main() compiled once for both programs: only cluster.cpp differs between them (its MPI), and
-# main.cpp is the CLI's costliest source (about 24 s of CPU, scripts/build-times).
+# main.cpp is the CLI's costliest source (about 24 s of CPU, scripts/build-times). A Release build
+# compiles it at -O1 (14 -> 9 s): it parses the command line (CLI11) and hands the work to the
+# studies library, compiled with the build type's flags; its own arithmetic is IEEE at every level.
 add_library(marsatt_main OBJECT main.cpp)
 target_link_libraries(marsatt_main PRIVATE marsatt_cli_parts CLI11::CLI11)
+target_compile_options(marsatt_main PRIVATE $<$<CONFIG:Release>:-O1>)
 
 add_executable(marsatt_cli cluster.cpp)
 set_target_properties(marsatt_cli PROPERTIES OUTPUT_NAME marsatt)

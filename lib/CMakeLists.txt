@@ -62,6 +62,8 @@ add_library(marsatt_core_objects OBJECT ${marsatt_core_sources})
 add_library(marsatt_upper_objects OBJECT ${marsatt_upper_sources})
 add_library(marsatt $<TARGET_OBJECTS:marsatt_core_objects> $<TARGET_OBJECTS:marsatt_upper_objects>)
 add_library(marsatt_core STATIC $<TARGET_OBJECTS:marsatt_core_objects>)
+# (a source with its own compile options, a dual run or a batch kernel, stays a compile of its own)
+set_target_properties(marsatt_core_objects marsatt_upper_objects PROPERTIES UNITY_BUILD ${MARSATT_UNITY})
 # What compiling marsatt's sources takes (the objects') and what using the library takes (marsatt's
 # and marsatt_core's): one place for both.
 foreach(target marsatt_core_objects marsatt_upper_objects marsatt marsatt_core)
@@ -110,19 +112,19 @@ if(NOT MARSATT_WEB)
     set_source_files_properties(src/batch/kernel_neon64.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
   endif()
 endif()
-# The sensitivities' dual runs are cloned for AVX2 and AVX-512 (src/sensitivity/loop.hpp): no
-# contraction into FMAs, so that every clone gives the baseline's bits.
-set_source_files_properties(src/sensitivity.cpp src/sensitivity/dual_rk4.cpp src/sensitivity/dual_erk.cpp
-                            src/sensitivity/dual_split.cpp src/sensitivity/cvodes.cpp
-                            PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
-# One dual run per integrator, for the baseline only (no AVX2 clone, no AVX-512 width): the same
-# results (the clones give the baseline's bits) in about a third of the compile time. For builds
-# that are compiled again and again: scripts/mutants' scratch trees.
+# The sensitivities' dual runs are compiled for AVX2 and AVX-512 too (src/sensitivity/loop.hpp), and
+# the batch kernels each for its own set: no contraction into FMAs anywhere above the core, so that
+# every variant gives the baseline's bits. The dual runs are compiles of their own (they are the
+# costliest, side by side), the rest of the set in a unity batch.
+target_compile_options(marsatt_upper_objects PRIVATE -ffp-contract=off)
+set_source_files_properties(src/sensitivity/dual_rk4.cpp src/sensitivity/dual_erk.cpp src/sensitivity/dual_split.cpp
+                            PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+# One dual run per integrator, for the baseline only (no AVX2 copy, no AVX-512 width): the same
+# results (the wide copies give the baseline's bits) in about a third of the compile time. For
+# builds that are compiled again and again: scripts/mutants' scratch trees.
 option(MARSATT_ONE_DUAL "Compile the sensitivities' dual runs for the baseline only" OFF)
 if(MARSATT_ONE_DUAL)
-  set_source_files_properties(src/sensitivity.cpp src/sensitivity/dual_rk4.cpp src/sensitivity/dual_erk.cpp
-                              src/sensitivity/dual_split.cpp src/sensitivity/cvodes.cpp
-                              PROPERTIES COMPILE_DEFINITIONS MARSATT_ONE_DUAL)
+  target_compile_definitions(marsatt_upper_objects PRIVATE MARSATT_ONE_DUAL)
 endif()
 
 # The studies library (marsatt::studies): scenario files, the capstone's tasks, compare, sweep
@@ -148,6 +150,7 @@ add_library(marsatt_studies
 if(NOT MARSATT_WEB)
   target_sources(marsatt_studies PRIVATE studies/lincov.cpp)  # the sensitivities' (CVODES) LinCov
 endif()
+set_target_properties(marsatt_studies PROPERTIES UNITY_BUILD ${MARSATT_UNITY})
 target_include_directories(marsatt_studies PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # toml++ and nlohmann_json are header-only here (their types are in the studies' headers); toml++'s

@@ -4,6 +4,9 @@
 pybind11_add_module(marsatt_python NO_EXTRAS marsatt_module.cpp)  # no LTO: a faster build, the same speed
 set_target_properties(marsatt_python PROPERTIES OUTPUT_NAME marsatt LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(marsatt_python PRIVATE marsatt_studies)
+# the bindings at -O1 in a Release build (13 -> 10 s of compile): they convert arguments and
+# results; the runs are the library's, compiled with the build type's flags
+target_compile_options(marsatt_python PRIVATE $<$<CONFIG:Release>:-O1>)
 install(TARGETS marsatt_python LIBRARY DESTINATION ${MARSATT_PYTHON_INSTALL_DIR} COMPONENT python)
 
 if(MARSATT_BUILD_TESTS)
