@@ -1,38 +1,66 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
-# One Catch2 program per test file, all on one compiled main: a mutation (scripts/mutants)
-# rebuilds only the program of the test that kills it, and a core header's mutation only the core.
 add_library(marsatt_catch_main OBJECT test_main.cpp)
 target_link_libraries(marsatt_catch_main PRIVATE Catch2::Catch2)
 # GCC 12 with the sanitizers warns about std::regex inside Catch2's own main (a known false
 # positive of -Wmaybe-uninitialized in libstdc++), not about our code.
-# -O1: the runner's own code (Catch2's main, its reporters and command line) was the suite's costliest
-# compile at -O3 (32 s of CPU, scripts/build-times); the tests' code keeps the build type's flags.
-set_source_files_properties(test_main.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized;-O1")
+# -O0: the runner's own code (Catch2's main, its reporters and command line) was the suite's costliest
+# compile at -O3 (32 s of CPU, scripts/build-times; 12 s at -O1, 9 s at -O0).
+set_source_files_properties(test_main.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized;-O0")
 # Under the sanitizers (10 to 30 times slower) a test may run its slowest numerics at a smaller size
 # (MARSATT_SANITIZED, read by the test, which says what it keeps); the plain build runs them whole.
 set(marsatt_sanitized_env "")
 if(MARSATT_SANITIZE OR MARSATT_FUZZ)
   set(marsatt_sanitized_env ENVIRONMENT MARSATT_SANITIZED=1)
 endif()
-function(marsatt_test_program unit)
-  add_executable(test_${unit} test_${unit}.cpp)
-  target_link_libraries(test_${unit} PRIVATE marsatt_catch_main Catch2::Catch2 ${ARGN})
-  catch_discover_tests(test_${unit} PROPERTIES ${marsatt_sanitized_env})
+# The test programs, all on one compiled main, in one of two layouts:
+# - MARSATT_UNITY (the default): one program per library it checks (test_core, test_upper,
+#   test_studies), its files compiled in unity batches: Catch2's, Eigen's and marsatt's headers are
+#   parsed once per batch, not once per file (a clean build's CPU time, docs/reliability.md);
+# - MARSATT_UNITY=OFF (scripts/mutants' scratch trees): one program per test file, so that a
+#   mutation rebuilds only the program of the test that kills it, and a core header's only the core.
+# The test cases are the same in both: CTest names them by their Catch2 names.
+function(marsatt_test_program name)
+  cmake_parse_arguments(arg "" "" "FILES;LIBS" ${ARGN})
+  add_executable(${name})
+  foreach(unit ${arg_FILES})
+    target_sources(${name} PRIVATE test_${unit}.cpp)
+  endforeach()
+  target_link_libraries(${name} PRIVATE marsatt_catch_main Catch2::Catch2 ${arg_LIBS})
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ${MARSATT_UNITY})
+  # A Release build compiles the tests' own code at -O1: 1-2 s less per file than -O3
+  # (scripts/build-times). The library they check keeps the build type's flags; their own arithmetic,
+  # and a header template they instantiate themselves, is IEEE at every level (no -ffast-math, no
+  # contraction on x86-64's baseline): the same numbers, only slower code (the suite's C++ tests
+  # took 12.4 s at -O3 and 13.6 s at -O1, one at a time).
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
+  catch_discover_tests(${name} PROPERTIES ${marsatt_sanitized_env})
 endfunction()
-# (the core's own tests link the core alone: a core header's change rebuilds no dual run for them)
-foreach(unit kinematics frames dynamics control cvode euler_poinsot erk splitting)
-  marsatt_test_program(${unit} marsatt_core)
-endforeach()
-foreach(unit sensitivity batch)
-  marsatt_test_program(${unit} marsatt)
-endforeach()
+# the core's own tests link the core alone: a core header's change rebuilds no dual run for them;
 # test_erk holds the generated tables against ARKODE's own
-target_link_libraries(test_erk PRIVATE SUNDIALS::arkode_static SUNDIALS::nvecserial_static)
-foreach(unit app scenario sinks sweep sweep_output)
-  marsatt_test_program(${unit} marsatt_studies marsatt_cli_parts)
-endforeach()
+set(marsatt_core_tests kinematics frames dynamics control cvode euler_poinsot erk splitting)
+set(marsatt_core_libs marsatt_core SUNDIALS::arkode_static SUNDIALS::nvecserial_static)
+set(marsatt_upper_tests sensitivity batch)
+set(marsatt_studies_tests app scenario sinks sweep sweep_output)
+set(marsatt_studies_libs marsatt_studies marsatt_cli_parts)
+if(MARSATT_UNITY)
+  marsatt_test_program(test_core FILES ${marsatt_core_tests} LIBS ${marsatt_core_libs})
+  marsatt_test_program(test_upper FILES ${marsatt_upper_tests} LIBS marsatt)
+  marsatt_test_program(test_studies FILES ${marsatt_studies_tests} LIBS ${marsatt_studies_libs})
+  set(marsatt_batch_test test_upper)
+else()
+  foreach(unit ${marsatt_core_tests})
+    marsatt_test_program(test_${unit} FILES ${unit} LIBS ${marsatt_core_libs})
+  endforeach()
+  foreach(unit ${marsatt_upper_tests})
+    marsatt_test_program(test_${unit} FILES ${unit} LIBS marsatt)
+  endforeach()
+  foreach(unit ${marsatt_studies_tests})
+    marsatt_test_program(test_${unit} FILES ${unit} LIBS ${marsatt_studies_libs})
+  endforeach()
+  set(marsatt_batch_test test_batch)
+endif()
 
 # The house: fronts -> studies -> core, nothing back, drawn from the includes (no build needed).
 add_test(NAME house COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/house_test.sh ${PROJECT_SOURCE_DIR})
@@ -56,7 +84,7 @@ add_test(NAME cli_sweep_engines COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_e
          ${marsatt_sweep_mpi})
 # No baseline function compiled for the kernels' wider targets (x86-64: objdump from binutils).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  set(marsatt_linked $<TARGET_FILE:marsatt_cli> $<TARGET_FILE:test_batch>)
+  set(marsatt_linked $<TARGET_FILE:marsatt_cli> $<TARGET_FILE:${marsatt_batch_test}>)
   if(TARGET marsatt_python)
     list(APPEND marsatt_linked $<TARGET_FILE:marsatt_python>)
   endif()

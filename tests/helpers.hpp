@@ -3,15 +3,32 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <vector>
 
+#include "marsatt/dynamics.hpp"
 #include "marsatt/integrator.hpp"
+#include "marsatt/kinematics.hpp"
+#include "marsatt/mission.hpp"
 #include "marsatt/simulation.hpp"
 #include "marsatt/types.hpp"
 #include "independent/long_double_truth.hpp"
 
 namespace marsatt::test {
+
+// Shared by the test files, defined once: a test program compiles its files in unity batches
+// (tests/CMakeLists.txt), where two files' definitions of one name would clash.
+
+/// The capstone's rigid body, and its mission geometry (LMO and GMO).
+inline const RigidBody capstone_body(capstone_inertia());
+inline const MissionGeometry capstone_geometry{capstone_lmo(), capstone_gmo()};
+
+/// Whether two doubles are the same bits (0.0 and -0.0 are not; a NaN is itself).
+inline bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+/// The principal angle between two attitudes given as MRP sets [rad].
+inline double attitude_diff(const Vec3& a, const Vec3& b) { return mrp_principal_angle(sub_mrp(a, b)); }
 
 /// max |a_i - b_i| over the entries.
 template <class A, class B>

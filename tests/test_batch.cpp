@@ -5,16 +5,16 @@
 
 #include <cstring>
 
+#include "helpers.hpp"
 #include "marsatt/batch.hpp"
 #include "marsatt/integrators.hpp"
 #include "marsatt/kinematics.hpp"
 #include "marsatt/sinks.hpp"
 
 using namespace marsatt;
+using marsatt::test::same_bits;
 
 namespace {
-
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 struct Recorded {
   double t;

@@ -8,6 +8,7 @@
 #include "marsatt/simulation.hpp"
 
 using namespace marsatt;
+using marsatt::test::capstone_geometry;
 using marsatt::test::max_abs_diff;
 
 TEST_CASE("gains from the requirements", "[control]") {
@@ -30,7 +31,6 @@ TEST_CASE("gains from the requirements", "[control]") {
 }
 
 namespace {
-const MissionGeometry geo{capstone_lmo(), capstone_gmo()};
 
 // Bisection for the zero of f between a and b (f(a), f(b) of opposite signs).
 template <class F>

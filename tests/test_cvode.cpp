@@ -10,21 +10,21 @@
 #include "marsatt/simulation.hpp"
 
 using namespace marsatt;
+using marsatt::test::capstone_body;
+using marsatt::test::attitude_diff;
 using marsatt::test::max_abs_diff;
 
 namespace {
-const RigidBody body(capstone_inertia());
 CvodeSettings tight(double rtol = 1e-12) {
   CvodeSettings s;
   s.rtol = rtol;
   return s;
 }
-double attitude_diff(const Vec3& a, const Vec3& b) { return mrp_principal_angle(sub_mrp(a, b)); }
 }  // namespace
 
 TEST_CASE("CVODE agrees with RK4 at a small step", "[cvode]") {
-  Rk4Integrator rk(body, {0.05});
-  CvodeIntegrator cv(body, tight());
+  Rk4Integrator rk(capstone_body, {0.05});
+  CvodeIntegrator cv(capstone_body, tight());
   for (Integrator* i : {static_cast<Integrator*>(&rk), static_cast<Integrator*>(&cv)}) {
     i->reset(0.0, capstone_initial_state());
     i->advance(500.0);
@@ -39,8 +39,8 @@ TEST_CASE("CVODE agrees with RK4 at a small step", "[cvode]") {
 TEST_CASE("tight CVODE against the converged sampled-control solution, Tasks 7-11", "[cvode][mission]") {
   // Truth: RK4 at dt = 1/64 s with the same 1 s hold (error ~1e-9 / 64^4 ~ 1e-16).
   // The target: rtol 1e-12 with default atol within 1e-10 of it; RK4 at 1 s misses by ~1e-9.
-  Rk4Integrator fine(body, {1.0 / 64.0});
-  CvodeIntegrator cv(body, tight());
+  Rk4Integrator fine(capstone_body, {1.0 / 64.0});
+  CvodeIntegrator cv(capstone_body, tight());
   for (const test::TaskCase& k : test::task_cases()) {
     const Recording a = simulate_recorded(k.cfg, fine), b = simulate_recorded(k.cfg, cv);
     double err = 0;
@@ -52,7 +52,7 @@ TEST_CASE("tight CVODE against the converged sampled-control solution, Tasks 7-1
 }
 
 TEST_CASE("statistics stay right across ReInit", "[cvode]") {
-  CvodeIntegrator one(body, tight(1e-10)), pieces(body, tight(1e-10));
+  CvodeIntegrator one(capstone_body, tight(1e-10)), pieces(capstone_body, tight(1e-10));
   one.reset(0.0, capstone_initial_state());
   one.advance(100.0);
   pieces.reset(0.0, capstone_initial_state());
@@ -66,7 +66,7 @@ TEST_CASE("statistics stay right across ReInit", "[cvode]") {
   CHECK(pieces.stats().steps >= one.stats().steps);
 
   // Alternating inputs force a restart per second; the totals keep growing through each ReInit.
-  CvodeIntegrator alt(body, tight(1e-10));
+  CvodeIntegrator alt(capstone_body, tight(1e-10));
   alt.reset(0.0, capstone_initial_state());
   long long last_steps = 0, last_rhs = 0;
   for (int k = 1; k <= 50; ++k) {
@@ -86,8 +86,8 @@ TEST_CASE("statistics stay right across ReInit", "[cvode]") {
 }
 
 TEST_CASE("MRP switching as an event: as many switches as RK4, none re-triggered", "[cvode][events]") {
-  Rk4Integrator rk(body, {1.0});
-  CvodeIntegrator cv(body, tight(1e-10));
+  Rk4Integrator rk(capstone_body, {1.0});
+  CvodeIntegrator cv(capstone_body, tight(1e-10));
   rk.reset(0.0, capstone_initial_state());
   cv.reset(0.0, capstone_initial_state());
   double max_norm = 0.0;
@@ -108,7 +108,7 @@ TEST_CASE("MRP switching as an event: as many switches as RK4, none re-triggered
 TEST_CASE("the unswitched set stays available for studies", "[cvode][events]") {
   CvodeSettings s = tight(1e-10);
   s.switch_mrp = false;
-  CvodeIntegrator raw(body, s), sw(body, tight(1e-10));
+  CvodeIntegrator raw(capstone_body, s), sw(capstone_body, tight(1e-10));
   raw.reset(0.0, capstone_initial_state());
   sw.reset(0.0, capstone_initial_state());
   double max_norm = 0.0;
@@ -128,7 +128,7 @@ TEST_CASE("BDF with Newton agrees with Adams, with and without the analytic Jaco
   bdf.method = CvodeMethod::bdf;
   CvodeSettings bdf_dq = bdf;
   bdf_dq.analytic_jacobian = false;
-  CvodeIntegrator a(body, tight(1e-11)), b(body, bdf), c(body, bdf_dq);
+  CvodeIntegrator a(capstone_body, tight(1e-11)), b(capstone_body, bdf), c(capstone_body, bdf_dq);
   for (CvodeIntegrator* i : {&a, &b, &c}) {
     i->reset(0.0, capstone_initial_state());
     i->advance(300.0);
@@ -143,8 +143,8 @@ TEST_CASE("continuous control: mode changes are located events", "[cvode][events
   cfg.timing = ControlTiming::continuous;
   cfg.final_time_s = 2500;
   cfg.output_interval_s = 10;
-  CvodeIntegrator cv(body, tight(1e-11));
-  Rk4Integrator rk(body, {0.02});
+  CvodeIntegrator cv(capstone_body, tight(1e-11));
+  Rk4Integrator rk(capstone_body, {0.02});
   const Recording a = simulate_recorded(cfg, cv), b = simulate_recorded(cfg, rk);
   REQUIRE(a.mode_switches.size() >= 2);
   // sunset located by the root finder: r_LMO . n2 = 0 there to the root tolerance
@@ -165,22 +165,22 @@ TEST_CASE("failure paths give clear exceptions", "[cvode][errors]") {
     mutate(s);
     return s;
   };
-  CHECK_THROWS_WITH(CvodeIntegrator(body, bad([](CvodeSettings& s) { s.rtol = 0.0; })), Catch::Contains("rtol"));
-  CHECK_THROWS_WITH(CvodeIntegrator(body, bad([](CvodeSettings& s) { s.rtol = 1e-16; })), Catch::Contains("rtol"));
-  CHECK_THROWS_WITH(CvodeIntegrator(body, bad([](CvodeSettings& s) { s.atol_omega = -1.0; })),
+  CHECK_THROWS_WITH(CvodeIntegrator(capstone_body, bad([](CvodeSettings& s) { s.rtol = 0.0; })), Catch::Contains("rtol"));
+  CHECK_THROWS_WITH(CvodeIntegrator(capstone_body, bad([](CvodeSettings& s) { s.rtol = 1e-16; })), Catch::Contains("rtol"));
+  CHECK_THROWS_WITH(CvodeIntegrator(capstone_body, bad([](CvodeSettings& s) { s.atol_omega = -1.0; })),
                     Catch::Contains("atol_omega"));
-  CHECK_THROWS_WITH(CvodeIntegrator(body, bad([](CvodeSettings& s) { s.max_order = 13; })), Catch::Contains("max_order"));
-  CHECK_THROWS_WITH(CvodeIntegrator(body, bad([](CvodeSettings& s) {
+  CHECK_THROWS_WITH(CvodeIntegrator(capstone_body, bad([](CvodeSettings& s) { s.max_order = 13; })), Catch::Contains("max_order"));
+  CHECK_THROWS_WITH(CvodeIntegrator(capstone_body, bad([](CvodeSettings& s) {
                       s.method = CvodeMethod::bdf;
                       s.max_order = 6;
                     })),
                     Catch::Contains("max_order"));
-  CHECK_THROWS_WITH(CvodeIntegrator(body, bad([](CvodeSettings& s) { s.max_steps = 0; })), Catch::Contains("max_steps"));
+  CHECK_THROWS_WITH(CvodeIntegrator(capstone_body, bad([](CvodeSettings& s) { s.max_steps = 0; })), Catch::Contains("max_steps"));
 
   // too much work: the flag's name and the time
   CvodeSettings few = tight();
   few.max_steps = 20;
-  CvodeIntegrator cv(body, few);
+  CvodeIntegrator cv(capstone_body, few);
   cv.reset(0.0, capstone_initial_state());
   try {
     cv.advance(6500.0);
@@ -194,7 +194,7 @@ TEST_CASE("failure paths give clear exceptions", "[cvode][errors]") {
 
   // an exception inside the RHS is latched and rethrown after CVode returns
   test::ThrowingLaw law;
-  CvodeIntegrator cv2(body, tight(1e-8));
+  CvodeIntegrator cv2(capstone_body, tight(1e-8));
   cv2.reset(0.0, capstone_initial_state());
   cv2.set_law(&law);
   CHECK_THROWS_MATCHES(cv2.advance(10.0), std::domain_error, Catch::Message("torque model failed"));
@@ -212,8 +212,8 @@ TEST_CASE("continuous control over the whole mission: CVODE against fine RK4 at 
   // Sampled every second, so the samples just after each mode change are compared too.
   SimulationConfig cfg;
   cfg.timing = ControlTiming::continuous;
-  CvodeIntegrator cv(body, tight(1e-11));
-  Rk4Integrator rk(body, {0.01});
+  CvodeIntegrator cv(capstone_body, tight(1e-11));
+  Rk4Integrator rk(capstone_body, {0.01});
   const Recording a = simulate_recorded(cfg, cv), b = simulate_recorded(cfg, rk);
   REQUIRE(a.samples.size() == b.samples.size());
   REQUIRE(a.mode_switches.size() == 5);
@@ -246,7 +246,7 @@ TEST_CASE("|sigma_BN| <= 1 at every sample of every integrator", "[events]") {
       if (timing == ControlTiming::continuous && !takes_continuous_law(kind)) continue;
       IntegratorConfig ic;
       ic.kind = kind;
-      auto integ = make_integrator(ic, body);
+      auto integ = make_integrator(ic, capstone_body);
       const Recording r = simulate_recorded(cfg, *integ);
       double worst = 0;
       for (const Sample& s : r.samples) worst = std::max(worst, s.x.head<3>().norm());
@@ -273,11 +273,11 @@ TEST_CASE("a run given the shadow set, or |sigma| = 1, starts from the short set
     IntegratorConfig ic;
     ic.kind = IntegratorKind::cvode;
     ic.cvode.rtol = 1e-12;
-    auto cv = make_integrator(ic, body);
+    auto cv = make_integrator(ic, capstone_body);
     const Recording r = simulate_recorded(cfg, *cv);
     Rk4Settings fine;
     fine.dt_s = 1.0 / 16;
-    Rk4Integrator rk(body, fine);
+    Rk4Integrator rk(capstone_body, fine);
     const Recording t = simulate_recorded(cfg, rk);
     INFO("omega0 " << w0.transpose() << " deg/s");
     double worst = 0, diff = 0;
@@ -298,7 +298,7 @@ TEST_CASE("a run given the shadow set, or |sigma| = 1, starts from the short set
       IntegratorConfig ic;
       ic.kind = kind;
       ic.cvode.rtol = ic.arkode.rtol = 1e-12;
-      auto integ = make_integrator(ic, body);
+      auto integ = make_integrator(ic, capstone_body);
       INFO("sigma0_3 " << s3 << ", " << integ->name());
       Recording r;
       REQUIRE_NOTHROW(r = simulate_recorded(cfg, *integ));
@@ -347,7 +347,7 @@ TEST_CASE("MRP switch times against the exact solution's crossings of |sigma| = 
   CvodeSettings bdf = tight(1e-11);
   bdf.method = CvodeMethod::bdf;
   for (const CvodeSettings& s : {tight(1e-11), bdf}) {
-    CvodeIntegrator cv(body, s);
+    CvodeIntegrator cv(capstone_body, s);
     cv.reset(0.0, capstone_initial_state());
     long long seen = 0;
     for (double tc : crossings) {
@@ -368,8 +368,8 @@ TEST_CASE("error-test failures are counted, CVODE and ARKODE", "[cvode][arkode]"
   // and then (measured: CVODE Adams and ARKODE dopri5 both reject a few dozen steps).
   ArkodeSettings as;
   as.rtol = 1e-6;
-  CvodeIntegrator cv(body, tight(1e-6));
-  ArkodeIntegrator ark(body, as);
+  CvodeIntegrator cv(capstone_body, tight(1e-6));
+  ArkodeIntegrator ark(capstone_body, as);
   for (Integrator* integ : {static_cast<Integrator*>(&cv), static_cast<Integrator*>(&ark)}) {
     integ->reset(0.0, capstone_initial_state());
     integ->advance(6500.0);

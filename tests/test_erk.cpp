@@ -18,25 +18,25 @@
 #include "marsatt/simulation.hpp"
 
 using namespace marsatt;
+using marsatt::test::capstone_body;
+using marsatt::test::attitude_diff;
 using marsatt::test::max_abs_diff;
 
 namespace {
-const RigidBody body(capstone_inertia());
 const ErkMethod kMethods[] = {ErkMethod::dopri5, ErkMethod::verner6, ErkMethod::fehlberg8};
 
-double attitude_diff(const Vec3& a, const Vec3& b) { return mrp_principal_angle(sub_mrp(a, b)); }
 
 std::unique_ptr<Integrator> fixed(bool native, ErkMethod m, double h) {
   if (native) {
     ErkSettings s;
     s.method = m;
     s.dt_s = h;
-    return std::make_unique<ErkIntegrator>(body, s);
+    return std::make_unique<ErkIntegrator>(capstone_body, s);
   }
   ArkodeSettings s;
   s.method = m;
   s.fixed_step_s = h;
-  return std::make_unique<ArkodeIntegrator>(body, s);
+  return std::make_unique<ArkodeIntegrator>(capstone_body, s);
 }
 
 }  // namespace
@@ -134,7 +134,7 @@ TEST_CASE("erk and tight arkode against the converged sampled-control solution, 
   // errors are larger: RK4 at 1 s misses it by 4e-7, dopri5 by 1e-8, verner6 by 4.5e-9.
   // Tasks 8-11 measured: dopri5 2.7e-12, verner6 3.1e-13, fehlberg8 1.3e-14 (RK4: ~6e-9).
   // arkode at rtol 1e-12: fehlberg8 <= 9e-14, dopri5 <= 2.5e-13 (its error control at work).
-  Rk4Integrator fine(body, {1.0 / 64.0});
+  Rk4Integrator fine(capstone_body, {1.0 / 64.0});
   struct Run {
     std::unique_ptr<Integrator> integ;
     double tol_free, tol_torque, tol_controlled;
@@ -146,9 +146,9 @@ TEST_CASE("erk and tight arkode against the converged sampled-control solution, 
   ArkodeSettings tight;  // the issue's check: arkode fehlberg8 at rtol 1e-12 (measured <= 9e-14)
   tight.rtol = 1e-12;
   tight.method = ErkMethod::fehlberg8;
-  runs.push_back({std::make_unique<ArkodeIntegrator>(body, tight), 1e-12, 1e-12, 1e-12});
+  runs.push_back({std::make_unique<ArkodeIntegrator>(capstone_body, tight), 1e-12, 1e-12, 1e-12});
   tight.method = ErkMethod::dopri5;  // the default (measured <= 2.5e-13)
-  runs.push_back({std::make_unique<ArkodeIntegrator>(body, tight), 1.5e-12, 1.5e-12, 1.5e-12});
+  runs.push_back({std::make_unique<ArkodeIntegrator>(capstone_body, tight), 1.5e-12, 1.5e-12, 1.5e-12});
   for (const test::TaskCase& k : test::task_cases()) {
     const Recording truth = simulate_recorded(k.cfg, fine);
     for (Run& run : runs) {
@@ -165,7 +165,7 @@ TEST_CASE("erk and tight arkode against the converged sampled-control solution, 
 }
 
 TEST_CASE("MRP switches: erk and arkode switch as often as RK4, and sigma stays short", "[erk][arkode][events]") {
-  Rk4Integrator rk(body, {1.0});
+  Rk4Integrator rk(capstone_body, {1.0});
   rk.reset(0.0, capstone_initial_state());
   rk.advance(6500.0);
   REQUIRE(rk.stats().mrp_switches > 10);
@@ -173,7 +173,7 @@ TEST_CASE("MRP switches: erk and arkode switch as often as RK4, and sigma stays 
   adaptive.rtol = 1e-10;
   std::vector<std::unique_ptr<Integrator>> integs;
   integs.push_back(fixed(true, ErkMethod::verner6, 1.0));
-  integs.push_back(std::make_unique<ArkodeIntegrator>(body, adaptive));
+  integs.push_back(std::make_unique<ArkodeIntegrator>(capstone_body, adaptive));
   for (auto& i : integs) {
     i->reset(0.0, capstone_initial_state());
     double max_norm = 0;
@@ -192,7 +192,7 @@ TEST_CASE("MRP switches: erk and arkode switch as often as RK4, and sigma stays 
 TEST_CASE("arkode statistics survive resets; a changed input is a cheap Reset", "[arkode]") {
   ArkodeSettings s;
   s.rtol = 1e-10;
-  ArkodeIntegrator alt(body, s), steady(body, s);
+  ArkodeIntegrator alt(capstone_body, s), steady(capstone_body, s);
   alt.reset(0.0, capstone_initial_state());
   steady.reset(0.0, capstone_initial_state());
   long long last_steps = 0, last_rhs = 0;
@@ -230,11 +230,11 @@ TEST_CASE("erk reports its steps, evaluations and largest rotation like RK4", "[
 TEST_CASE("erk and arkode failure paths give clear errors", "[erk][arkode][errors]") {
   ErkSettings bad_dt;
   bad_dt.dt_s = 0.0;
-  CHECK_THROWS_WITH(ErkIntegrator(body, bad_dt), Catch::Contains("erk step dt"));
+  CHECK_THROWS_WITH(ErkIntegrator(capstone_body, bad_dt), Catch::Contains("erk step dt"));
   // a step that does not divide the control period is refused, not silently clipped
   ErkSettings odd;
   odd.dt_s = 0.3;
-  ErkIntegrator erk(body, odd);
+  ErkIntegrator erk(capstone_body, odd);
   SimulationConfig cfg;
   cfg.final_time_s = 10;
   CHECK_THROWS_WITH(simulate_recorded(cfg, erk), Catch::Contains("erk step h (0.3 s) must divide the control period (1 s)"));
@@ -243,7 +243,7 @@ TEST_CASE("erk and arkode failure paths give clear errors", "[erk][arkode][error
   for (const double dt : {5.0, 3.0, 0.7}) {
     Rk4Settings r;
     r.dt_s = dt;
-    Rk4Integrator rk(body, r);
+    Rk4Integrator rk(capstone_body, r);
     try {
       simulate_recorded(cfg, rk);
       FAIL("rk4 dt " << dt << " accepted");
@@ -255,16 +255,16 @@ TEST_CASE("erk and arkode failure paths give clear errors", "[erk][arkode][error
 
   ArkodeSettings bad;
   bad.rtol = 1e-16;
-  CHECK_THROWS_WITH(ArkodeIntegrator(body, bad), Catch::Contains("arkode rtol"));
+  CHECK_THROWS_WITH(ArkodeIntegrator(capstone_body, bad), Catch::Contains("arkode rtol"));
   bad = {};
   bad.max_steps = 0;
-  CHECK_THROWS_WITH(ArkodeIntegrator(body, bad), Catch::Contains("max_steps"));
+  CHECK_THROWS_WITH(ArkodeIntegrator(capstone_body, bad), Catch::Contains("max_steps"));
 
   // too much work: the flag's name and the time
   ArkodeSettings few;
   few.rtol = 1e-12;
   few.max_total_steps = 50;
-  ArkodeIntegrator ark(body, few);
+  ArkodeIntegrator ark(capstone_body, few);
   ark.reset(0.0, capstone_initial_state());
   try {
     ark.advance(6500.0);
@@ -279,7 +279,7 @@ TEST_CASE("erk and arkode failure paths give clear errors", "[erk][arkode][error
   per_call.max_steps = 5;
   // with switching, each call is one step (one-step mode); the per-call limit bites without it
   per_call.switch_mrp = false;
-  ArkodeIntegrator ark3(body, per_call);
+  ArkodeIntegrator ark3(capstone_body, per_call);
   ark3.reset(0.0, capstone_initial_state());
   CHECK_THROWS_MATCHES(ark3.advance(6500.0), ArkodeError, Catch::Matchers::Predicate<ArkodeError>([](const ArkodeError& e) {
                          return e.flag_name() == "ARK_TOO_MUCH_WORK";
@@ -287,7 +287,7 @@ TEST_CASE("erk and arkode failure paths give clear errors", "[erk][arkode][error
 
   // an exception inside the RHS is latched and rethrown after ARKStepEvolve returns
   test::ThrowingLaw law;
-  ArkodeIntegrator ark4(body, ArkodeSettings{});
+  ArkodeIntegrator ark4(capstone_body, ArkodeSettings{});
   ark4.reset(0.0, capstone_initial_state());
   ark4.set_law(&law);
   CHECK_THROWS_MATCHES(ark4.advance(10.0), std::domain_error, Catch::Message("torque model failed"));
@@ -304,10 +304,10 @@ TEST_CASE("continuous control runs on erk and arkode and agrees with CVODE", "[e
   cfg.output_interval_s = 10;
   CvodeSettings cs;
   cs.rtol = 1e-11;
-  CvodeIntegrator cv(body, cs);
+  CvodeIntegrator cv(capstone_body, cs);
   ArkodeSettings as;
   as.rtol = 1e-11;
-  ArkodeIntegrator ark(body, as);
+  ArkodeIntegrator ark(capstone_body, as);
   const Recording a = simulate_recorded(cfg, cv), b = simulate_recorded(cfg, ark);
   REQUIRE(b.mode_switches.size() == a.mode_switches.size());
   for (std::size_t i = 0; i < a.mode_switches.size(); ++i)
@@ -328,7 +328,7 @@ TEST_CASE("erk evaluates each stage at its own time: a time-dependent torque", "
   } law;
   CvodeSettings cs;
   cs.rtol = 1e-13;
-  CvodeIntegrator cv(body, cs);
+  CvodeIntegrator cv(capstone_body, cs);
   cv.reset(0.0, capstone_initial_state());
   cv.set_law(&law);
   cv.advance(500.0);
@@ -352,7 +352,7 @@ TEST_CASE("fixed steps are taken by index: exactly span / dt steps, no slivers",
     ic.rk4.dt_s = ic.erk.dt_s = ic.splitting.dt_s = dt;
     for (IntegratorKind kind : {IntegratorKind::rk4, IntegratorKind::erk, IntegratorKind::splitting}) {
       ic.kind = kind;
-      auto integ = make_integrator(ic, body);
+      auto integ = make_integrator(ic, capstone_body);
       INFO(integ->name() << " dt " << dt);
       const SimulationResult r = simulate(cfg, *integ);
       CHECK(r.stats.steps == steps);
@@ -364,7 +364,7 @@ TEST_CASE("fixed steps are taken by index: exactly span / dt steps, no slivers",
     }
   }
   // a span that is not a whole number of steps: the full steps, then one clipped to the end
-  Rk4Integrator rk(body, Rk4Settings{});
+  Rk4Integrator rk(capstone_body, Rk4Settings{});
   rk.reset(0.0, capstone_initial_state());
   rk.advance(2.5);
   CHECK(rk.stats().steps == 3);

@@ -9,10 +9,10 @@
 #include "marsatt/dynamics.hpp"
 
 using namespace marsatt;
+using marsatt::test::capstone_geometry;
 using marsatt::test::max_abs_diff;
 
 namespace {
-const MissionGeometry geo{capstone_lmo(), capstone_gmo()};
 Mat3 rows(std::initializer_list<double> v) {
   Mat3 m;
   auto it = v.begin();
@@ -26,16 +26,16 @@ constexpr double kDcmTol = 5e-12;
 
 TEST_CASE("Task 1: orbit positions and velocities", "[published]") {
   // 12 significant digits of ~4000 km: 1e-8 km resolution; 1e-7 km allows rounding of the last digit.
-  CHECK(max_abs_diff(geo.lmo.position_N(450), Vec3(-669.285544053, 3227.49815465, 1883.18109548)) < 1e-7);
-  CHECK(max_abs_diff(geo.lmo.velocity_N(450), Vec3(-3.25596543774, -0.797787140374, 0.210115705222)) < 1e-11);
-  CHECK(max_abs_diff(geo.gmo.position_N(1150), Vec3(-5399.1494993, -19697.6427606, 0.0)) < 1e-7);
-  CHECK(max_abs_diff(geo.gmo.velocity_N(1150), Vec3(1.39656878102, -0.382801319245, 0.0)) < 1e-11);
+  CHECK(max_abs_diff(capstone_geometry.lmo.position_N(450), Vec3(-669.285544053, 3227.49815465, 1883.18109548)) < 1e-7);
+  CHECK(max_abs_diff(capstone_geometry.lmo.velocity_N(450), Vec3(-3.25596543774, -0.797787140374, 0.210115705222)) < 1e-11);
+  CHECK(max_abs_diff(capstone_geometry.gmo.position_N(1150), Vec3(-5399.1494993, -19697.6427606, 0.0)) < 1e-7);
+  CHECK(max_abs_diff(capstone_geometry.gmo.velocity_N(1150), Vec3(1.39656878102, -0.382801319245, 0.0)) < 1e-11);
 }
 
 TEST_CASE("Task 2: Hill frame [HN](300 s)", "[published]") {
   const Mat3 expect = rows({-0.046477483694, 0.874147914363, 0.483430726499, -0.984172443680, -0.122922204766,
                             0.127650823249, 0.171010071663, -0.469846310393, 0.866025403784});
-  CHECK(max_abs_diff(geo.lmo.dcm_HN(300), expect) < kDcmTol);
+  CHECK(max_abs_diff(capstone_geometry.lmo.dcm_HN(300), expect) < kDcmTol);
 }
 
 TEST_CASE("Task 3: sun frame", "[published]") {
@@ -46,21 +46,21 @@ TEST_CASE("Task 3: sun frame", "[published]") {
 }
 
 TEST_CASE("Task 4: nadir frame at 330 s", "[published]") {
-  const Reference r = geo.reference(Mode::nadir, geo.at(330));
+  const Reference r = capstone_geometry.reference(Mode::nadir, capstone_geometry.at(330));
   CHECK(max_abs_diff(r.dcm_RN, test::published::RnN_330()) < kDcmTol);
   // rates ~1e-4 with 12 digits: 1e-15 resolution
   CHECK(max_abs_diff(r.omega_RN_N, Vec3(1.51309198377e-4, -4.15718605897e-4, 7.66256679192e-4)) < 2e-15);
 }
 
 TEST_CASE("Task 5: GMO frame at 330 s", "[published]") {
-  const Reference r = geo.reference(Mode::gmo, geo.at(330));
+  const Reference r = capstone_geometry.reference(Mode::gmo, capstone_geometry.at(330));
   CHECK(max_abs_diff(r.dcm_RN, test::published::RcN_330()) < kDcmTol);
   // The published rate came from finite differences of [RcN] (the report's route): it differs
   // from the closed form by 2.1e-13 rad/s on a 1.9e-4 rad/s rate, the size of a difference
   // quotient's error (the closed form is checked against converging differences below).
   CHECK(max_abs_diff(r.omega_RN_N, Vec3(1.97829209179e-5, -5.46542216094e-6, 1.91300087444e-4)) < 4e-13);
   // -r1 must point at the GMO (the erratum: dr = r_GMO - r_LMO)
-  const MissionGeometry::At g = geo.at(330);
+  const MissionGeometry::At g = capstone_geometry.at(330);
   CHECK((-r.dcm_RN.row(0).transpose()).dot((g.gmo.r_N - g.lmo.r_N).normalized()) == Approx(1.0).epsilon(1e-15));
 }
 
@@ -76,7 +76,7 @@ TEST_CASE("Task 6: tracking errors at t = 0", "[published]") {
       {Mode::gmo, {0.0169719805587, -0.382802752844, 0.207613099166}, {0.0172970887217, 0.0306574428901, -0.0384368699169}},
   };
   for (const Case& c : cases) {
-    const TrackingError e = tracking_error(x0.head<3>(), x0.tail<3>(), geo.reference(c.mode, geo.at(0)));
+    const TrackingError e = tracking_error(x0.head<3>(), x0.tail<3>(), capstone_geometry.reference(c.mode, capstone_geometry.at(0)));
     INFO(mode_name(c.mode));
     CHECK(max_abs_diff(e.sigma_BR, c.sigma) < 5e-12);
     // 12 digits of 0.03 rad/s: 1e-14; the GMO case inherits the published rate's 2e-13 (Task 5)
@@ -90,11 +90,11 @@ TEST_CASE("closed-form GMO rate agrees with a central difference of [RcN]", "[fr
   // form must sit on that limit: the difference must fall 100x when h falls 10x.
   double worst1 = 0.0, worst01 = 0.0;
   for (double t = 0.0; t <= 6500.0; t += 50.0) {
-    const Reference closed = gmo_reference(geo.lmo, geo.gmo, t, RateMethod::closed_form);
-    const Reference central = gmo_reference(geo.lmo, geo.gmo, t, RateMethod::central, 0.1);
+    const Reference closed = gmo_reference(capstone_geometry.lmo, capstone_geometry.gmo, t, RateMethod::closed_form);
+    const Reference central = gmo_reference(capstone_geometry.lmo, capstone_geometry.gmo, t, RateMethod::central, 0.1);
     worst01 = std::max(worst01, max_abs_diff(closed.omega_RN_N, central.omega_RN_N));
     worst1 = std::max(worst1, max_abs_diff(closed.omega_RN_N,
-                                           gmo_reference(geo.lmo, geo.gmo, t, RateMethod::central, 1.0).omega_RN_N));
+                                           gmo_reference(capstone_geometry.lmo, capstone_geometry.gmo, t, RateMethod::central, 1.0).omega_RN_N));
     REQUIRE(max_abs_diff(closed.dcm_RN, central.dcm_RN) == 0.0);
   }
   CHECK(worst1 < 1e-10);
@@ -104,19 +104,19 @@ TEST_CASE("closed-form GMO rate agrees with a central difference of [RcN]", "[fr
   // and the forward difference is only first order: visibly worse at the same h
   double worst_fwd = 0.0;
   for (double t = 0.0; t <= 6500.0; t += 50.0)
-    worst_fwd = std::max(worst_fwd, max_abs_diff(gmo_reference(geo.lmo, geo.gmo, t).omega_RN_N,
-                                                 gmo_reference(geo.lmo, geo.gmo, t, RateMethod::forward, 1.0).omega_RN_N));
+    worst_fwd = std::max(worst_fwd, max_abs_diff(gmo_reference(capstone_geometry.lmo, capstone_geometry.gmo, t).omega_RN_N,
+                                                 gmo_reference(capstone_geometry.lmo, capstone_geometry.gmo, t, RateMethod::forward, 1.0).omega_RN_N));
   CHECK(worst_fwd > 100.0 * worst);
 }
 
 TEST_CASE("nadir rate agrees with a central difference of [RnN]", "[frames]") {
   for (double t : {0.0, 330.0, 2000.0}) {
     const double h = 0.5;
-    const Mat3 c = geo.reference(Mode::nadir, geo.at(t)).dcm_RN;
-    const Mat3 dc = (geo.reference(Mode::nadir, geo.at(t + h)).dcm_RN - geo.reference(Mode::nadir, geo.at(t - h)).dcm_RN) / (2 * h);
+    const Mat3 c = capstone_geometry.reference(Mode::nadir, capstone_geometry.at(t)).dcm_RN;
+    const Mat3 dc = (capstone_geometry.reference(Mode::nadir, capstone_geometry.at(t + h)).dcm_RN - capstone_geometry.reference(Mode::nadir, capstone_geometry.at(t - h)).dcm_RN) / (2 * h);
     const Vec3 omega_N = c.transpose() * untilde(-dc * c.transpose());
     // truncation |omega|^3 h^2 / 6 ~ 3e-11 rad/s
-    CHECK(max_abs_diff(omega_N, geo.reference(Mode::nadir, geo.at(t)).omega_RN_N) < 1e-10);
+    CHECK(max_abs_diff(omega_N, capstone_geometry.reference(Mode::nadir, capstone_geometry.at(t)).omega_RN_N) < 1e-10);
   }
 }
 
@@ -150,30 +150,30 @@ TEST_CASE("the inertial reading takes the difference of [RcN] in N and its eleme
   for (double t : {3100.0, 3600.0}) {
     INFO(t);
     const double h = 1.0;
-    auto dcm = [&](double tt) { return gmo_dcm_RN(geo.lmo.position_N(tt), geo.gmo.position_N(tt)); };
+    auto dcm = [&](double tt) { return gmo_dcm_RN(capstone_geometry.lmo.position_N(tt), capstone_geometry.gmo.position_N(tt)); };
     const Mat3 c = dcm(t), cdot = (dcm(t + h) - c) / h;
     const Mat3 W_N = -c.transpose() * cdot;  // written out here from eq. 18
     const Vec3 by_hand(W_N(2, 1), W_N(0, 2), W_N(1, 0));
-    const Reference r = gmo_reference(geo.lmo, geo.gmo, t, RateMethod::forward, h, false, TildeReading::inertial);
+    const Reference r = gmo_reference(capstone_geometry.lmo, capstone_geometry.gmo, t, RateMethod::forward, h, false, TildeReading::inertial);
     CHECK(r.dcm_RN == c);
     CHECK(max_abs_diff(r.omega_RN_N, by_hand) < 1e-18);  // |omega| ~ 1e-3 rad/s: a few ulps
     // a different reading from the R-frame vee one mapped to N (the symmetric error mixes in)
-    const Vec3 vee_R = gmo_reference(geo.lmo, geo.gmo, t, RateMethod::forward, h, false, TildeReading::vee).omega_RN_N;
+    const Vec3 vee_R = gmo_reference(capstone_geometry.lmo, capstone_geometry.gmo, t, RateMethod::forward, h, false, TildeReading::vee).omega_RN_N;
     CHECK(max_abs_diff(r.omega_RN_N, vee_R) > 1e-12);
     // first order: h / 10 cuts its error from the closed form tenfold (to 10 %)
-    const Vec3 exact = gmo_reference(geo.lmo, geo.gmo, t).omega_RN_N;
+    const Vec3 exact = gmo_reference(capstone_geometry.lmo, capstone_geometry.gmo, t).omega_RN_N;
     const double e1 = max_abs_diff(r.omega_RN_N, exact);
     const double e01 = max_abs_diff(
-        gmo_reference(geo.lmo, geo.gmo, t, RateMethod::forward, h / 10, false, TildeReading::inertial).omega_RN_N, exact);
+        gmo_reference(capstone_geometry.lmo, capstone_geometry.gmo, t, RateMethod::forward, h / 10, false, TildeReading::inertial).omega_RN_N, exact);
     CHECK(e1 / e01 == Approx(10.0).epsilon(0.1));
   }
 }
 
 TEST_CASE("the rate-frame slip maps the GMO frame's rate with [B Rc]: omega_BR = omega_BN - [BN][RcN]^T N_omega", "[frames]") {
-  MissionGeometry slip = geo;
+  MissionGeometry slip = capstone_geometry;
   slip.gmo_rate_mapped_with_BR = true;
-  const MissionGeometry::At at = geo.at(3500.0);
-  const Reference right = geo.reference(Mode::gmo, at), wrong = slip.reference(Mode::gmo, at);
+  const MissionGeometry::At at = capstone_geometry.at(3500.0);
+  const Reference right = capstone_geometry.reference(Mode::gmo, at), wrong = slip.reference(Mode::gmo, at);
   const Mat3 dcm_BN = mrp_to_dcm(Vec3(0.1, 0.2, -0.3));
   const Vec3 omega_BN_B(0.01, -0.02, 0.005);
   const TrackingError e = tracking_error(Vec3(0.1, 0.2, -0.3), omega_BN_B, wrong);
@@ -181,5 +181,5 @@ TEST_CASE("the rate-frame slip maps the GMO frame's rate with [B Rc]: omega_BR =
   CHECK(max_abs_diff(e.omega_BR_B, omega_BN_B - dcm_BR * right.omega_RN_N) < 1e-17);
   CHECK(wrong.dcm_RN == right.dcm_RN);
   // the nadir and sun frames are untouched
-  CHECK(slip.reference(Mode::nadir, at).omega_RN_N == geo.reference(Mode::nadir, at).omega_RN_N);
+  CHECK(slip.reference(Mode::nadir, at).omega_RN_N == capstone_geometry.reference(Mode::nadir, at).omega_RN_N);
 }

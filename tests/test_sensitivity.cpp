@@ -12,6 +12,7 @@
 #include "marsatt/sensitivity.hpp"
 
 using namespace marsatt;
+using marsatt::test::same_bits;
 
 namespace {
 
@@ -36,8 +37,6 @@ std::vector<Checkpoint> simulated(const SimulationConfig& cfg, const IntegratorC
   simulate(cfg, *integ, &rec);
   return rec.checkpoints;
 }
-
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 // A body with principal axes away from the body axes (the full products, the eigen-frame).
 SimulationConfig tilted_body() {

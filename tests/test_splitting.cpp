@@ -12,10 +12,11 @@
 #include "marsatt/simulation.hpp"
 
 using namespace marsatt;
+using marsatt::test::capstone_body;
+using marsatt::test::attitude_diff;
 using marsatt::test::max_abs_diff;
 
 namespace {
-const RigidBody body(capstone_inertia());
 constexpr double kEps = 2.220446049250313e-16;
 
 SplittingSettings settings(SplittingMethod m, double h, const std::string& order = SplittingSettings{}.axis_order) {
@@ -25,18 +26,17 @@ SplittingSettings settings(SplittingMethod m, double h, const std::string& order
   s.axis_order = order;
   return s;
 }
-double attitude_diff(const Vec3& a, const Vec3& b) { return mrp_principal_angle(sub_mrp(a, b)); }
 // max over samples every 10 s of |T/T0 - 1| and of |N_H - N_H0| / |H0|, up to tf
 std::pair<double, double> invariant_errors(Integrator& integ, double tf, double every = 10.0) {
   const State x0 = capstone_initial_state();
   integ.reset(0.0, x0);
-  const double T0 = body.kinetic_energy(x0);
-  const Vec3 H0 = body.momentum_N(x0);
+  const double T0 = capstone_body.kinetic_energy(x0);
+  const Vec3 H0 = capstone_body.momentum_N(x0);
   double eT = 0, eH = 0;
   for (double t = every; t <= tf + 1e-9; t += every) {
     integ.advance(t);
-    eT = std::max(eT, std::abs(body.kinetic_energy(integ.state()) / T0 - 1.0));
-    eH = std::max(eH, (body.momentum_N(integ.state()) - H0).norm() / H0.norm());
+    eT = std::max(eT, std::abs(capstone_body.kinetic_energy(integ.state()) / T0 - 1.0));
+    eH = std::max(eH, (capstone_body.momentum_N(integ.state()) - H0).norm() / H0.norm());
   }
   return {eT, eH};
 }
@@ -49,7 +49,7 @@ TEST_CASE("splitting: measured order 2 (lp2, every axis order) and 4 (lp4)", "[s
   auto order_of = [&](SplittingMethod m, const std::vector<double>& hs, const std::string& axes) {
     std::vector<double> errs;
     for (double h : hs) {
-      SplittingIntegrator s(body, settings(m, h, axes));
+      SplittingIntegrator s(capstone_body, settings(m, h, axes));
       s.reset(0.0, capstone_initial_state());
       s.advance(512.0);
       errs.push_back(attitude_diff(s.state().head<3>(), truth));
@@ -67,34 +67,34 @@ TEST_CASE("splitting: measured order 2 (lp2, every axis order) and 4 (lp4)", "[s
 
 TEST_CASE("splitting: |H| and N_H kept to a few roundoffs per step over 1e5 s", "[splitting][invariants]") {
   for (SplittingMethod m : {SplittingMethod::lp2, SplittingMethod::lp4}) {
-    SplittingIntegrator s(body, settings(m, 1.0));
+    SplittingIntegrator s(capstone_body, settings(m, 1.0));
     const auto [eT, eH] = invariant_errors(s, 1e5, 1000.0);
     INFO(splitting_method_name(m) << ": N_H error " << eH << ", energy error " << eT);
     // 1e5 steps of exact rotations: the rounding of each walks the vector, so the drift stays
     // below 1 unit roundoff per step (measured ~1e-13, against RK4 dt = 1 s: 5e-6)
     CHECK(eH < 1e5 * kEps);
-    CHECK(std::abs(body.momentum_B(s.state()).norm() / body.momentum_N(capstone_initial_state()).norm() - 1.0) <
+    CHECK(std::abs(capstone_body.momentum_B(s.state()).norm() / capstone_body.momentum_N(capstone_initial_state()).norm() - 1.0) <
           1e5 * kEps);
   }
 }
 
 TEST_CASE("splitting: the energy error is bounded, no secular growth from 6500 s to 1e5 s", "[splitting][invariants]") {
   for (SplittingMethod m : {SplittingMethod::lp2, SplittingMethod::lp4}) {
-    SplittingIntegrator a(body, settings(m, 1.0)), b(body, settings(m, 1.0));
+    SplittingIntegrator a(capstone_body, settings(m, 1.0)), b(capstone_body, settings(m, 1.0));
     const double e_short = invariant_errors(a, 6500.0).first, e_long = invariant_errors(b, 1e5).first;
     INFO(splitting_method_name(m) << ": max energy error " << e_short << " to 6500 s, " << e_long << " to 1e5 s");
     // bounded: the maximum over 15x the horizon is the same oscillation (measured ratio ~1.0);
     // RK4's grows in proportion (15x, below)
     CHECK(e_long < 1.5 * e_short);
   }
-  Rk4Integrator rk_a(body, {1.0}), rk_b(body, {1.0});
+  Rk4Integrator rk_a(capstone_body, {1.0}), rk_b(capstone_body, {1.0});
   const double r_short = invariant_errors(rk_a, 6500.0).first, r_long = invariant_errors(rk_b, 1e5).first;
   CHECK(r_long > 10 * r_short);
 }
 
 TEST_CASE("splitting exact: the exact solution to roundoff over 6500 s", "[splitting][exact]") {
   const EulerPoinsot exact(capstone_inertia(), capstone_initial_state());
-  SplittingIntegrator s(body, settings(SplittingMethod::exact, 10.0));
+  SplittingIntegrator s(capstone_body, settings(SplittingMethod::exact, 10.0));
   s.reset(0.0, capstone_initial_state());
   double worst = 0;
   for (double t = 100.0; t <= 6500.0; t += 100.0) {
@@ -114,7 +114,7 @@ TEST_CASE("splitting exact: near a pure spin, advanced a second at a time, withi
   for (double eps_deg : {1e-3, 1e-6, 1e-7, 1e-12, 0.0}) {
     INFO("eps " << eps_deg << " deg/s");
     const State x0 = make_state(capstone_initial_state().head<3>(), Vec3(deg_to_rad(2.0), deg_to_rad(eps_deg), deg_to_rad(eps_deg)));
-    SplittingIntegrator s(body, settings(SplittingMethod::exact, 1.0));
+    SplittingIntegrator s(capstone_body, settings(SplittingMethod::exact, 1.0));
     s.reset(0.0, x0);
     s.hold_input(Vec3::Zero());
     for (int k = 1; k <= 6500; ++k) s.advance(k);
@@ -125,7 +125,7 @@ TEST_CASE("splitting exact: near a pure spin, advanced a second at a time, withi
 }
 
 TEST_CASE("splitting exact: nadir pointing, a spin about the middle axis with kicks, completes at order 4", "[splitting][exact]") {
-  // Task 9's nadir pointing over 6500 s: the body settles into a spin about its middle axis at
+  // Task 9's nadir pointing over 6500 s: the capstone_body settles into a spin about its middle axis at
   // the orbit rate, next to the separatrix (k' ~ 1e-6), where the old method threw "on the
   // separatrix" at t = 1516 s. The truth: erk fehlberg8 at h = 1/8 s with the same 1 s hold.
   SimulationConfig cfg;
@@ -134,11 +134,11 @@ TEST_CASE("splitting exact: nadir pointing, a spin about the middle axis with ki
   ErkSettings es;
   es.method = ErkMethod::fehlberg8;
   es.dt_s = 0.125;
-  ErkIntegrator truth_integ(body, es);
+  ErkIntegrator truth_integ(capstone_body, es);
   const Recording truth = simulate_recorded(cfg, truth_integ);
   std::vector<double> errs;
   for (double h : {1.0, 0.5, 0.25}) {
-    SplittingIntegrator s(body, settings(SplittingMethod::exact, h));
+    SplittingIntegrator s(capstone_body, settings(SplittingMethod::exact, h));
     Recording r;
     REQUIRE_NOTHROW(r = simulate_recorded(cfg, s));
     double e = 0;
@@ -158,7 +158,7 @@ TEST_CASE("splitting: Tasks 7-11 converge to the sampled-control solution as h f
   ErkSettings es;
   es.method = ErkMethod::fehlberg8;
   es.dt_s = 0.125;
-  ErkIntegrator truth_integ(body, es);
+  ErkIntegrator truth_integ(capstone_body, es);
   for (const test::TaskCase& k : test::task_cases()) {
     const Recording truth = simulate_recorded(k.cfg, truth_integ);
     struct M {
@@ -169,7 +169,7 @@ TEST_CASE("splitting: Tasks 7-11 converge to the sampled-control solution as h f
     for (const M& m : {M{SplittingMethod::lp2, 4}, M{SplittingMethod::lp4, 16}, M{SplittingMethod::exact, 16}}) {
       std::vector<double> errs;
       for (double h : {0.5, 0.25, 0.125}) {
-        SplittingIntegrator s(body, settings(m.m, h));
+        SplittingIntegrator s(capstone_body, settings(m.m, h));
         const Recording r = simulate_recorded(k.cfg, s);
         double e = 0;
         for (double t : k.times) e = std::max(e, attitude_diff(truth.at(t).x.head<3>(), r.at(t).x.head<3>()));
@@ -188,14 +188,14 @@ TEST_CASE("splitting: Tasks 7-11 converge to the sampled-control solution as h f
 }
 
 TEST_CASE("splitting: a general inertia runs in its principal frame", "[splitting]") {
-  // The capstone body with its axes turned by [C]: [B'N] = [C][BN], omega' = C omega. The
+  // The capstone capstone_body with its axes turned by [C]: [B'N] = [C][BN], omega' = C omega. The
   // motion is the same, so [B'N](t) = [C][BN](t) to roundoff.
   const Mat3 C = mrp_to_dcm(Vec3(0.1, 0.2, -0.3));
   const RigidBody turned(C * capstone_inertia() * C.transpose());
   const State x0 = capstone_initial_state();
   const State x0t = make_state(dcm_to_mrp(C * mrp_to_dcm(x0.head<3>())), C * x0.tail<3>());
   for (SplittingMethod m : {SplittingMethod::lp2, SplittingMethod::lp4, SplittingMethod::exact}) {
-    SplittingIntegrator a(body, settings(m, 1.0)), b(turned, settings(m, 1.0));
+    SplittingIntegrator a(capstone_body, settings(m, 1.0)), b(turned, settings(m, 1.0));
     a.reset(0.0, x0);
     b.reset(0.0, x0t);
     a.hold_input(Vec3(1e-3, -2e-3, 5e-4));  // with kicks: u turns with the axes
@@ -217,12 +217,12 @@ TEST_CASE("splitting: a general inertia runs in its principal frame", "[splittin
 }
 
 TEST_CASE("splitting: the default axis order has the smallest energy error of the six", "[splitting]") {
-  // Fasso (2003): the ordering changes the energy error. Measured on the capstone body, lp2 at
+  // Fasso (2003): the ordering changes the energy error. Measured on the capstone capstone_body, lp2 at
   // 1 s over 6500 s: from 2.8e-5 (min-max-mid) to 2.2e-4 (max-mid-min).
   double best = 1e300;
   std::string best_order;
   for (const char* axes : kOrders) {
-    SplittingIntegrator s(body, settings(SplittingMethod::lp2, 1.0, axes));
+    SplittingIntegrator s(capstone_body, settings(SplittingMethod::lp2, 1.0, axes));
     const double e = invariant_errors(s, 6500.0).first;
     if (e < best) best = e, best_order = axes;
   }
@@ -230,11 +230,11 @@ TEST_CASE("splitting: the default axis order has the smallest energy error of th
 }
 
 TEST_CASE("splitting: MRP switches as RK4's, sigma short, refusals", "[splitting][errors]") {
-  Rk4Integrator rk(body, {0.25});
+  Rk4Integrator rk(capstone_body, {0.25});
   rk.reset(0.0, capstone_initial_state());
   rk.advance(6500.0);
   for (SplittingMethod m : {SplittingMethod::lp4, SplittingMethod::exact}) {
-    SplittingIntegrator s(body, settings(m, 0.5));
+    SplittingIntegrator s(capstone_body, settings(m, 0.5));
     s.reset(0.0, capstone_initial_state());
     double max_norm = 0;
     for (int k = 1; k <= 6500; ++k) {
@@ -245,14 +245,14 @@ TEST_CASE("splitting: MRP switches as RK4's, sigma short, refusals", "[splitting
     CHECK(s.stats().mrp_switches == rk.stats().mrp_switches);
     CHECK(max_norm <= 1.0);
   }
-  CHECK_THROWS_WITH(SplittingIntegrator(body, settings(SplittingMethod::lp2, 1.0, "min-min-max")),
+  CHECK_THROWS_WITH(SplittingIntegrator(capstone_body, settings(SplittingMethod::lp2, 1.0, "min-min-max")),
                     Catch::Contains("axis_order"));
-  CHECK_THROWS_WITH(SplittingIntegrator(body, settings(SplittingMethod::lp2, -1.0)), Catch::Contains("splitting step"));
-  SplittingIntegrator s(body, settings(SplittingMethod::lp2, 0.3));
+  CHECK_THROWS_WITH(SplittingIntegrator(capstone_body, settings(SplittingMethod::lp2, -1.0)), Catch::Contains("splitting step"));
+  SplittingIntegrator s(capstone_body, settings(SplittingMethod::lp2, 0.3));
   SimulationConfig cfg;
   cfg.final_time_s = 10;
   CHECK_THROWS_WITH(simulate_recorded(cfg, s), Catch::Contains("splitting step h (0.3 s) must divide the control period"));
   cfg.timing = ControlTiming::continuous;
-  SplittingIntegrator s2(body, settings(SplittingMethod::lp2, 1.0));
+  SplittingIntegrator s2(capstone_body, settings(SplittingMethod::lp2, 1.0));
   CHECK_THROWS_WITH(simulate_recorded(cfg, s2), Catch::Contains("sampled control only"));
 }
