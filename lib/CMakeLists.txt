@@ -1,7 +1,7 @@
 # The physics core. The web build (MARSATT_WEB) has no SUNDIALS: no cvode, arkode or sensitivities.
 set(marsatt_sundials_integrators src/integrators/sundials.cpp src/integrators/cvode.cpp src/integrators/arkode.cpp)
-set(marsatt_sensitivity_sources src/sensitivity.cpp src/sensitivity/dual_rk4.cpp src/sensitivity/dual_erk.cpp
-    src/sensitivity/dual_split.cpp src/sensitivity/cvodes.cpp)
+set(marsatt_sensitivity_sources src/sensitivity.cpp src/sensitivity/dual_avx2.cpp src/sensitivity/dual_avx512.cpp
+    src/sensitivity/cvodes.cpp)
 if(MARSATT_WEB)
   set(marsatt_sundials_integrators)
   set(marsatt_sensitivity_sources)
@@ -117,7 +117,7 @@ endif()
 # every variant gives the baseline's bits. The dual runs are compiles of their own (they are the
 # costliest, side by side), the rest of the set in a unity batch.
 target_compile_options(marsatt_upper_objects PRIVATE -ffp-contract=off)
-set_source_files_properties(src/sensitivity/dual_rk4.cpp src/sensitivity/dual_erk.cpp src/sensitivity/dual_split.cpp
+set_source_files_properties(src/sensitivity/dual_avx2.cpp src/sensitivity/dual_avx512.cpp
                             PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 # One dual run per integrator, for the baseline only (no AVX2 copy, no AVX-512 width): the same
 # results (the wide copies give the baseline's bits) in about a third of the compile time. For

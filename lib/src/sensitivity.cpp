@@ -1,5 +1,5 @@
 // Exact discrete sensitivities: simulate()'s loops for sampled and continuous control
-// (sensitivity/loop.hpp), run with Dual<14, W> for the derivatives (each method's dual run in its
+// (sensitivity/loop.hpp), run with Dual<14, W> for the derivatives (each width's dual runs in their
 // own translation unit under sensitivity/) and with double, here, as the check that they are the
 // same loops (checkpoint_values() equals simulate() bit for bit).
 #include "marsatt/sensitivity.hpp"

@@ -20,8 +20,7 @@ struct Body {
 
 // rk4 and erk with the fixed-step loop's conventions (fixed_step_impl.hpp): the input held over
 // each step, the last step clipped, the MRP switch after each full step.
-// Erk picks the scheme at compile time, so that rk4's and erk's dual runs are separate
-// translation units (dual_rk4.cpp, dual_erk.cpp).
+// Erk picks the scheme at compile time: rk4's dual run holds no Butcher table.
 template <class T, bool Erk>
 class RkStepper {
  public:

@@ -1,9 +1,9 @@
 #pragma once
 // The sensitivities' shared pieces (private to lib/src): the parameters in a number type T, the
 // rk and splitting steppers, and simulate()'s sampled loop written for any T. The dual runs are
-// instantiated in their own translation units, one per method (dual_rk4.cpp, dual_erk.cpp,
-// dual_split.cpp, cvodes.cpp), so that they compile side by side and a change to one rebuilds it
-// alone; sensitivity.cpp holds the double runs and the API.
+// instantiated in their own translation units, one per width (dual_avx2.cpp: D, dual_avx512.cpp:
+// DWide) and cvodes.cpp, so that they compile side by side, each type's templates once;
+// sensitivity.cpp holds the double runs and the API.
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -289,7 +289,7 @@ std::vector<CheckpointT<T>> run(const SimulationConfig& cfg, const Params<T>& p,
   return out;
 }
 
-// The dual runs, each in its own translation unit: D's compiled for AVX2 (MARSATT_DUAL_AVX2) and
+// The dual runs, in a translation unit per width: D's compiled for AVX2 (MARSATT_DUAL_AVX2) and
 // called where the machine has it (avx2_lanes()), else for the baseline; DWide's compiled for
 // AVX-512 (MARSATT_DUAL_AVX512) and called only where the machine has it (wide_lanes()).
 std::vector<CheckpointT<D>> run_dual(const SimulationConfig& cfg, const Params<D>& p, RkStepper<D, false>& s);
