@@ -11,8 +11,15 @@
 set -uo pipefail
 fails=0
 for prog in "$@"; do
+  # (clang's -fsanitize=function starts each function with a jmp over 8 bytes of data, its type's
+  # signature: those bytes are not instructions, and may read as a v... mnemonic; they are skipped)
   leaked=$(objdump -d --no-show-raw-insn -C "$prog" |
-    awk '/^[0-9a-f]+ <.*>:$/ { fn = $0; next } $2 ~ /^v[a-z]/ { if (!(fn in seen)) { seen[fn] = 1; print fn } }' |
+    awk 'function hex(h,  i, n) { n = 0; for (i = 1; i <= length(h); i++) n = n * 16 + index("0123456789abcdef", substr(h, i, 1)) - 1; return n }
+         /^[0-9a-f]+ <.*>:$/ { fn = $0; start = hex($1); first = 1; skip = 0; next }
+         { addr = hex(substr($1, 1, length($1) - 1)) }
+         first { first = 0; if ($2 == "jmp" && hex($3) == start + 8) { skip = start + 8; next } }
+         addr < skip { next }
+         $2 ~ /^v[a-z]/ { if (!(fn in seen)) { seen[fn] = 1; print fn } }' |
     grep -v -e 'xsimd::avx2' -e 'xsimd::avx512f' -e 'sensitivity_detail::(anonymous namespace)::run_avx2<' \
       -e 'sensitivity_detail::(anonymous namespace)::run_avx512<')
   wide=$(objdump -d --no-show-raw-insn -C "$prog" | grep -c 'run_lanes<xsimd::avx512f>')
