@@ -299,11 +299,12 @@ std::vector<CheckpointT<D>> run_cvodes(const SimulationConfig& cfg, const CvodeS
 
 // target compiles a function for one instruction set; flatten inlines the whole run into it, so
 // that the dual's chunks stay in registers across operations (without it the runs take 2 to 6
-// times as long: docs/sensitivity.md, "Cost"). The baseline's run is run<D> as it stands, not
-// flattened: a flattened copy for it was the largest of the three (its chunks of 4 emulated in
-// SSE2's pairs) and half of the dual runs' compile time (docs/reliability.md, "Build cost"), for
-// machines that predate AVX2. -ffp-contract=off (lib/CMakeLists.txt) keeps every variant's results
-// the baseline's bits. MARSATT_ONE_DUAL (lib/CMakeLists.txt) keeps the baseline alone.
+// times as long: docs/sensitivity.md, "The dual type"). The baseline's run is run<D> as it
+// stands, not flattened: a flattened copy for it was the largest of the three (its chunks of 4
+// emulated in SSE2's pairs) and half of the dual runs' compile time (docs/reliability.md, "Build
+// cost"), for machines that predate AVX2. -ffp-contract=off (lib/CMakeLists.txt) keeps every
+// variant's results the baseline's bits. MARSATT_ONE_DUAL (lib/CMakeLists.txt) keeps the baseline
+// alone.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) && \
     !defined(MARSATT_ONE_DUAL)
 #define MARSATT_DUAL_AVX2 __attribute__((target("arch=x86-64-v3"), flatten))
