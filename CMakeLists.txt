@@ -6,11 +6,12 @@ option(MARSATT_BUILD_BENCHMARKS "Build the accuracy and timing studies" ON)
 option(MARSATT_WITH_PYTHON "Build the Python module (pybind11) when pybind11 and NumPy are found" ON)
 option(MARSATT_WITH_MPI "Spread marsatt sweep over MPI ranks when MPI is found" ON)
 option(MARSATT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-# The core's, the studies' and the CLI's sources compiled a few to a compile (CMake's unity build):
-# their headers (Eigen, fmt, toml++, the equations) parsed once per batch, not once per file; a
-# clean build's CPU time (docs/reliability.md, "Build cost"). A change to one file recompiles its
-# batch: scripts/mutants turns it off, so that a mutation recompiles its own file alone.
-option(MARSATT_UNITY "Compile the library's, the studies' and the CLI's sources in batches" ON)
+# The library's, the studies', the CLI's and the tests' sources compiled a few to a compile (CMake's
+# unity build; the tests one program per library, tests/CMakeLists.txt): their headers (Eigen, fmt,
+# toml++, Catch2, the equations) parsed once per batch, not once per file; a clean build's CPU time
+# (docs/reliability.md, "Build cost"). A change to one file recompiles its batch: scripts/mutants
+# turns it off, so that a mutation recompiles its own file alone.
+option(MARSATT_UNITY "Compile the library's, the studies', the CLI's and the tests' sources in batches" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
