@@ -241,9 +241,8 @@ SensitivityResult dual_result(const SimulationConfig& cfg, const IntegratorConfi
 
 bool sensitivity_detail::wide_lanes() {
 #if MARSATT_HAS_WIDE_DUAL
-  static const bool has = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
-                          __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx512dq") &&
-                          __builtin_cpu_supports("avx512vl");
+  // the level the wide runs are compiled for (loop.hpp), as avx2_lanes() asks for AVX2's
+  static const bool has = __builtin_cpu_supports("x86-64-v4");
   return has;
 #else
   return false;
