@@ -15,6 +15,9 @@
 
 #include "helpers.hpp"
 #include "marsatt/kinematics.hpp"
+#include "marsatt/sinks.hpp"
+#include "marsatt/studies/defects.hpp"
+#include "marsatt/studies/trajectory.hpp"
 #include "output.hpp"
 #include "marsatt/studies/scenario.hpp"
 #include "marsatt/studies/tasks.hpp"
@@ -413,4 +416,35 @@ TEST_CASE("the tasks table prints zeros without a sign", "[app][tasks]") {
     CHECK(std::string(",) \n").find(next) == std::string::npos);
     ++at;
   }
+}
+
+TEST_CASE("step_run: a window's last step is the step from their sample before it", "[app][defects]") {
+  // Their 12 s are the course's run, sampled every second, with sigma at 10 s moved by 1e-6. The
+  // step from their state at 9 s (the course's) reaches the course's state at 10 s, whether every
+  // step is run or the step is the last of a window that the next window starts from (issue 40's
+  // windows: the next window's start once overwrote it with their state, a defect of 0).
+  Scenario s;
+  s.final_time_s = 12.0;
+  const SimulationConfig cfg = s.simulation();
+  const RigidBody body(cfg.inertia_B);
+  auto integ = make_integrator(s.integrator_config(), body);
+  Recorder course;
+  simulate(cfg, *integ, &course);
+  REQUIRE(course.samples.size() == 13);
+  studies::Trajectory theirs;
+  for (const Sample& x : course.samples) {
+    theirs.t.push_back(x.t);
+    theirs.sigma_BN.push_back(x.x.head<3>());
+    theirs.omega_BN_B.push_back(x.x.tail<3>());
+  }
+  theirs.sigma_BN[10][0] += 1e-6;
+  const Vec3 course_10 = course.samples[10].x.head<3>();
+  const studies::StepRun every = studies::step_run(s, theirs);
+  const studies::StepRun windows = studies::step_run(s, theirs, {{0, 10}, {10, 12}});
+  // (the same RK4 step from the same state as the course's run: equal to roundoff)
+  CHECK((every.reached[10].head<3>() - course_10).norm() < 1e-14);
+  CHECK((windows.reached[10].head<3>() - course_10).norm() < 1e-14);
+  CHECK((windows.reached[11].head<3>() - every.reached[11].head<3>()).norm() < 1e-14);
+  // the first window's start is their first state, as the scenario holds it
+  CHECK((windows.reached[0] - every.from[0]).norm() == 0.0);
 }

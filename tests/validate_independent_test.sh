@@ -71,7 +71,7 @@ check gmo-backward-fd "j['explained'] and ($near)(j['diagnosis'][0]['parameter']
 check gmo-forward-fd "j['explained'] and ($near)(j['diagnosis'][0]['parameter'], 0.01) and j['diagnosis'][0]['reading'] == 'vee'" "h = 0.01 s, vee"
 check upper-reading "j['explained'] and j['diagnosis'][0]['variant'] == 'gmo-forward-fd' and ($near)(j['diagnosis'][0]['parameter'], 0.01) and j['diagnosis'][0]['reading'] == 'upper'" "h = 0.01 s, upper"
 check gains-rounded "j['explained'] and $d == [('gains-rounded', 5, None)]" "5 decimals"
-check segment-handoff "j['explained'] and $d == [('segment-handoff', 1.0, None)]" "the step (1 s) lost at each mode change"
+check segment-handoff "j['explained'] and $d == [('segment-handoff', 1.0, None)] and j['diagnosis_from'] == 'steps'" "the step (1 s) lost at each mode change, named from their steps (the step to a switch reaches the state handed on)"
 check rk4-step "j['explained'] and $d == [('rk4-step', 0.5, None)]" "dt = 0.5 s"
 # an orbit radius off in a late digit (issue 32.5), the stated rates kept: found with its value
 check lmo-radius "j['explained'] and $d == [('lmo-radius', 3796.2, None)] and j['diagnosis'][0]['detail'] == 'r = 3796.2 km'" "r_LMO = 3796.2 km"
@@ -124,7 +124,7 @@ if want combos; then
 check two-frame-fd "j['explained'] and len(j['diagnosis']) == 2 and {x['variant'] for x in j['diagnosis']} == {'rate-frame', 'gmo-forward-fd'} and ($near)([x for x in j['diagnosis'] if x['variant'] == 'gmo-forward-fd'][0]['parameter'], 1.0)" "rate-frame + gmo-forward-fd (h = 1 s)"
 check two-step-fd "j['explained'] and sorted($d) == [('gmo-backward-fd', 0.1, 'upper'), ('rk4-step', 0.5, None)]" "gmo-backward-fd (h = 0.1 s, upper) + rk4-step (dt = 0.5 s)"
 check three-frame-fd-mu "j['explained'] and {x['variant'] for x in j['diagnosis']} == {'rate-frame', 'gmo-forward-fd', 'mu-rate-lmo'}" "rate-frame + gmo-forward-fd + mu-rate-lmo"
-check three-gains-handoff-subtraction "j['explained'] and sorted($d) == [('gains-rounded', 5, None), ('mrp-subtraction', None, None), ('segment-handoff', 1.0, None)]" "gains-rounded + segment-handoff + mrp-subtraction"
+check three-gains-handoff-subtraction "j['explained'] and j['diagnosis_from'] == 'steps' and sorted($d) == [('gains-rounded', 5, None), ('mrp-subtraction', None, None), ('segment-handoff', 1.0, None)]" "gains-rounded + segment-handoff + mrp-subtraction"
 # four coupled (issue 32.7): RK4 at 0.1 s with the torque held for 1 s, each segment handed on one
 # RK4 step early, the orbit rates from mu, a forward difference at 1e-3 s: each named, with its
 # parameter (the hand-off was found alone, at 0.125 s, the nearest of the eighths of 1 s)

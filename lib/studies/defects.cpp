@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <functional>
+#include <optional>
 #include <set>
 
 #include "marsatt/integrators.hpp"
@@ -150,11 +151,20 @@ StepRun step_run(const Scenario& s, const Trajectory& theirs, const StepWindows&
     StepRun& out;
     const std::function<bool(std::size_t&, double)> at;
     std::size_t i = 0;
-    AtTheirs(StepRun& o, std::function<bool(std::size_t&, double)> a, std::size_t from_i) : out(o), at(std::move(a)), i(from_i) {}
+    // A segment hand-off (control.segment_handoff_s) starts the new mode's segment from the state
+    // of a control period back: what the step to a switch reaches is that state, handed on, not
+    // the state the integration reached there.
+    bool handoff = false;
+    std::optional<Mode> before;  // the mode at this run's previous control update
+    AtTheirs(StepRun& o, std::function<bool(std::size_t&, double)> a, std::size_t from_i, bool h)
+        : out(o), at(std::move(a)), i(from_i), handoff(h) {}
     void record(const Sample& x) override {
+      const bool switched = before && *before != x.mode;
+      before = x.mode;
       if (!at(i, x.t)) return;
       out.u_B[i] = x.u_B;
       out.mode[i] = std::string(mode_name(x.mode));
+      if (handoff && switched) out.reached[i] = x.x;
     }
   };
   const RigidBody body(base.inertia_B);
@@ -171,10 +181,11 @@ StepRun step_run(const Scenario& s, const Trajectory& theirs, const StepWindows&
     std::size_t next = first;
     cfg.restart = [&](double t, const State& x) -> const State* {
       if (!at(next, t)) return nullptr;
-      out.reached[next] = x;
+      // (a window's first sample is the previous window's last: what that step reached stays)
+      if (next != first || first == 0) out.reached[next] = x;
       return &from[next];
     };
-    AtTheirs sink(out, at, first);
+    AtTheirs sink(out, at, first, cfg.segment_handoff_s > 0.0);
     simulate(cfg, *integ, &sink);
   }
   return out;
