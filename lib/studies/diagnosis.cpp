@@ -909,15 +909,23 @@ std::optional<std::vector<Slip>> slips_from_defects(const Search& whole, const s
     if (sc.max < now.max) found = f, now = sc;
   }
   if (!(now.max <= 1.0)) return std::nullopt;
-  // RK4's own step: below their floor every finer step fits one step as well (its truncation
-  // in one step is far below that of the run), which the whole run tells apart or bounds
-  if (std::any_of(found.begin(), found.end(), [](const Slip& s) { return s.variant == "rk4-step"; })) return std::nullopt;
   for (std::size_t k = found.size(); k-- > 0;) {
-    if (found.size() == 1 || found[k].variant == "no-mrp-switch") continue;
+    // (RK4's step stays for the whole run to tell: see below)
+    if (found.size() == 1 || found[k].variant == "no-mrp-switch" || found[k].variant == "rk4-step") continue;
     const std::vector<Slip> others = without(found, k);
     if (every.score(others).max <= 1.0) found = others;
   }
-  return found;
+  // RK4's own step: below their floor every finer step fits one step as well (its truncation in
+  // one step is far below that of the run), so the whole run tells it apart, or bounds it, on top
+  // of the others as their steps named them; where it does not bring the run within the
+  // tolerance, the whole-run search decides.
+  const auto step = std::find_if(found.begin(), found.end(), [](const Slip& s) { return s.variant == "rk4-step"; });
+  if (step == found.end()) return found;
+  std::vector<Slip> others = without(found, static_cast<std::size_t>(step - found.begin()));
+  const Variant fitted = whole.fit("rk4-step", others);
+  if (!(fitted.max_error_rad <= v.tolerance_rad)) return std::nullopt;
+  others.push_back(fitted.fit);
+  return others;
 }
 
 }  // namespace
