@@ -858,9 +858,9 @@ Score search_steps(const Search& steps, std::vector<Slip>& found, std::vector<Va
 // bring every step to its floor; then returned (else nothing: the whole run decides). Each must
 // be needed: without it, some step is beyond its floor again. The greedy search works on the
 // windows (a tenth of the steps) from the slip that alone cuts the defects most, its set scored on
-// every step; where that fails, on every step; where the first slip takes up what two others make
-// together (a GMO radius for an LMO radius beside a finite difference), it starts again on the
-// windows from each of the next six.
+// every step; where that fails (the first slip takes up what two others make together: a GMO
+// radius for an LMO radius beside a finite difference), it starts again on the windows from each
+// of the next six.
 // alone: each slip alone as fitted on their steps (for the report's table).
 std::optional<std::vector<Slip>> slips_from_defects(const Search& whole, const std::vector<Slip>& given,
                                                     std::vector<Variant>& alone) {
@@ -888,16 +888,12 @@ std::optional<std::vector<Slip>> slips_from_defects(const Search& whole, const s
   }
   Search every = steps;
   every.windows.clear();
-  // On the windows, checked on every step; where that fails, on every step; then the other starts
-  // on the windows, each checked on every step.
+  // On the windows, checked on every step; where that fails, the other starts on the windows, each
+  // checked on every step. (A search on every step is not made: since the windows hold the steps
+  // to the mode switches, no file of the suite needs it, the coupled triple included.)
   std::vector<Slip> found = given;
   search_steps(steps, found, &alone);
   Score now = every.score(found);
-  if (!(now.max <= 1.0)) {
-    std::vector<Slip> f = given;
-    const Score sc = search_steps(every, f, nullptr);
-    if (sc.max < now.max) found = f, now = sc;
-  }
   std::vector<Variant> ranked = alone;
   std::sort(ranked.begin(), ranked.end(), [](const Variant& a, const Variant& b) { return a.max_error_rad < b.max_error_rad; });
   for (std::size_t start = 1; start < ranked.size() && start <= kStarts && !(now.max <= 1.0); ++start) {
