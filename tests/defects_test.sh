@@ -23,25 +23,10 @@ fi
 # Under the sanitizers (MARSATT_SANITIZED) the correct solution, the GMO radius and the
 # definitions only: a validate there takes some 20 s.
 full() { [ -z "${MARSATT_SANITIZED:-}" ]; }
-# the review's course RK4 with slips no table lists, over sun, nadir and the GMO interval's start
-# (3300 s), two at a time
-gen() { "$python" "$course" "$tmp/$1.csv" --final 3300 "${@:2}" || fail "course_rk4.py $*"; }
-gen gmo-r --gmo-r 20424.29
-if full; then
-  gen inertia --inertia 10,5,7.6 & gen lmo-rate --lmo-rate 0.000884796 & wait
-  gen correct-every-5 --every 5 & gen gmo-r-every-5 --gmo-r 20424.29 --every 5 & wait
-  gen no-rates --no-rates & gen norate --gmo-rate-zero & wait
-  "$python" "$course" "$tmp/torque.csv" --torque-scale 1.000002,1.000002,1.000002 --fmt float32 &
-  gen pair --gmo-fd central --h 0.5 --reading vee --lmo-r 3796.2 & wait
-  gen triple --gmo-fd forward --h 1 --mu-rates both --gmo-r 20424.29 --final 6500 &
-  # (a slip dropped as not needed where what is left rises: mu-rate-lmo alone leaves 5.1e-8 rad)
-  "$python" "$course" "$tmp/th0.csv" --final 4100 --mu-rates both --gmo-th0 250.00001 --fmt %.9f & wait
-  # (a smooth GMO-only slip the size of a central difference's roundoff; that roundoff at h = 1e-7 s)
-  gen ginc --gmo-inc 1e-9 --final 4100 & gen cfd7 --gmo-fd central --h 1e-7 --final 4100 & wait
-  # (the review's R5-01: an orbit constant off in a late digit, printed with 8 or 9 decimals)
-  gen rate9 --gmo-rate 7.09e-5 --fmt %.9f --final 4100 & gen rate8 --gmo-rate 7.09e-5 --fmt %.8f --final 4100 & wait
-  gen th0-8 --gmo-th0 249.99994 --fmt %.8f --final 4100
-fi
+# the review's course RK4 with slips no table lists (made by the fixture, tests/independent/
+# make_solutions.sh: their flags there)
+src=$dir/course
+[ -s "$src/gmo-r.csv" ] || { echo "FAIL: no course_rk4.py solutions in $src (tests/independent/make_solutions.sh)"; exit 1; }
 case_json() {  # FILE NAME: validate's JSON and CSV of FILE as $tmp/NAME.json, $tmp/NAME.cmp.csv
   "$bin" validate "$1" --json --out "$tmp/$2.cmp.csv" > "$tmp/$2.json" || fail "validate $1"
 }
@@ -65,7 +50,7 @@ has correct 'd["reading"].startswith("every step of theirs is the course")' "rea
 if full; then
 # (the formats whose resolution reads differently: fixed decimals with rates printed 0, float32, a
 # quaternion in float32 and to 5 digits, dlmwrite's 5 digits, full sigma beside 6-decimal rates)
-for f in "$dir"/format-{fixed-6,fixed-8,float32,quat-float32,quat-5g,dlmwrite,rates-6}.csv "$tmp/correct-every-5.csv"; do
+for f in "$dir"/format-{fixed-6,fixed-8,float32,quat-float32,quat-5g,dlmwrite,rates-6}.csv "$src/correct-every-5.csv"; do
   [ -e "$f" ] || { fail "no solution $f"; continue; }
   name=$(basename "$f" .csv)
   case_json "$f" "$name"
@@ -78,22 +63,22 @@ case_json "$dir/gmo-radius.csv" gmo-radius
 has gmo-radius "$beyond_modes == ['gmo'] == $from_intervals and d['first_beyond']['t0'] == 3057 and d['first_beyond']['mode'] == 'gmo'" "GMO radius: gmo only, from 3057 s"
 has gmo-radius '"only in gmo mode, from 3057 s, in the rates" in d["reading"] and "its reference" in d["reading"] and j["diagnosis_from"] == "steps"' "GMO radius: the reading, named from its steps"
 if full; then
-case_json "$tmp/gmo-r-every-5.csv" gmo-r-every-5
+case_json "$src/gmo-r-every-5.csv" gmo-r-every-5
 has gmo-r-every-5 "$beyond_modes == ['gmo'] and 3055 <= d['first_beyond']['t0'] <= 3057" "GMO radius, every 5 s: gmo only"
-case_json "$tmp/lmo-rate.csv" lmo-rate
+case_json "$src/lmo-rate.csv" lmo-rate
 has lmo-rate "$beyond_modes == ['nadir', 'gmo'] == $from_intervals and d['first_beyond']['t0'] == 1918" "LMO rate typed 0.000884796: nadir and gmo, from 1918 s"
 has lmo-rate '"only in nadir and gmo modes, from 1918 s, in the rates" in d["reading"]' "LMO rate: the reading"
 # (the LMO radius enters the GMO frame only, through r_GMO - r_LMO: the nadir frame is the LMO's
 # angle, its rate the stated one)
 case_json "$dir/lmo-radius.csv" lmo-radius
 has lmo-radius "$beyond_modes == ['gmo']" "LMO radius: gmo only"
-case_json "$tmp/inertia.csv" inertia
+case_json "$src/inertia.csv" inertia
 has inertia '"in every mode, from t = 0, in the rates" in d["reading"] and "the dynamics" in d["reading"]' "I33 = 7.6: every mode from 0, the dynamics"
 case_json "$dir/stagewise-control.csv" stagewise
 has stagewise '"in every mode, from t = 0, in the rates (the attitude as those rates make it)" in d["reading"] and j["diagnosis_from"] == "steps"' "stagewise control: every mode from 0, the rates; named from its steps"
 case_json "$dir/no-mrp-switch.csv" no-switch
 has no-switch 'd["quantity"] == "attitude" and "the MRP set" in d["reading"]' "never switching: the attitude only, at the long set"
-case_json "$tmp/no-rates.csv" no-rates
+case_json "$src/no-rates.csv" no-rates
 has no-rates 'not d["available"] and "no rates" in d["unavailable"]' "no rates: unavailable, and why"
 fi
 
@@ -102,9 +87,9 @@ fi
 # codes' differences) plus 1e-6 of the value; torque_course_B likewise (1e-15 N m). Their torque
 # against what their code held (course_rk4.py --one-step-from with their slip): to 1e-12 N m, the
 # Newton iteration's convergence through a step nearly linear in u.
-"$python" "$course" "$tmp/ind.csv" --one-step-from "$tmp/gmo-r.csv" || fail "course_rk4.py --one-step-from"
-"$python" "$course" "$tmp/theirs-u.csv" --one-step-from "$tmp/gmo-r.csv" --gmo-r 20424.29 || fail "course_rk4.py --one-step-from --gmo-r"
-case_json "$tmp/gmo-r.csv" gmo-r
+"$python" "$course" "$tmp/ind.csv" --one-step-from "$src/gmo-r.csv" || fail "course_rk4.py --one-step-from"
+"$python" "$course" "$tmp/theirs-u.csv" --one-step-from "$src/gmo-r.csv" --gmo-r 20424.29 || fail "course_rk4.py --one-step-from --gmo-r"
+case_json "$src/gmo-r.csv" gmo-r
 "$python" - "$tmp/gmo-r.cmp.csv" "$tmp/ind.csv" "$tmp/theirs-u.csv" "$tmp/gmo-r.json" <<'PY' || fail "the defects' definitions"
 import csv, json, sys
 ours = list(csv.DictReader(open(sys.argv[1])))
@@ -185,10 +170,10 @@ fi
 # unexplained); and a central difference read by its vee beside the LMO radius 3796.2 km. (The
 # same triple cut at 4100 s is not found from its steps: the greedy search stops at the finite
 # difference alone, and the whole run's answer stands; known, left for the next round.)
-case_json "$tmp/triple.csv" triple
+case_json "$src/triple.csv" triple
 json "$tmp/triple.json" 'j["explained"] and j["diagnosis_from"] == "steps" and sorted((x["variant"], x["parameter"], x.get("reading")) for x in j["diagnosis"]) == [("gmo-forward-fd", 1.0, None), ("gmo-radius", 20424.29, None), ("mu-rates", None, None)]' |
   grep -q True || fail "the coupled triple: $(json "$tmp/triple.json" '[(x["variant"], x["parameter"], x.get("reading")) for x in j["diagnosis"]], j["explained"], j["residual_rad"]')"
-case_json "$tmp/pair.csv" pair
+case_json "$src/pair.csv" pair
 json "$tmp/pair.json" 'j["explained"] and j["diagnosis_from"] == "steps" and sorted((x["variant"], x["parameter"], x.get("reading")) for x in j["diagnosis"]) == [("gmo-central-fd", 0.5, "vee"), ("lmo-radius", 3796.2, None)]' |
   grep -q True || fail "the coupled pair: $(json "$tmp/pair.json" '[(x["variant"], x["parameter"], x.get("reading")) for x in j["diagnosis"]], j["explained"]')"
 # ... the LMO rate written 0.000884796 (its last digit changed) is that constant as written, from
@@ -205,9 +190,9 @@ done
 # rate left out, which no h makes); no slip kept that raises the largest difference (R5-11: a
 # torque 2e-6 off in float32, 2.12e-6 -> 2.17e-6); th0: the mu-rates and a GMO phase 1e-5 deg
 # off, where the whole-run search drops a slip and what is left rises (R5-09 as it stands now)
-case_json "$tmp/norate.csv" norate
-case_json "$tmp/torque.csv" torque
-case_json "$tmp/th0.csv" th0
+case_json "$src/norate.csv" norate
+case_json "$src/torque.csv" torque
+case_json "$src/th0.csv" th0
 for name in norate torque th0; do
   "$python" - "$tmp/$name.json" "$tmp/$name.cmp.csv" <<'PY' || fail "$name: what the slips leave"
 import csv, json, sys
@@ -224,8 +209,8 @@ done
 # 6. a central difference's roundoff named only where what is left is that rough (reviews R5-10,
 # R5-12): the GMO inclination 1e-9 deg off (smooth, 2e-11 rad) is no slip; the roundoff of h = 1e-7
 # s (2.5e-8 rad, above what a fit of h reaches) is named so, not as h = 2.32 s
-case_json "$tmp/ginc.csv" ginc
-case_json "$tmp/cfd7.csv" cfd7
+case_json "$src/ginc.csv" ginc
+case_json "$src/cfd7.csv" cfd7
 json "$tmp/ginc.json" 'not any(d.get("roundoff") for d in j["diagnosis"]) and not j["explained"]' | grep -q True ||
   fail "a smooth GMO-only slip named as roundoff: $(json "$tmp/ginc.json" 'j["diagnosis"]')"
 json "$tmp/cfd7.json" '[(d["variant"], d.get("roundoff"), d["parameter"] < 1e-6) for d in j["diagnosis"]] == [("gmo-central-fd", True, True)]' |
@@ -236,8 +221,8 @@ json "$tmp/cfd7.json" '[(d["variant"], d.get("roundoff"), d["parameter"] < 1e-6)
 # fits as well (no listed slip beside it: not explained, both reported, with how far apart their
 # runs are); so for the GMO theta0 249.99994 deg at 8 decimals (the phase is the slip); never the
 # mu rates and two fitted radii of before
-for name in rate9 rate8 th0-8; do case_json "$tmp/$name.csv" "$name"; done
-for name in rate8 th0-8; do case_text "$tmp/$name.csv" "$name"; done
+for name in rate9 rate8 th0-8; do case_json "$src/$name.csv" "$name"; done
+for name in rate8 th0-8; do case_text "$src/$name.csv" "$name"; done
 json "$tmp/rate9.json" 'j["explained"] and [(d["variant"], d["parameter"]) for d in j["diagnosis"]] == [("gmo-rate", 7.09e-5)] and j["equally_fitting"] == []' |
   grep -q True || fail "the GMO rate as written, 9 decimals: $(json "$tmp/rate9.json" 'j["diagnosis"], j["equally_fitting"]')"
 for name in rate8 th0-8; do

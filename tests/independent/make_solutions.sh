@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The independent solutions validate is tested against, made once per suite run (a CTest fixture):
+# The independent solutions validate is tested against, made by a CTest fixture (again only where
+# their makers changed):
 # tests/independent/capstone_rk4.py, written from the spec and not from marsatt, correct and with
 # each known slip of the course's problem and with two and three at once, through the GMO interval
 # (4100 s); one at dt = 0.25 s written after every step (samples between the control updates);
@@ -9,13 +10,27 @@ set -euo pipefail
 out=$1
 python=$2
 indep=$(dirname "$0")/capstone_rk4.py
+course=$(dirname "$0")/course_rk4.py
 if ! "$python" -c "import numpy" 2> /dev/null; then
   echo "SKIP: the independent solutions need NumPy, and $python has none (apt-get install python3-numpy," \
        "or configure with -DPython3_EXECUTABLE=an interpreter that has it)"
   exit 77
 fi
 mkdir -p "$out"
-rm -f "$out"/*.csv
+# The solutions depend on this script, the independent RK4 and the interpreter (its NumPy and
+# pandas) alone: made again only where one of those, or a file made, changed since they were made
+# (their hashes in $out/.made), not at every suite run.
+made() {
+  { sha256sum "$0" "$indep" "$course" | cut -d' ' -f1
+    "$python" -c "import sys, numpy; print(sys.version, numpy.__version__)"
+    "$python" -c "import pandas; print(pandas.__version__)" 2> /dev/null || echo "no pandas"
+    (cd "$out" && sha256sum ./*.csv ./course/*.csv 2> /dev/null); } | sha256sum | cut -d' ' -f1
+}
+if [ -s "$out/.made" ] && [ "$(cat "$out/.made")" = "$(made)" ]; then
+  echo "the $(ls "$out"/*.csv "$out"/course/*.csv | wc -l) independent solutions in $out are as these scripts make them (rm $out/.made: made again)"
+  exit 0
+fi
+rm -rf "$out"/*.csv "$out/course" "$out/.made"
 tmp=$(mktemp -d "$out/.making.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
 # Two workers (the CI machine's cores), each one Python process for its share (NumPy imported once,
@@ -80,6 +95,35 @@ status=0
 for p in "${pids[@]}"; do wait "$p" || status=1; done
 [ "$status" -eq 0 ] || { echo "make_solutions: an independent solution failed"; exit 1; }
 rm -f "$tmp"/.worker*
+# The review's course RK4 (tests/independent/course_rk4.py, no code shared with marsatt or the
+# above) with slips no table lists, for tests/defects_test.sh, in OUT_DIR/course/: over sun, nadir
+# and the GMO interval's start (3300 s) unless said, two at a time.
+mkdir "$tmp/course"
+pids=()
+while read -r name flags; do
+  # shellcheck disable=SC2086
+  "$python" "$course" "$tmp/course/$name.csv" $flags > /dev/null & pids+=($!)
+  if ((${#pids[@]} >= 2)); then wait "${pids[0]}" || status=1; pids=("${pids[@]:1}"); fi
+done <<'LIST'
+triple --gmo-fd forward --h 1 --mu-rates both --gmo-r 20424.29
+torque --torque-scale 1.000002,1.000002,1.000002 --fmt float32
+th0 --final 4100 --mu-rates both --gmo-th0 250.00001 --fmt %.9f
+ginc --final 4100 --gmo-inc 1e-9
+cfd7 --final 4100 --gmo-fd central --h 1e-7
+rate9 --final 4100 --gmo-rate 7.09e-5 --fmt %.9f
+rate8 --final 4100 --gmo-rate 7.09e-5 --fmt %.8f
+th0-8 --final 4100 --gmo-th0 249.99994 --fmt %.8f
+gmo-r --final 3300 --gmo-r 20424.29
+inertia --final 3300 --inertia 10,5,7.6
+lmo-rate --final 3300 --lmo-rate 0.000884796
+correct-every-5 --final 3300 --every 5
+gmo-r-every-5 --final 3300 --gmo-r 20424.29 --every 5
+no-rates --final 3300 --no-rates
+norate --final 3300 --gmo-rate-zero
+pair --final 3300 --gmo-fd central --h 0.5 --reading vee --lmo-r 3796.2
+LIST
+for p in "${pids[@]}"; do wait "$p" || status=1; done
+[ "$status" -eq 0 ] || { echo "make_solutions: a course_rk4.py solution failed"; exit 1; }
 # the correct solution as the files people write: numpy.savetxt with a "# " header, its default
 # (spaces, no header), tab-separated, MATLAB's writematrix (no header, 15 digits) and dlmwrite
 # (5 digits), semicolons, Excel's "CSV UTF-8" (a byte-order mark, CRLF)
@@ -131,4 +175,6 @@ except ImportError:
     print("make_solutions: no pandas (apt-get install python3-pandas): its formats are not made")
 PY
 mv "$tmp"/*.csv "$out"/
-echo "made $(ls "$out"/*.csv | wc -l) independent solutions in $out"
+mv "$tmp/course" "$out/course"
+made > "$out/.made"
+echo "made $(ls "$out"/*.csv "$out"/course/*.csv | wc -l) independent solutions in $out"
