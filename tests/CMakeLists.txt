@@ -99,7 +99,8 @@ foreach(part verdicts variants files)
   add_test(NAME cli_validate_${part} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_test.sh $<TARGET_FILE:marsatt_cli> ${part})
 endforeach()
 # ... and on independent solutions (Python with NumPy, the interpreter the top level chose: see
-# MARSATT_PYTHON_NUMPY), made once per suite run by a fixture; both skip (77) without NumPy.
+# MARSATT_PYTHON_NUMPY), made by a fixture (again only where their makers, the interpreter or a
+# file made changed: tests/independent/make_solutions.sh); both skip (77) without NumPy.
 set(marsatt_independent ${CMAKE_CURRENT_BINARY_DIR}/independent)
 add_test(NAME independent_solutions COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/independent/make_solutions.sh
          ${marsatt_independent} ${MARSATT_PYTHON_NUMPY})
