@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# `marsatt validate` on independent RK4 solutions of the course's problem (made once per suite run
-# by tests/independent/make_solutions.sh): the correct one is RK4 at dt, each known slip is
+# `marsatt validate` on independent RK4 solutions of the course's problem (made by the fixture,
+# tests/independent/make_solutions.sh): the correct one is RK4 at dt, each known slip is
 # diagnosed as that slip, and samples between the control updates are read.
 #   validate_independent_test.sh MARSATT SOLUTIONS_DIR [PART]   exit 77 (skipped) without the solutions
 # PART: slips (each alone), combos (two and three at once), formats (the files people write, the

@@ -152,7 +152,7 @@ StepRun step_run(const Scenario& s, const Trajectory& theirs, const StepWindows&
     const std::function<bool(std::size_t&, double)> at;
     std::size_t i = 0;
     // A segment hand-off (control.segment_handoff_s) starts the new mode's segment from the state
-    // of a control period back: what the step to a switch reaches is that state, handed on, not
+    // its lead before the switch: what the step to a switch reaches is that state, handed on, not
     // the state the integration reached there.
     bool handoff = false;
     std::optional<Mode> before;  // the mode at this run's previous control update

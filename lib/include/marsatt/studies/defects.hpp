@@ -77,8 +77,8 @@ struct DefectResolution {
 /// each sample to the next; control inside the steps (stagewise) too, its run recording at their
 /// samples. Their state is taken in the short set where the scenario switches MRP sets (the
 /// course's run never holds the long set at a control update), as it is where it does not. With a
-/// segment hand-off the step to a mode switch reaches the state handed on (a control period's
-/// lead back), and the run goes on from that state until their next sample.
+/// segment hand-off the step to a mode switch reaches the state handed on (its lead before the
+/// switch), and the run goes on from that state until their next sample.
 /// InputError when their file has no rates, or a sample is off the control grid (why: the same
 /// words as LocalDefects::unavailable).
 struct StepRun {
