@@ -170,7 +170,8 @@ StepRun step_run(const Scenario& s, const Trajectory& theirs, const StepWindows&
   const RigidBody body(base.inertia_B);
   auto integ = make_integrator(s.integrator_config(), body);
   const StepWindows all = {{0, n - 1}};
-  for (const auto& [first, last] : windows.empty() ? all : windows) {
+  for (const auto& window : windows.empty() ? all : windows) {
+    const std::size_t first = window.first, last = window.second;  // (a lambda below takes first)
     SimulationConfig cfg = base;
     // sampled control restarts at each control update (those on their samples); control inside
     // the steps at each recorded sample: every control period
