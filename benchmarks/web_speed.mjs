@@ -21,7 +21,8 @@ function siteBytes(dir) {
     for (const f of fs.readdirSync(d)) {
       const p = path.join(d, f);
       if (fs.statSync(p).isDirectory()) walk(p);
-      else if (!f.endsWith('.LICENSE')) {
+      // (not the licences, and not a browser test's screenshot left beside the page: it loads no image)
+      else if (!f.endsWith('.LICENSE') && !f.endsWith('.png')) {
         const b = fs.readFileSync(p);
         raw += b.length;
         gz += zlib.gzipSync(b, { level: 9 }).length;
