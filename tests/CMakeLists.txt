@@ -116,9 +116,6 @@ endforeach()
 add_test(NAME cli_validate_defects COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/defects_test.sh $<TARGET_FILE:marsatt_cli>
          ${marsatt_independent} ${MARSATT_PYTHON_NUMPY})
 set_tests_properties(cli_validate_defects PROPERTIES FIXTURES_REQUIRED independent SKIP_RETURN_CODE 77)
-add_test(NAME cli_validate_rk4_step COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_rk4_step_test.sh
-         $<TARGET_FILE:marsatt_cli> ${marsatt_independent})
-set_tests_properties(cli_validate_rk4_step PROPERTIES FIXTURES_REQUIRED independent SKIP_RETURN_CODE 77)
 
 # validate on a class (issue 41.5): a folder of independent solutions and bad files, each row what
 # validate gives the file alone (the plain build only: its 36 validations would take some 10

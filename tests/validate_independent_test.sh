@@ -72,7 +72,9 @@ check gmo-forward-fd "j['explained'] and ($near)(j['diagnosis'][0]['parameter'],
 check upper-reading "j['explained'] and j['diagnosis'][0]['variant'] == 'gmo-forward-fd' and ($near)(j['diagnosis'][0]['parameter'], 0.01) and j['diagnosis'][0]['reading'] == 'upper'" "h = 0.01 s, upper"
 check gains-rounded "j['explained'] and $d == [('gains-rounded', 5, None)]" "5 decimals"
 check segment-handoff "j['explained'] and $d == [('segment-handoff', 1.0, None)] and j['diagnosis_from'] == 'steps'" "the step (1 s) lost at each mode change, named from their steps (the step to a switch reaches the state handed on)"
-check rk4-step "j['explained'] and $d == [('rk4-step', 0.5, None)]" "dt = 0.5 s"
+# (named from their steps: one step cannot tell RK4's step, which is fitted over the whole run on
+# top of the slips their steps name, issue 40.7)
+check rk4-step "j['explained'] and $d == [('rk4-step', 0.5, None)] and j['diagnosis_from'] == 'steps'" "dt = 0.5 s, named from their steps"
 # an orbit radius off in a late digit (issue 32.5), the stated rates kept: found with its value
 check lmo-radius "j['explained'] and $d == [('lmo-radius', 3796.2, None)] and j['diagnosis'][0]['detail'] == 'r = 3796.2 km'" "r_LMO = 3796.2 km"
 # the reference frames of one control step ahead (1-based indexing) and two behind (issue 32.3;
@@ -97,7 +99,7 @@ if [ -z "${MARSATT_SANITIZED:-}" ]; then
     fail "control period 0.1 s over RK4 at 0.05 s: $(json "$tmp/finer.json" 'j["diagnosis"], j["residual_rad"], j["tolerance_rad"]')"
   # and without --dt, a period of 0.2 s over RK4 at 0.1 s: the period, then the step within it
   "$bin" validate "$dir/control-period-and-step.csv" "$tmp/1000.toml" --json > "$tmp/and-step.json" || fail "validate control-period-and-step"
-  json "$tmp/and-step.json" "j['explained'] and sorted($d) == [('control-period', 0.2, None), ('rk4-step', 0.1, None)]" | grep -q True ||
+  json "$tmp/and-step.json" "j['explained'] and j['diagnosis_from'] == 'steps' and sorted($d) == [('control-period', 0.2, None), ('rk4-step', 0.1, None)]" | grep -q True ||
     fail "control period 0.2 s over RK4 at 0.1 s: $(json "$tmp/and-step.json" 'j["diagnosis"], j["residual_rad"], j["tolerance_rad"]')"
 fi
 # a forward difference of [RcN] left in N (issue 32.4), its elements read as N components: h = 1 s
