@@ -73,7 +73,7 @@ has lmo-rate '"only in nadir and gmo modes, from 1918 s, in the rates" in d["rea
 case_json "$dir/lmo-radius.csv" lmo-radius
 has lmo-radius "$beyond_modes == ['gmo']" "LMO radius: gmo only"
 case_json "$src/inertia.csv" inertia
-has inertia '"in every mode, from t = 0, in the rates" in d["reading"] and "the dynamics" in d["reading"]' "I33 = 7.6: every mode from 0, the dynamics"
+has inertia '"in every mode, from t = 0, in the rates" in d["reading"] and "the dynamics" in d["reading"]' "I33 = 7.62: every mode from 0, the dynamics"
 case_json "$dir/stagewise-control.csv" stagewise
 has stagewise '"in every mode, from t = 0, in the rates (the attitude as those rates make it)" in d["reading"] and j["diagnosis_from"] == "steps"' "stagewise control: every mode from 0, the rates; named from its steps"
 case_json "$dir/no-mrp-switch.csv" no-switch
@@ -142,10 +142,10 @@ sys.exit(1 if bad else 0)
 PY
 
 if full; then
-# ... the per-interval figures again where every step departs (I33 = 7.6: the median of an even
+# ... the per-interval figures again where every step departs (I33 = 7.62: the median of an even
 # count, the sun interval's 1918 steps, is the upper of the two middle ones, not 0)
 if full; then
-  "$python" - "$tmp/inertia.cmp.csv" "$tmp/inertia.json" <<'PY' || fail "the defects' per-interval definitions (I33 = 7.6)"
+  "$python" - "$tmp/inertia.cmp.csv" "$tmp/inertia.json" <<'PY' || fail "the defects' per-interval definitions (I33 = 7.62)"
 import csv, json, sys
 ours = list(csv.DictReader(open(sys.argv[1])))
 j = json.load(open(sys.argv[2]))
@@ -180,9 +180,48 @@ json "$tmp/pair.json" 'j["explained"] and j["diagnosis_from"] == "steps" and sor
 # their steps, and a slip no table lists is never explained (its steps stay beyond the floor)
 json "$tmp/lmo-rate.json" 'j["explained"] and j["diagnosis_from"] == "steps" and [(x["variant"], x["parameter"]) for x in j["diagnosis"]] == [("lmo-rate", 0.000884796)]' |
   grep -q True || fail "the LMO rate as written: $(json "$tmp/lmo-rate.json" 'j["diagnosis"], j["explained"]')"
+# (I33 = 7.62 is no writing of 7.5: two digits changed)
 for name in inertia; do
   json "$tmp/$name.json" 'not j["explained"]' | grep -q True || fail "$name (no listed slip) explained by $(json "$tmp/$name.json" 'j["diagnosis"]')"
 done
+# ... every stated constant as written (issue 40.5), from their steps with its written value: the
+# inertia (I33 = 7.6), the LMO's theta0 beside it (60.1 deg: the mode switches move with it, so
+# the steps into them are the course's only at the written value), the GMO's Omega (5 deg at
+# i = 0, where only Omega + theta acts: named as the theta0 it adds to, 255 deg), the GMO's
+# inclination from 0 (0.1 deg), P typed 0.1667 with K derived from it
+if full; then
+written() {  # NAME 'sorted (variant, parameter) pairs' WHAT
+  case_json "$src/$1.csv" "$1"
+  json "$tmp/$1.json" "j['explained'] and j['diagnosis_from'] == 'steps' and j['equally_fitting'] == [] and sorted((x['variant'], x['parameter']) for x in j['diagnosis']) == $2" |
+    grep -q True || fail "$3: $(json "$tmp/$1.json" '[(x["variant"], x["parameter"]) for x in j["diagnosis"]], j["explained"], j["diagnosis_from"]')"
+}
+written i33 "[('inertia-33', 7.6)]" "I33 written 7.6"
+written th0-i33 "[('inertia-33', 7.6), ('lmo-theta0', 60.1)]" "I33 7.6 and the LMO's theta0 60.1 deg"
+written gmo-raan "[('gmo-theta0', 255.0)]" "the GMO's Omega 5 deg, as theta0 255 deg"
+written gmo-inc "[('gmo-inclination', 0.1)]" "the GMO's inclination 0.1 deg"
+written p "[('gain-p', 0.1667)]" "P written 0.1667"
+# ... and where their digits cannot tell two (item 4): K written 0.00556 and the gains rounded to 5
+# decimals (K the same, P 0.16667 for 1/6) fit their %.5g steps and run alike, so neither is
+# explained, and the other is offered as fitting equally. told_apart_by_rad against its definition:
+# the largest angle between the two runs at their samples, here from the two course_rk4.py runs in
+# 17 digits (to 1e-9 rad: the two RK4s agree to 1e-13, and the angle is 3e-5)
+case_json "$src/k-5g.csv" k-5g
+json "$tmp/k-5g.json" "not j['explained'] and sorted([[(x['variant'], x['parameter']) for x in j['diagnosis']]] + [[(x['variant'], x['parameter']) for x in e] for e in j['equally_fitting']]) == [[('gain-k', 0.00556)], [('gains-rounded', 5.0)]] and j['told_apart_by_rad'] < j['tolerance_rad']" |
+  grep -q True || fail "K 0.00556 at %.5g: $(json "$tmp/k-5g.json" 'j["diagnosis"], j["equally_fitting"], j["explained"], j["told_apart_by_rad"]')"
+"$python" - "$tmp/k-5g.json" "$src/k-run.csv" "$src/k-rounded-run.csv" <<'PY' || fail "told_apart_by_rad: the largest angle between the two runs"
+import csv, json, math, sys
+import numpy as np
+def dcm(s):  # [BN] of an MRP
+    s = np.array(s); q = s @ s; x = np.array([[0, -s[2], s[1]], [s[2], 0, -s[0]], [-s[1], s[0], 0]])
+    return np.eye(3) + (8 * x @ x - 4 * (1 - q) * x) / (1 + q) ** 2
+def rows(path):
+    return [[float(r[k]) for k in ("sigma_BN_1", "sigma_BN_2", "sigma_BN_3")] for r in csv.DictReader(open(path))]
+a, b = rows(sys.argv[2]), rows(sys.argv[3])
+apart = max(math.acos(max(-1.0, min(1.0, (np.trace(dcm(x) @ dcm(y).T) - 1) / 2))) for x, y in zip(a, b))
+got = json.load(open(sys.argv[1]))["told_apart_by_rad"]
+assert abs(got - apart) <= 1e-9, (got, apart)
+PY
+fi
 
 # 5. what the slips leave is what is reported (review R5-09): residual_rad is the largest of the
 # CSV's diagnosis_residual_rad (with no slip named, their difference from RK4); a finite

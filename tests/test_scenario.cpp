@@ -151,14 +151,15 @@ TEST_CASE("characters beyond ASCII: in strings and comments they load, elsewhere
 TEST_CASE("each known slip makes its own scenario and prints its parameter", "[validate]") {
   std::vector<std::string> names = studies::variant_names();
   names.push_back("no-mrp-switch");  // found from the MRP sets, not searched
-  CHECK(names.size() == 22);
+  CHECK(names.size() == 32);
   std::set<std::string> made;
   const std::string course = studies::dump_scenario(studies::Scenario{});
   for (const std::string& name : names) {
     INFO(name);
     // a parameter for each slip that takes one: h, dt or the hand-off 0.5 s; 4 decimals
     // and a radius of 1000.5 km
-    // and an offset of 2 steps; a rate of 1e-4 rad/s
+    // and an offset of 2 steps; a rate of 1e-4 rad/s; 0.5 for the other constants as written (an
+    // angle in degrees, a gain, a principal inertia)
     const double p = name == "gains-rounded"                           ? 4.0
                      : name == "lmo-radius" || name == "gmo-radius"    ? 1000.5
                      : name == "reference-offset"                      ? 2.0
@@ -200,6 +201,45 @@ TEST_CASE("each known slip makes its own scenario and prints its parameter", "[v
   CHECK(Slip{"mu-rates", std::nullopt, "", false}.detail().empty());
   // the control period (issue 32.9): the torque held over it, RK4 at it where their step does not
   // divide it (the course's dt = 1 s), their step kept where it does (0.05 s in 0.1 s)
+  // each constant as written (issue 40.5) moves that constant and nothing else, and prints as
+  // "symbol = value unit"
+  const studies::Scenario c;
+  CHECK(studies::with_variant(c, "lmo-raan", 21.0).lmo.raan_deg == 21.0);
+  CHECK(studies::with_variant(c, "lmo-inclination", 30.1).lmo.inclination_deg == 30.1);
+  CHECK(studies::with_variant(c, "lmo-theta0", 60.5).lmo.theta0_deg == 60.5);
+  CHECK(studies::with_variant(c, "gmo-inclination", 0.1).gmo.inclination_deg == 0.1);
+  CHECK(studies::with_variant(c, "gmo-theta0", 255.0).gmo.theta0_deg == 255.0);
+  CHECK(studies::with_variant(c, "gmo-theta0", 255.0).gmo.raan_deg == c.gmo.raan_deg);
+  CHECK(studies::with_variant(c, "lmo-theta0", 60.5).lmo.raan_deg == c.lmo.raan_deg);
+  for (int k = 0; k < 3; ++k) {
+    const std::string name = "inertia-" + std::to_string(11 * (k + 1));
+    INFO(name);
+    Mat3 want = c.inertia_kg_m2;
+    want(k, k) = 7.6;
+    CHECK(studies::with_variant(c, name, 7.6).inertia_kg_m2 == want);
+  }
+  // K written: P the course's, 2 I_max / T_max = 2 * 10 / 120; P written: K as the course derives
+  // it from P, P^2 / (zeta_max^2 I_min) = P^2 / 5
+  const studies::Scenario k_written = studies::with_variant(c, "gain-k", 0.00556);
+  CHECK(*k_written.K == 0.00556);
+  CHECK(*k_written.P == Approx(20.0 / 120.0).epsilon(1e-15));
+  const studies::Scenario p_written = studies::with_variant(c, "gain-p", 0.1667);
+  CHECK(*p_written.P == 0.1667);
+  CHECK(*p_written.K == Approx(0.1667 * 0.1667 / 5.0).epsilon(1e-15));
+  // both written: each as written, in either order
+  for (const auto& order : {std::vector<std::string>{"gain-k", "gain-p"}, std::vector<std::string>{"gain-p", "gain-k"}}) {
+    std::vector<Slip> both;
+    for (const std::string& n : order) both.push_back(Slip{n, n == "gain-k" ? 0.0056 : 0.167, "", false});
+    const studies::Scenario s = studies::with_slips(c, both);
+    CHECK(*s.K == 0.0056);
+    CHECK(*s.P == 0.167);
+  }
+  CHECK(Slip{"lmo-raan", 21.0, "", false}.detail() == "Omega = 21 deg");
+  CHECK(Slip{"lmo-inclination", 30.1, "", false}.detail() == "i = 30.1 deg");
+  CHECK(Slip{"gmo-theta0", 250.1, "", false}.detail() == "theta0 = 250.1 deg");
+  CHECK(Slip{"gain-k", 0.00556, "", false}.detail() == "K = 0.00556 N m");
+  CHECK(Slip{"gain-p", 0.1667, "", false}.detail() == "P = 0.1667 N m s");
+  CHECK(Slip{"inertia-33", 7.6, "", false}.detail() == "I33 = 7.6 kg m^2");
   CHECK(Slip{"control-period", 0.1, "", false}.detail() == "period = 0.1 s");
   const studies::Scenario at_period = studies::with_variant(studies::Scenario{}, "control-period", 0.1);
   CHECK(at_period.control_period_s == 0.1);
@@ -208,4 +248,41 @@ TEST_CASE("each known slip makes its own scenario and prints its parameter", "[v
   finer.dt_s = 0.05;
   CHECK(studies::with_variant(finer, "control-period", 0.1).dt_s == 0.05);
   CHECK(studies::with_variant(finer, "control-period", 0.125).dt_s == 0.125);  // 0.05 does not divide 0.125
+}
+
+TEST_CASE("a stated constant's written values: a last digit changed, dropped or added; rounded or cut short where it has none", "[validate]") {
+  const auto values = [](double r0) {
+    std::set<double> out;
+    for (const auto& [decimals, x] : studies::written_values(r0)) {
+      out.insert(x);
+      // each with its decimals: x printed with them is x
+      CHECK(std::stod(fmt::format("{:.{}f}", x, std::max(decimals, 0))) == x);
+    }
+    return out;
+  };
+  // 7.5 (one decimal): changed 7.0 .. 7.9, dropped (rounded) 8, added 7.51 .. 7.59; 19 values
+  const std::set<double> i33 = values(7.5);
+  CHECK(i33.size() == 19);
+  for (double x : {7.0, 7.4, 7.6, 7.9, 8.0, 7.51, 7.55, 7.59}) CHECK(i33.count(x) == 1);
+  for (double x : {7.5, 7.62, 6.9, 7.45}) CHECK(i33.count(x) == 0);  // r0 itself; two digits changed
+  // 250 (no decimals): changed 251 .. 259, added 250.1 .. 250.9; never 249.99994 nor 249
+  const std::set<double> th0 = values(250.0);
+  CHECK(th0.size() == 18);
+  for (double x : {255.0, 259.0, 250.1, 250.9}) CHECK(th0.count(x) == 1);
+  for (double x : {249.0, 249.99994, 250.01}) CHECK(th0.count(x) == 0);
+  // 0 (the GMO's inclination): 1 .. 9 and 0.1 .. 0.9
+  const std::set<double> inc = values(0.0);
+  CHECK(inc.size() == 18);
+  CHECK((inc.count(1.0) == 1 && inc.count(0.1) == 1 && inc.count(9.0) == 1));
+  // 20424.2: its last digit changed (20424.0 .. 20424.9), dropped (20424), added (20424.21 ..)
+  const std::set<double> r = values(20424.2);
+  for (double x : {20424.0, 20424.3, 20424.29, 20424.21}) CHECK(r.count(x) == 1);
+  CHECK(r.count(20424.2897) == 0);
+  // 1/180 and 1/6 have no last digit: rounded and cut short to 1 .. 9 significant digits
+  const std::set<double> k = values(1.0 / 180.0);
+  for (double x : {0.006, 0.005, 0.0056, 0.0055, 0.00556, 0.00555, 0.005556, 0.005555, 0.0055556, 0.0055555}) CHECK(k.count(x) == 1);
+  CHECK(k.count(0.00557) == 0);  // a digit changed is no writing of 1/180
+  const std::set<double> p = values(1.0 / 6.0);
+  for (double x : {0.2, 0.1, 0.17, 0.16, 0.167, 0.166, 0.1667, 0.1666}) CHECK(p.count(x) == 1);
+  CHECK((p.count(1.0 / 6.0) == 0 && p.count(0.16667) == 1 && p.count(0.16666) == 1));
 }

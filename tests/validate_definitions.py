@@ -17,8 +17,11 @@ import sys
 SLIPS = {
     "mu-rates", "mu-rate-lmo", "mu-rate-gmo", "stagewise-control", "stagewise-mode-per-stage", "control-period",
     "gmo-backward-fd", "gmo-forward-fd", "gmo-central-fd", "gmo-dr-reversed", "rate-frame", "mrp-switch-in-stages",
-    "gains-rounded", "segment-handoff", "mrp-subtraction", "rk4-step", "reference-offset", "lmo-radius",
-    "gmo-radius", "lmo-rate", "gmo-rate", "no-mrp-switch",
+    "gains-rounded", "segment-handoff", "mrp-subtraction", "rk4-step", "reference-offset",
+    # the stated constants as written (issue 40.5)
+    "lmo-radius", "lmo-rate", "lmo-raan", "lmo-inclination", "lmo-theta0", "gmo-radius", "gmo-rate",
+    "gmo-inclination", "gmo-theta0", "gain-k", "gain-p", "inertia-11", "inertia-22", "inertia-33",
+    "no-mrp-switch",
 }
 # what a rate as written is told from (never searched, never a diagnosis): an orbit's theta0 moved
 ALTERNATIVES = SLIPS | {"lmo-phase", "gmo-phase"}

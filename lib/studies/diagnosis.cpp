@@ -34,10 +34,9 @@ enum class Param {
   handoff_s,  // the hand-off's lead [s]: their dt and the control period's divisors
   decimals,   // the gains' decimals
   offset_steps,   // the reference frames' offset in control steps: -2, -1, +1, +2
-  lmo_radius_km,  // an orbit's radius [km], near the course's: a late digit off (20424.29 for 20424.2)
-  gmo_radius_km,
-  lmo_rate_rad_s,  // an orbit's stated rate [rad/s] as written: a late digit off (7.09e-5 for 7.09003e-5)
-  gmo_rate_rad_s,
+  written,   // a stated constant as written (SlipKind::stated): a late digit changed, dropped or added
+             // (20424.29 km for 20424.2, 7.09e-5 rad/s for 7.09003e-5, I33 = 7.6 for 7.5), or, for
+             // one with no last digit (K = 1/180, P = 1/6), rounded or cut short (0.00556, 0.1666)
   phase_deg,  // an orbit's theta0 moved [deg]: not searched, the alternative a rate is told from
   control_period_s,  // the control period [s]: the course's divided by 2 to 1000, RK4's step matching
                      // it where their step does not divide it
@@ -50,7 +49,25 @@ struct SlipKind {
   int group;  // 1: one finite difference of the GMO frame; 2: one set of orbit rates; 3: one timing of the control
   Param param;
   void (*apply)(Scenario& s, double parameter, const std::string& reading);
+  // Param::written: the course's value of the constant, from the course's scenario, and how its
+  // written value prints (symbol = value unit)
+  double (*stated)(const Scenario& s) = nullptr;
+  const char* symbol = "";
+  const char* unit = "";
 };
+
+// The gains written: K with the course's P; P with the K the course derives from it (its damping
+// requirement, K = P^2 / (zeta^2 I_min), as code that types P and derives K has it); either beside
+// the other written.
+void written_gain(Scenario& s, double value, bool is_K) {
+  if (is_K) {
+    s.P = s.P.value_or(s.simulation().resolved_gains().P);
+    s.K = value;
+  } else {
+    s.K = s.K.value_or(value * value / (s.max_damping * s.max_damping * s.simulation().gain_report().principal_inertia.minCoeff()));
+    s.P = value;
+  }
+}
 
 void finite_difference(Scenario& s, const char* scheme, double h, const std::string& reading) {
   s.gmo_rate = scheme;
@@ -94,10 +111,38 @@ const std::vector<SlipKind>& slip_kinds() {
       {"rk4-step", 0, Param::rk4_step, [](Scenario& s, double dt, const std::string&) { s.dt_s = dt; }},
       {"reference-offset", 0, Param::offset_steps,
        [](Scenario& s, double n, const std::string&) { s.reference_offset_steps = n; }},
-      {"lmo-radius", 0, Param::lmo_radius_km, [](Scenario& s, double r, const std::string&) { s.lmo.radius_km = r; }},
-      {"gmo-radius", 0, Param::gmo_radius_km, [](Scenario& s, double r, const std::string&) { s.gmo.radius_km = r; }},
-      {"lmo-rate", 0, Param::lmo_rate_rad_s, [](Scenario& s, double w, const std::string&) { s.lmo.rate_rad_s = w; }},
-      {"gmo-rate", 0, Param::gmo_rate_rad_s, [](Scenario& s, double w, const std::string&) { s.gmo.rate_rad_s = w; }},
+      // the stated constants as written (each orbit's radius, rate, Omega, i and theta0; the gains;
+      // the principal inertias), in the order of the spec's table. The GMO's Omega is not one: at
+      // i = 0 only Omega + theta acts, so a written Omega is the written theta0 it adds to (a GMO
+      // Omega of 5 deg is named gmo-theta0 = 255 deg).
+      {"lmo-radius", 0, Param::written, [](Scenario& s, double x, const std::string&) { s.lmo.radius_km = x; },
+       [](const Scenario& s) { return s.lmo.radius_km; }, "r", "km"},
+      {"lmo-rate", 0, Param::written, [](Scenario& s, double x, const std::string&) { s.lmo.rate_rad_s = x; },
+       [](const Scenario& s) { return s.lmo.rate_rad_s; }, "rate", "rad/s"},
+      {"lmo-raan", 0, Param::written, [](Scenario& s, double x, const std::string&) { s.lmo.raan_deg = x; },
+       [](const Scenario& s) { return s.lmo.raan_deg; }, "Omega", "deg"},
+      {"lmo-inclination", 0, Param::written, [](Scenario& s, double x, const std::string&) { s.lmo.inclination_deg = x; },
+       [](const Scenario& s) { return s.lmo.inclination_deg; }, "i", "deg"},
+      {"lmo-theta0", 0, Param::written, [](Scenario& s, double x, const std::string&) { s.lmo.theta0_deg = x; },
+       [](const Scenario& s) { return s.lmo.theta0_deg; }, "theta0", "deg"},
+      {"gmo-radius", 0, Param::written, [](Scenario& s, double x, const std::string&) { s.gmo.radius_km = x; },
+       [](const Scenario& s) { return s.gmo.radius_km; }, "r", "km"},
+      {"gmo-rate", 0, Param::written, [](Scenario& s, double x, const std::string&) { s.gmo.rate_rad_s = x; },
+       [](const Scenario& s) { return s.gmo.rate_rad_s; }, "rate", "rad/s"},
+      {"gmo-inclination", 0, Param::written, [](Scenario& s, double x, const std::string&) { s.gmo.inclination_deg = x; },
+       [](const Scenario& s) { return s.gmo.inclination_deg; }, "i", "deg"},
+      {"gmo-theta0", 0, Param::written, [](Scenario& s, double x, const std::string&) { s.gmo.theta0_deg = x; },
+       [](const Scenario& s) { return s.gmo.theta0_deg; }, "theta0", "deg"},
+      {"gain-k", 0, Param::written, [](Scenario& s, double x, const std::string&) { written_gain(s, x, true); },
+       [](const Scenario& s) { return s.simulation().resolved_gains().K; }, "K", "N m"},
+      {"gain-p", 0, Param::written, [](Scenario& s, double x, const std::string&) { written_gain(s, x, false); },
+       [](const Scenario& s) { return s.simulation().resolved_gains().P; }, "P", "N m s"},
+      {"inertia-11", 0, Param::written, [](Scenario& s, double x, const std::string&) { s.inertia_kg_m2(0, 0) = x; },
+       [](const Scenario& s) { return s.inertia_kg_m2(0, 0); }, "I11", "kg m^2"},
+      {"inertia-22", 0, Param::written, [](Scenario& s, double x, const std::string&) { s.inertia_kg_m2(1, 1) = x; },
+       [](const Scenario& s) { return s.inertia_kg_m2(1, 1); }, "I22", "kg m^2"},
+      {"inertia-33", 0, Param::written, [](Scenario& s, double x, const std::string&) { s.inertia_kg_m2(2, 2) = x; },
+       [](const Scenario& s) { return s.inertia_kg_m2(2, 2); }, "I33", "kg m^2"},
       // (not searched: what a rate as written must be told from, over a short span of their data)
       {"lmo-phase", 0, Param::phase_deg, [](Scenario& s, double d, const std::string&) { s.lmo.theta0_deg += d; }},
       {"gmo-phase", 0, Param::phase_deg, [](Scenario& s, double d, const std::string&) { s.gmo.theta0_deg += d; }},
@@ -123,16 +168,11 @@ bool is_fd(const std::string& name) {
   return k != nullptr && k->param == Param::fd_h;
 }
 
-// The course's value of a constant a slip writes otherwise (an orbit's radius or rate); 0: none.
-double stated_constant(const Scenario& base, const std::string& name) {
-  switch (kind(name).param) {
-    case Param::lmo_radius_km: return base.lmo.radius_km;
-    case Param::gmo_radius_km: return base.gmo.radius_km;
-    case Param::lmo_rate_rad_s: return base.lmo.rate_rad_s;
-    case Param::gmo_rate_rad_s: return base.gmo.rate_rad_s;
-    default: return 0.0;
-  }
-}
+// A slip that writes a stated constant otherwise (Param::written).
+bool is_written(const std::string& name) { return kind(name).param == Param::written; }
+
+// The course's value of the constant a written slip writes otherwise.
+double stated_constant(const Scenario& base, const std::string& name) { return kind(name).stated(base); }
 
 // Slips that cannot stand together: one finite difference, one set of orbit rates.
 int group_of(const std::string& name) { return kind(name).group; }
@@ -157,10 +197,7 @@ std::string Slip::detail() const {
       if (roundoff) return fmt::format("h ~ {:.0e} s, roundoff", p);
       return fmt::format("h = {:.3g} s{}", p, reading.empty() || reading == "antisymmetric" ? "" : ", " + reading + " reading");
     case Param::decimals: return fmt::format("decimals = {}", p);
-    case Param::lmo_radius_km:
-    case Param::gmo_radius_km: return fmt::format("r = {:.8g} km", p);
-    case Param::lmo_rate_rad_s:
-    case Param::gmo_rate_rad_s: return fmt::format("rate = {:.9g} rad/s", p);
+    case Param::written: return fmt::format("{} = {:.10g} {}", kind(variant).symbol, p, kind(variant).unit);
     case Param::phase_deg: return fmt::format("theta0 {:+.3g} deg", p);
     case Param::offset_steps: return fmt::format("{:+g} step{}", p, std::abs(p) == 1.0 ? "" : "s");
     case Param::control_period_s: return fmt::format("period = {:.6g} s", p);
@@ -179,6 +216,45 @@ Scenario with_variant(Scenario s, const std::string& name, double parameter, con
 Scenario with_slips(Scenario s, const std::vector<Slip>& slips) {
   for (const Slip& x : slips) s = with_variant(std::move(s), x.variant, x.parameter.value_or(0.0), x.reading);
   return s;
+}
+
+// The values a person writes for a stated constant r0 (the course's, with d decimals: 20424.2,
+// 3796.19, 250): its last digit changed (20424.0 .. 20424.9; 250 .. 259), dropped (20424, 3796.2)
+// or one added (20424.20 .. 20424.29; 250.1 .. 250.9), r0 itself left out (no slip). Each with its
+// decimals (issue 40.4: a fitted constant names one of these, where it must fit, never 3796.1993).
+std::vector<std::pair<int, double>> written_values(double r0) {
+  int d = 0;
+  while (d < 15 && std::abs(std::round(r0 * std::pow(10.0, d)) - r0 * std::pow(10.0, d)) > 1e-6) ++d;
+  const double q = std::pow(10.0, -d);  // the last digit's place
+  std::vector<std::pair<int, double>> out;
+  const auto add = [&](int decimals, double x) {
+    const double p = std::pow(10.0, decimals);
+    x = std::round(x * p) / p;
+    if (std::abs(x - r0) > 1e-9 * std::abs(r0)) out.emplace_back(decimals, x);
+  };
+  if (d == 15 && r0 > 0.0) {
+    // No last digit (K = 1/180, P = 1/6: no decimals write them): r0 rounded (0.00556) or cut
+    // short (0.00555) to 1 to 9 significant digits.
+    const int lead = static_cast<int>(std::floor(std::log10(r0)));
+    for (int digits = 1; digits <= 9; ++digits) {
+      const int decimals = digits - 1 - lead;
+      const double p = std::pow(10.0, decimals);
+      add(decimals, r0);                                    // rounded
+      add(decimals, std::floor(r0 * p * (1.0 + 1e-12)) / p);  // cut short
+    }
+  } else {
+    if (d > 0) add(d - 1, r0);                                                      // dropped
+    for (int k = 0; k <= 9; ++k) add(d, std::floor(r0 / (10.0 * q) + 1e-9) * 10.0 * q + k * q);  // changed
+    for (int k = 1; k <= 9; ++k) add(d + 1, r0 + k * q / 10.0);                      // added
+  }
+  // one of each value (the dropped digit's is a changed one's too: 7.09e-5 and 7.09000e-5), with
+  // its fewest decimals
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::pair<int, double>> once;
+  for (const auto& x : out)
+    if (std::none_of(once.begin(), once.end(), [&](const auto& y) { return std::abs(y.second - x.second) <= 1e-12 * std::abs(r0); }))
+      once.push_back(x);
+  return once;
 }
 
 namespace detail {
@@ -204,33 +280,6 @@ std::vector<double> round_values(double x) {
     out.push_back(std::round(x / q) * q);
   }
   return out;
-}
-
-// The values a person writes for a stated constant r0 (the course's, with d decimals: 20424.2,
-// 3796.19): its last digit changed (20424.0 .. 20424.9), dropped (20424, 3796.2) or one added
-// (20424.20 .. 20424.29), r0 itself left out (no slip). Each with its decimals (issue 40.4: a
-// fitted radius names one of these, where it must fit, never 3796.1993).
-std::vector<std::pair<int, double>> written_values(double r0) {
-  int d = 0;
-  while (d < 15 && std::abs(std::round(r0 * std::pow(10.0, d)) - r0 * std::pow(10.0, d)) > 1e-6) ++d;
-  const double q = std::pow(10.0, -d);  // the last digit's place
-  std::vector<std::pair<int, double>> out;
-  const auto add = [&](int decimals, double x) {
-    const double p = std::pow(10.0, decimals);
-    x = std::round(x * p) / p;
-    if (std::abs(x - r0) > 1e-9 * std::abs(r0)) out.emplace_back(decimals, x);
-  };
-  if (d > 0) add(d - 1, r0);                                                      // dropped
-  for (int k = 0; k <= 9; ++k) add(d, std::floor(r0 / (10.0 * q) + 1e-9) * 10.0 * q + k * q);  // changed
-  for (int k = 1; k <= 9; ++k) add(d + 1, r0 + k * q / 10.0);                      // added
-  // one of each value (the dropped digit's is a changed one's too: 7.09e-5 and 7.09000e-5), with
-  // its fewest decimals
-  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  std::vector<std::pair<int, double>> once;
-  for (const auto& x : out)
-    if (std::none_of(once.begin(), once.end(), [&](const auto& y) { return std::abs(y.second - x.second) <= 1e-12 * std::abs(r0); }))
-      once.push_back(x);
-  return once;
 }
 
 // The written values nearest x (at most n), nearest first.
@@ -398,8 +447,8 @@ struct Search {
     } else if (param == Param::offset_steps) {
       // the 1-based-index mistake and its like: one or two control steps either way
       for (double n : {-2.0, -1.0, 1.0, 2.0}) best.consider(Slip{name, n, "", false});
-    } else if (stated_constant(base, name) > 0.0) {  // a radius, a rate: written otherwise
-      fit_constant(best, name, stated_constant(base, name));
+    } else if (param == Param::written) {  // a stated constant written otherwise
+      fit_written(best, name, stated_constant(base, name));
     } else if (param == Param::control_period_s) {
       fit_period(best, name, 0);
     } else if (param == Param::decimals) {
@@ -438,23 +487,66 @@ struct Search {
     return best.out;
   }
 
-  // A stated constant (an orbit's radius or rate) r0 (1 + x): x over signed decades from 1e-7 to
-  // 1e-3 (a late digit of 20424.2 km is 5e-6), a golden-section search on x within a decade of the
-  // best (12 steps: x to 3 %, a metre of 20424.29 km); what is named is the best of the three
-  // written values nearest that (written_values: their code has 20424.29, not 20424.2897, and no
-  // code has 3796.1993).
-  void fit_constant(Best& best, const std::string& name, double r0) const {
-    auto at = [&](double x) { return best.consider(Slip{name, r0 * (1.0 + x), "", false}); };
-    double best_x = 1e-8, best_r = kInf;
-    for (double sign : {1.0, -1.0})
-      for (int e = -7; e <= -3; ++e) {
-        const double x = sign * std::pow(10.0, e), r = at(x);
-        if (r < best_r) best_r = r, best_x = x;
+  // Their data against the scenario with these slips, as numbers a slip's signature is fitted to:
+  // on their steps each step's six defects over their floors (step_residuals), over the whole run
+  // each sample's attitude difference as a rotation vector (4 sigma of their [BN] [BN]^T ours).
+  std::vector<double> residuals(const std::vector<Slip>& slips) const {
+    if (on_defects) return step_residuals(slips);
+    const Run r = run_at(with_slips(base, slips), theirs.t);
+    std::vector<double> out;
+    out.reserve(3 * r.x.size());
+    for (std::size_t i = 0; i < r.x.size(); ++i) {
+      const Vec3 d = 4.0 * dcm_to_mrp(mrp_to_dcm(theirs.sigma_BN[i]) * mrp_to_dcm(r.x[i].head<3>()).transpose());
+      for (int c = 0; c < 3; ++c) out.push_back(d[c]);
+    }
+    return out;
+  }
+
+  // A stated constant r0 written otherwise, fitted on its signature: a constant's effect on what
+  // is left (a step's defects, or the run's) is smooth in it, and nearly linear over the few last
+  // digits a slip changes. So x is the least-squares solution of the signature linearised at r0
+  // (two evaluations: r0 and r0 + h, h = 1e-6 of it), then taken on by secant steps (one
+  // evaluation each, at most four, while x moves by more than 1e-3 of its distance from r0: a
+  // written angle off by a degree, or an inertia 5 -> 6, bends the signature); what is named is the
+  // best of the three written values nearest x (written_values: their code has 20424.29, not
+  // 20424.2897, and no code has 3796.1993). At most nine runs, where a search over decades took 25.
+  void fit_written(Best& best, const std::string& name, double r0) const {
+    if (on_defects) {
+      for (const auto& [decimals, w] : written_values(r0)) best.consider(Slip{name, w, "", false});
+      return;
+    }
+    const auto with = [&](double x) {
+      std::vector<Slip> all = best.others;
+      all.push_back(Slip{name, x, "", false});
+      return residuals(all);
+    };
+    // from residuals a at x, the least-squares step -(J . a) / (J . J) of the signature
+    // J = (b - a) / d, b the residuals at x + d (0: the constant does not act)
+    const auto step = [](const std::vector<double>& a, const std::vector<double>& b, double d) {
+      double ja = 0.0, jj = 0.0;
+      for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
+        const double j = (b[i] - a[i]) / d;
+        ja += j * a[i], jj += j * j;
       }
-    golden(at, best_x / 10.0, best_x * 10.0, 12);
-    const double r = *best.out.fit.parameter;
-    best.rms = kInf;  // (only a written value is named)
-    for (const auto& [decimals, x] : nearest_written(r0, r, 3)) best.consider(Slip{name, x, "", false});
+      const double x = jj > 0.0 ? -ja / jj : 0.0;
+      return std::isfinite(x) ? x : 0.0;
+    };
+    double x = r0;
+    try {
+      const double h = 1e-6 * (r0 != 0.0 ? std::abs(r0) : 1.0);
+      double x_prev = r0;
+      std::vector<double> r_prev = with(r0);
+      x = r0 + step(r_prev, with(r0 + h), h);
+      for (int it = 0; it < 4 && x != x_prev; ++it) {
+        std::vector<double> r = with(x);
+        const double next = x + step(r, r_prev, x_prev - x);
+        const bool settled = std::abs(next - x) <= 1e-3 * std::abs(x - r0);
+        x_prev = x, r_prev = std::move(r), x = next;
+        if (settled) break;
+      }
+    } catch (const std::exception&) {  // (a value their code cannot run: the written ones nearest the last x decide)
+    }
+    for (const auto& [decimals, w] : nearest_written(r0, x, 3)) best.consider(Slip{name, w, "", false});
   }
 
   // The rms difference of their first m samples from RK4 with these slips, run to the last of them.
@@ -628,7 +720,7 @@ struct Search {
     std::vector<std::size_t> which;
     for (std::size_t k = 0; k < found.size(); ++k) {
       if (!found[k].parameter || found[k].roundoff) continue;
-      if (kind(found[k].variant).param == Param::fd_h || stated_constant(base, found[k].variant) > 0.0) which.push_back(k);
+      if (kind(found[k].variant).param == Param::fd_h || is_written(found[k].variant)) which.push_back(k);
     }
     if (which.empty()) return;
     const auto is_h = [&](std::size_t k) { return kind(found[k].variant).param == Param::fd_h; };
@@ -853,25 +945,13 @@ Score search_steps(const Search& steps, std::vector<Slip>& found, std::vector<Va
   return steps.score(found);
 }
 
-// The slips from the local defects (issue 40): each slip's one-step signature, its parameters
-// fitted on their steps with every other slip found, jointly. Named only when together they
-// bring every step to its floor; then returned (else nothing: the whole run decides). Each must
-// be needed: without it, some step is beyond its floor again. The greedy search works on the
-// windows (a tenth of the steps) from the slip that alone cuts the defects most, its set scored on
-// every step; where that fails (the first slip takes up what two others make together: a GMO
-// radius for an LMO radius beside a finite difference), it starts again on the windows from each
-// of the next six.
-// alone: each slip alone as fitted on their steps (for the report's table).
-std::optional<std::vector<Slip>> slips_from_defects(const Search& whole, const std::vector<Slip>& given,
-                                                    std::vector<Variant>& alone) {
-  const Validation& v = whole.v;
-  if (!v.defects.unavailable.empty() || !v.defects.first_beyond) return std::nullopt;
+// The search on their steps, over windows of them: 16 steps at the start, the middle and the end
+// of each mode interval.
+Search on_windows(const Search& whole) {
+  constexpr std::size_t kWindow = 16;
   Search steps = whole;
   steps.on_defects = true;
-  // the windows: 16 steps at the start, the middle and the end of each mode interval
-  constexpr std::size_t kWindow = 16;
-  constexpr std::size_t kStarts = 6;  // the greedy search's other starts (see above)
-  const std::vector<std::size_t> interval = interval_of_each(v.intervals, whole.theirs.t);
+  const std::vector<std::size_t> interval = interval_of_each(whole.v.intervals, whole.theirs.t);
   for (std::size_t a = 0; a + 1 < interval.size();) {
     std::size_t b = a;
     while (b + 1 < interval.size() && interval[b + 1] == interval[a]) ++b;
@@ -886,6 +966,63 @@ std::optional<std::vector<Slip>> slips_from_defects(const Search& whole, const s
     }
     a = b;
   }
+  return steps;
+}
+
+// Told apart on their steps (issue 40.4): the sets that fit their steps as well as the one named
+// from them, with as many slips: each slip named replaced by each other slip, fitted on the
+// windows on top of the rest and checked on every step. (At 17 digits none does; at 5 they may: K
+// written 0.00556 and the gains rounded to 5 decimals, which differ in P by 3e-6 N m s.)
+// alone: each slip fitted alone on the windows on top of the first `given` of found (the greedy
+// search's first round), which is the fit where found holds one slip more.
+std::vector<std::vector<Slip>> equally_on_steps(const Search& whole, const std::vector<Slip>& found,
+                                                const std::vector<Variant>& alone, std::size_t given) {
+  const Search steps = on_windows(whole);
+  Search every = steps;
+  every.windows.clear();
+  std::vector<std::future<std::optional<std::vector<Slip>>>> jobs;
+  for (std::size_t k = 0; k < found.size(); ++k) {
+    // (RK4's step is the whole run's to tell, and the MRP sets' are read from them)
+    if (found[k].variant == "rk4-step" || found[k].variant == "no-mrp-switch") continue;
+    const std::vector<Slip> others = without(found, k);
+    for (const std::string& name : variant_names()) {
+      const bool clash = name == found[k].variant || std::any_of(others.begin(), others.end(), [&](const Slip& s) {
+        return s.variant == name || (group_of(name) != 0 && group_of(name) == group_of(s.variant));
+      });
+      if (clash) continue;
+      const auto first = std::find_if(alone.begin(), alone.end(), [&](const Variant& a) { return a.name == name; });
+      const bool fitted = others.size() == given && first != alone.end();
+      jobs.push_back(side_by_side([&steps, &every, others, name, fitted, first]() -> std::optional<std::vector<Slip>> {
+        const Variant f = fitted ? *first : steps.fit(name, others);
+        if (!(f.max_error_rad <= 1.0)) return std::nullopt;
+        std::vector<Slip> alt = others;
+        alt.push_back(f.fit);
+        if (!(every.score(alt).max <= 1.0)) return std::nullopt;
+        return alt;
+      }));
+    }
+  }
+  std::vector<std::vector<Slip>> out;
+  for (auto& j : jobs)
+    if (std::optional<std::vector<Slip>> alt = j.get()) out.push_back(std::move(*alt));
+  return out;
+}
+
+// The slips from the local defects (issue 40): each slip's one-step signature, its parameters
+// fitted on their steps with every other slip found, jointly. Named only when together they
+// bring every step to its floor; then returned (else nothing: the whole run decides). Each must
+// be needed: without it, some step is beyond its floor again. The greedy search works on the
+// windows (a tenth of the steps) from the slip that alone cuts the defects most, its set scored on
+// every step; where that fails (the first slip takes up what two others make together: a GMO
+// radius for an LMO radius beside a finite difference), it starts again on the windows from each
+// of the next six.
+// alone: each slip alone as fitted on their steps (for the report's table).
+std::optional<std::vector<Slip>> slips_from_defects(const Search& whole, const std::vector<Slip>& given,
+                                                    std::vector<Variant>& alone) {
+  const Validation& v = whole.v;
+  if (!v.defects.unavailable.empty() || !v.defects.first_beyond) return std::nullopt;
+  constexpr std::size_t kStarts = 6;  // the greedy search's other starts (see above)
+  const Search steps = on_windows(whole);
   Search every = steps;
   every.windows.clear();
   // On the windows, checked on every step; where that fails, the other starts on the windows, each
@@ -894,9 +1031,14 @@ std::optional<std::vector<Slip>> slips_from_defects(const Search& whole, const s
   std::vector<Slip> found = given;
   search_steps(steps, found, &alone);
   Score now = every.score(found);
-  std::vector<Variant> ranked = alone;
-  std::sort(ranked.begin(), ranked.end(), [](const Variant& a, const Variant& b) { return a.max_error_rad < b.max_error_rad; });
-  for (std::size_t start = 1; start < ranked.size() && start <= kStarts && !(now.max <= 1.0); ++start) {
+  // (the first search's own start left out: of two slips that cut the defects alike, a written
+  // LMO Omega and theta0 that both move the switches, it took the first)
+  const std::string took = found.size() > given.size() ? found[given.size()].variant : "";
+  std::vector<Variant> ranked;
+  for (const Variant& a : alone)
+    if (a.fit.variant != took) ranked.push_back(a);
+  std::stable_sort(ranked.begin(), ranked.end(), [](const Variant& a, const Variant& b) { return a.max_error_rad < b.max_error_rad; });
+  for (std::size_t start = 0; start < ranked.size() && start < kStarts && !(now.max <= 1.0); ++start) {
     if (!std::isfinite(ranked[start].max_error_rad)) break;
     std::vector<Slip> f = given;
     f.push_back(ranked[start].fit);
@@ -943,6 +1085,7 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
   Score now = found.empty() ? Score{v.rk4_difference_rad, 0.0, rk4_by_interval} : search.score(found);
   // From their own steps where they tell (issue 40); else over the whole run, as before.
   std::vector<Variant> alone_on_steps;
+  const std::size_t given_size = found.size();
   const std::optional<std::vector<Slip>> by_steps = slips_from_defects(search, found, alone_on_steps);
   v.diagnosis_from = by_steps ? "steps" : "run";
   if (by_steps) {
@@ -1035,23 +1178,29 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
   // tolerance. Where one does not, the two fit equally: both are reported (equally_fitting), with
   // how far apart their runs are (a resolution that would tell them apart), and neither explains.
   // (From their steps, the defects told each slip apart already.)
+  // the largest angle between the runs with the slips found and with `other`, at their samples
+  const auto apart_from_found = [&](const std::vector<Slip>& other) {
+    double apart = 0.0;
+    try {
+      const Run a = run_at(with_slips(base, found), theirs.t), b = run_at(with_slips(base, other), theirs.t);
+      for (std::size_t i = 0; i < a.x.size(); ++i) apart = std::max(apart, angle(a.x[i].head<3>(), b.x[i].head<3>()));
+    } catch (const std::exception&) {
+    }
+    return apart;
+  };
+  // (From their steps: each slip replaced by another, equally_on_steps.)
+  if (by_steps)
+    for (std::vector<Slip>& alt : equally_on_steps(search, found, alone_on_steps, given_size)) {
+      const double apart = apart_from_found(alt);
+      v.told_apart_by_rad = v.told_apart_by_rad ? std::min(*v.told_apart_by_rad, apart) : apart;
+      v.equally_fitting.push_back(std::move(alt));
+    }
   if (!by_steps && left <= v.tolerance_rad) {
-    const auto r0_of = [&](const Slip& s) { return stated_constant(base, s.variant); };
-    // the largest angle between the runs with the slips found and with `other`, at their samples
-    const auto apart_from_found = [&](const std::vector<Slip>& other) {
-      double apart = 0.0;
-      try {
-        const Run a = run_at(with_slips(base, found), theirs.t), b = run_at(with_slips(base, other), theirs.t);
-        for (std::size_t i = 0; i < a.x.size(); ++i) apart = std::max(apart, angle(a.x[i].head<3>(), b.x[i].head<3>()));
-      } catch (const std::exception&) {
-      }
-      return apart;
-    };
     std::vector<std::size_t> radii;
     for (std::size_t k = 0; k < found.size(); ++k)
-      if (r0_of(found[k]) > 0.0 && found[k].parameter) radii.push_back(k);
+      if (is_written(found[k].variant) && found[k].parameter) radii.push_back(k);
     for (std::size_t k : radii) {
-      std::vector<std::pair<int, double>> w = written_values(r0_of(found[k]));
+      std::vector<std::pair<int, double>> w = written_values(stated_constant(base, found[k].variant));
       std::sort(w.begin(), w.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
       const auto at = std::find_if(w.begin(), w.end(), [&](const auto& x) { return x.second == *found[k].parameter; });
       if (at == w.end()) continue;
@@ -1067,7 +1216,7 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
           if (j == k) continue;
           std::vector<std::vector<Slip>> more;
           for (const auto& t : tries)
-            for (const auto& [d, y] : nearest_written(r0_of(found[j]), *found[j].parameter, 3)) {
+            for (const auto& [d, y] : nearest_written(stated_constant(base, found[j].variant), *found[j].parameter, 3)) {
               more.push_back(t);
               more.back()[j].parameter = y;
             }
@@ -1090,11 +1239,11 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
     // off. The phase tried: dw t at the middle of their samples, then a golden-section search
     // within a factor of two of it.
     for (std::size_t k = 0; k < found.size() && v.equally_fitting.empty(); ++k) {
-      const Param p = kind(found[k].variant).param;
-      if ((p != Param::lmo_rate_rad_s && p != Param::gmo_rate_rad_s) || !found[k].parameter) continue;
+      const std::string& rate = found[k].variant;
+      if ((rate != "lmo-rate" && rate != "gmo-rate") || !found[k].parameter) continue;
       const double dw = *found[k].parameter - stated_constant(base, found[k].variant);
       const double t_mid = 0.5 * (theirs.t.front() + theirs.t.back());
-      const std::string phase = p == Param::lmo_rate_rad_s ? "lmo-phase" : "gmo-phase";
+      const std::string phase = rate == "lmo-rate" ? "lmo-phase" : "gmo-phase";
       std::vector<Slip> alt = without(found, k);
       alt.push_back(Slip{phase, 0.0, "", false});
       double best = kInf, best_d = 0.0;

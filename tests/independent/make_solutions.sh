@@ -96,8 +96,8 @@ for p in "${pids[@]}"; do wait "$p" || status=1; done
 [ "$status" -eq 0 ] || { echo "make_solutions: an independent solution failed"; exit 1; }
 rm -f "$tmp"/.worker*
 # The review's course RK4 (tests/independent/course_rk4.py, no code shared with marsatt or the
-# above) with slips no table lists, for tests/defects_test.sh, in OUT_DIR/course/: over sun, nadir
-# and the GMO interval's start (3300 s) unless said, two at a time.
+# above) with slips no table lists and constants as written, for tests/defects_test.sh, in
+# OUT_DIR/course/: over sun, nadir and the GMO interval's start (3300 s) unless said, two at a time.
 mkdir "$tmp/course"
 pids=()
 while read -r name flags; do
@@ -114,7 +114,15 @@ rate9 --final 4100 --gmo-rate 7.09e-5 --fmt %.9f
 rate8 --final 4100 --gmo-rate 7.09e-5 --fmt %.8f
 th0-8 --final 4100 --gmo-th0 249.99994 --fmt %.8f
 gmo-r --final 3300 --gmo-r 20424.29
-inertia --final 3300 --inertia 10,5,7.6
+inertia --final 3300 --inertia 10,5,7.62
+i33 --final 3300 --inertia 10,5,7.6
+th0-i33 --final 3300 --inertia 10,5,7.6 --lmo-th0 60.1
+gmo-raan --final 3300 --gmo-raan 5
+gmo-inc --final 3300 --gmo-inc 0.1
+p --final 3300 --P 0.1667
+k-5g --final 3300 --K 0.00556 --fmt %.5g
+k-run --final 3300 --K 0.00556
+k-rounded-run --final 3300 --K 0.00556 --P 0.16667
 lmo-rate --final 3300 --lmo-rate 0.000884796
 correct-every-5 --final 3300 --every 5
 gmo-r-every-5 --final 3300 --gmo-r 20424.29 --every 5

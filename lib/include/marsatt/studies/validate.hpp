@@ -7,6 +7,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "marsatt/studies/defects.hpp"
@@ -141,6 +142,11 @@ const std::vector<std::string>& variant_names();
 Scenario with_variant(Scenario s, const std::string& name, double parameter, const std::string& reading = "");
 /// The scenario with every slip applied, in order.
 Scenario with_slips(Scenario s, const std::vector<Slip>& slips);
+/// The values a person writes for a stated constant r0, each with its decimals: the candidates
+/// of a constant-as-written slip (issue 40.5). Its last digit changed, dropped (rounded) or one
+/// added; for a constant with no last digit (K = 1/180), rounded or cut short to 1 to 9
+/// significant digits. r0 itself left out.
+std::vector<std::pair<int, double>> written_values(double r0);
 
 std::string validation_json(const Validation& v);
 std::string validation_text(const Validation& v, const Trajectory& theirs);
