@@ -319,6 +319,11 @@ struct Search {
   /// tell much of it for a tenth of the runs: the greedy search takes them (on every step only
   /// where a set found on them fails there), and what is named is checked on every step.
   StepWindows windows;
+  /// on_defects: the windows at the middle of each interval (a short interval's whole), away from
+  /// the mode switches, where a written constant's signature is taken (fit_written)
+  StepWindows middles;
+  /// on_defects: a written constant tried at every written value (the greedy search's first round)
+  bool scan_written = false;
   bool scored(std::size_t i) const {  // the step from sample i is in a window
     if (windows.empty()) return true;
     for (const auto& [a, b] : windows)
@@ -481,6 +486,8 @@ struct Search {
     } else if (param == Param::decimals) {
       for (double d : {p - 1.0, p + 1.0})
         if (d >= 1.0 && d <= 15.0) best.consider(Slip{slip.variant, d, "", false});
+    } else if (param == Param::written) {  // (the value as found stays a candidate)
+      fit_written(best, slip.variant, stated_constant(base, slip.variant));
     } else {
       return fit(slip.variant, others);
     }
@@ -511,14 +518,21 @@ struct Search {
   // best of the three written values nearest x (written_values: their code has 20424.29, not
   // 20424.2897, and no code has 3796.1993). At most nine runs, where a search over decades took 25.
   void fit_written(Best& best, const std::string& name, double r0) const {
-    if (on_defects) {
+    // On their steps in the greedy search's first round, every written value (some 20, each a run
+    // over the windows): a constant that moves a mode switch (the LMO's theta0, the GMO's phase by
+    // 5 deg) leaves the steps into it in another mode until it is at its written value, defects
+    // no smooth fit follows. After it, the signature is taken at the middle windows, away from
+    // the switches (a switch moved that far is a slip the first round has found).
+    if (on_defects && scan_written) {
       for (const auto& [decimals, w] : written_values(r0)) best.consider(Slip{name, w, "", false});
       return;
     }
+    Search middle = *this;
+    if (on_defects && !middles.empty()) middle.windows = middles;
     const auto with = [&](double x) {
       std::vector<Slip> all = best.others;
       all.push_back(Slip{name, x, "", false});
-      return residuals(all);
+      return middle.residuals(all);
     };
     // from residuals a at x, the least-squares step -(J . a) / (J . J) of the signature
     // J = (b - a) / d, b the residuals at x + d (0: the constant does not act)
@@ -852,14 +866,17 @@ void add_slips(const Search& search, std::vector<Slip>& found, Score& now, std::
   const double tol = search.tol();
   double left = now.max;
   for (int round = 0; round < 5 && left > tol; ++round) {
-    // Each slip not yet found, on top of those found, on its own thread (pure runs).
+    // Each slip not yet found, on top of those found, on its own thread (pure runs); in the first
+    // round a written constant at each of its written values (fit_written).
+    Search first = search;
+    first.scan_written = round == 0;
     std::vector<std::future<Variant>> jobs;
     for (const std::string& name : variant_names()) {
       const bool clash = std::any_of(found.begin(), found.end(), [&](const Slip& s) {
         return s.variant == name || (group_of(name) != 0 && group_of(name) == group_of(s.variant));
       });
       if (clash) continue;
-      jobs.push_back(side_by_side([&search, &found, name] { return search.fit(name, found); }));
+      jobs.push_back(side_by_side([&first, &found, name] { return first.fit(name, found); }));
     }
     std::vector<Variant> scores;
     for (auto& j : jobs) scores.push_back(j.get());
@@ -958,15 +975,31 @@ Search on_windows(const Search& whole) {
     b = std::min(b + 1, interval.size() - 1);  // (the interval's last step ends in the next)
     if (b - a <= 3 * kWindow) {
       steps.windows.emplace_back(a, b);
+      steps.middles.emplace_back(a, b);
     } else {
       const std::size_t mid = (a + b) / 2;
       steps.windows.emplace_back(a, a + kWindow);
       steps.windows.emplace_back(mid - kWindow / 2, mid + kWindow / 2);
       steps.windows.emplace_back(b - kWindow, b);
+      steps.middles.emplace_back(mid - kWindow / 2, mid + kWindow / 2);
     }
     a = b;
   }
   return steps;
+}
+
+// Their data resolve their steps to roundoff (17 digits): every step's floors within twice their
+// roundoff terms (64 eps, of the rates' size for the rates: defects.cpp). There two sets fit every
+// step alike only where two slips' one-step signatures are one, which no two entries of the table
+// have (the GMO's Omega is left out for that), so equally_on_steps is for data that resolve less
+// (issue 40.4: 8 or 9 decimals, float32, %.5g).
+bool to_roundoff(const Validation& v, const Trajectory& theirs) {
+  constexpr double kRoundoff = 64.0 * std::numeric_limits<double>::epsilon();
+  double omega_scale = 1e-3;
+  for (const Vec3& w : theirs.omega_BN_B) omega_scale = std::max(omega_scale, w.norm());
+  return std::all_of(v.defects.steps.begin(), v.defects.steps.end(), [&](const StepDefect& f) {
+    return f.attitude_floor_rad <= 2.0 * kRoundoff && f.rate_floor_rad_s <= 2.0 * kRoundoff * omega_scale;
+  });
 }
 
 // Told apart on their steps (issue 40.4): the sets that fit their steps as well as the one named
@@ -1188,8 +1221,9 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
     }
     return apart;
   };
-  // (From their steps: each slip replaced by another, equally_on_steps.)
-  if (by_steps)
+  // (From their steps: each slip replaced by another, equally_on_steps, where their data leave
+  // the floors above roundoff.)
+  if (by_steps && !to_roundoff(v, theirs))
     for (std::vector<Slip>& alt : equally_on_steps(search, found, alone_on_steps, given_size)) {
       const double apart = apart_from_found(alt);
       v.told_apart_by_rad = v.told_apart_by_rad ? std::min(*v.told_apart_by_rad, apart) : apart;
