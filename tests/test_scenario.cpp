@@ -250,7 +250,7 @@ TEST_CASE("each known slip makes its own scenario and prints its parameter", "[v
   CHECK(studies::with_variant(finer, "control-period", 0.125).dt_s == 0.125);  // 0.05 does not divide 0.125
 }
 
-TEST_CASE("a stated constant's written values: a last digit changed, dropped or added; rounded or cut short where it has none", "[validate]") {
+TEST_CASE("a stated constant's written values: a last digit changed, dropped or added, or rounded or cut short where it has none", "[validate]") {
   const auto values = [](double r0) {
     std::set<double> out;
     for (const auto& [decimals, x] : studies::written_values(r0)) {
