@@ -200,6 +200,11 @@ written th0-i33 "[('inertia-33', 7.6), ('lmo-theta0', 60.1)]" "I33 7.6 and the L
 written gmo-raan "[('gmo-theta0', 255.0)]" "the GMO's Omega 5 deg, as theta0 255 deg"
 written gmo-inc "[('gmo-inclination', 0.1)]" "the GMO's inclination 0.1 deg"
 written p "[('gain-p', 0.1667)]" "P written 0.1667"
+# (both gains typed: the gains rounded to 4 decimals on top of P typed make the same K and P, the
+# same run to the bit, and are no other explanation)
+written kp "[('gain-k', 0.0056), ('gain-p', 0.167)]" "K and P written 0.0056 and 0.167"
+# (in float32 the mu rate fits the LMO rate's steps as well, but not the run: 3e-6 rad apart)
+written lmo-rate-f32 "[('lmo-rate', 0.000884796)]" "the LMO rate written 0.000884796, float32"
 # ... and where their digits cannot tell two (item 4): K written 0.00556 and the gains rounded to 5
 # decimals (K the same, P 0.16667 for 1/6) fit their %.5g steps and run alike, so neither is
 # explained, and the other is offered as fitting equally. told_apart_by_rad against its definition:

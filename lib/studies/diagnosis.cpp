@@ -1004,8 +1004,9 @@ bool to_roundoff(const Validation& v, const Trajectory& theirs) {
 
 // Told apart on their steps (issue 40.4): the sets that fit their steps as well as the one named
 // from them, with as many slips: each slip named replaced by each other slip, fitted on the
-// windows on top of the rest and checked on every step. (At 17 digits none does; at 5 they may: K
-// written 0.00556 and the gains rounded to 5 decimals, which differ in P by 3e-6 N m s.)
+// windows on top of the rest, checked on every step and over the whole run. (At 17 digits none
+// does but the named set written another way, below; at 5 digits others may: K written 0.00556 and
+// the gains rounded to 5 decimals, which differ in P by 3e-6 N m s.)
 // alone: each slip fitted alone on the windows on top of the first `given` of found (the greedy
 // search's first round), which is the fit where found holds one slip more.
 std::vector<std::vector<Slip>> equally_on_steps(const Search& whole, const std::vector<Slip>& found,
@@ -1025,12 +1026,16 @@ std::vector<std::vector<Slip>> equally_on_steps(const Search& whole, const std::
       if (clash) continue;
       const auto first = std::find_if(alone.begin(), alone.end(), [&](const Variant& a) { return a.name == name; });
       const bool fitted = others.size() == given && first != alone.end();
-      jobs.push_back(side_by_side([&steps, &every, others, name, fitted, first]() -> std::optional<std::vector<Slip>> {
+      jobs.push_back(side_by_side([&whole, &steps, &every, others, name, fitted, first]() -> std::optional<std::vector<Slip>> {
         const Variant f = fitted ? *first : steps.fit(name, others);
         if (!(f.max_error_rad <= 1.0)) return std::nullopt;
         std::vector<Slip> alt = others;
         alt.push_back(f.fit);
         if (!(every.score(alt).max <= 1.0)) return std::nullopt;
+        // and the whole run within the tolerance, as the set named is: where their steps cannot
+        // tell two sets, their run may (the LMO rate 0.000884796 in float32 and the mu rate, 3e-6
+        // rad apart over 3300 s)
+        if (!(whole.score(alt).max <= whole.v.tolerance_rad)) return std::nullopt;
         return alt;
       }));
     }
@@ -1226,6 +1231,9 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
   if (by_steps && !to_roundoff(v, theirs))
     for (std::vector<Slip>& alt : equally_on_steps(search, found, alone_on_steps, given_size)) {
       const double apart = apart_from_found(alt);
+      // (a set whose run is the named set's to the bit is that set written another way: P typed
+      // 0.167 with the gains then rounded to 4 decimals is K = 0.0056 and P = 0.167 typed)
+      if (apart == 0.0) continue;
       v.told_apart_by_rad = v.told_apart_by_rad ? std::min(*v.told_apart_by_rad, apart) : apart;
       v.equally_fitting.push_back(std::move(alt));
     }

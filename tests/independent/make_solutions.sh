@@ -121,6 +121,8 @@ gmo-raan --final 3300 --gmo-raan 5
 gmo-inc --final 3300 --gmo-inc 0.1
 p --final 3300 --P 0.1667
 k-5g --final 3300 --K 0.00556 --fmt %.5g
+kp --final 3300 --K 0.0056 --P 0.167
+lmo-rate-f32 --final 3300 --lmo-rate 0.000884796 --fmt float32
 k-run --final 3300 --K 0.00556
 k-rounded-run --final 3300 --K 0.00556 --P 0.16667
 lmo-rate --final 3300 --lmo-rate 0.000884796
