@@ -509,14 +509,16 @@ struct Search {
     return out;
   }
 
-  // A stated constant r0 written otherwise, fitted on its signature: a constant's effect on what
-  // is left (a step's defects, or the run's) is smooth in it, and nearly linear over the few last
-  // digits a slip changes. So x is the least-squares solution of the signature linearised at r0
-  // (two evaluations: r0 and r0 + h, h = 1e-6 of it), then taken on by secant steps (one
-  // evaluation each, at most four, while x moves by more than 1e-3 of its distance from r0: a
-  // written angle off by a degree, or an inertia 5 -> 6, bends the signature); what is named is the
-  // best of the three written values nearest x (written_values: their code has 20424.29, not
-  // 20424.2897, and no code has 3796.1993). At most nine runs, where a search over decades took 25.
+  // A stated constant r0 written otherwise: what is named is one of its written values
+  // (written_values: their code has 20424.29, not 20424.2897, and no code has 3796.1993). In the
+  // greedy search's first round on their steps each is tried (below). Otherwise the constant is
+  // fitted on its signature, its effect on what is left (the run's differences, or the defects of
+  // the steps at the middle windows) being smooth in it and nearly linear over the few last
+  // digits a slip changes: x is the least-squares solution of the signature linearised at r0 (two
+  // evaluations: r0 and r0 + h, h = 1e-6 of it), taken on by secant steps (one evaluation each, at
+  // most four, while x moves by more than 1e-3 of its distance from r0: a written angle off by a
+  // degree, or an inertia 5 -> 6, bends the signature), and the best of the three written values
+  // nearest x is named. At most nine runs, where a search over decades took 25.
   void fit_written(Best& best, const std::string& name, double r0) const {
     // On their steps in the greedy search's first round, every written value (some 20, each a run
     // over the windows): a constant that moves a mode switch (the LMO's theta0, the GMO's phase by
@@ -722,14 +724,14 @@ struct Search {
     return out;
   }
 
-  // The continuous parameters of the found slips (a finite difference's h, a radius) refitted
-  // together on their steps by Gauss-Newton (on_defects): a step's defect is smooth in each and
-  // does not accumulate from step to step, so the joint problem is nearly linear and its
-  // parameters, which act together on the same steps, separate. Then each is taken to the written
-  // value nearest it (h to 1 to 4 significant digits, a radius to the three written values nearest
-  // it: their code has 1 s and 20424.29 km, not 1.0003 s), the combination with the fewest digits
-  // that leaves every step at its floor; none does: h stays as fitted, a constant at its nearest
-  // written value.
+  // The continuous parameters of the found slips (a finite difference's h, a constant as
+  // written) refitted together on their steps by Gauss-Newton (on_defects): a step's defect is
+  // smooth in each and does not accumulate from step to step, so the joint problem is nearly
+  // linear and its parameters, which act together on the same steps, separate. Then each is taken
+  // to the written value nearest it (h to 1 to 4 significant digits, a constant to the three
+  // written values nearest it: their code has 1 s and 20424.29 km, not 1.0003 s), the combination
+  // with the fewest digits that leaves every step at its floor; none does: h stays as fitted, a
+  // constant at its nearest written value.
   void refine_jointly(std::vector<Slip>& found) const {
     std::vector<std::size_t> which;
     for (std::size_t k = 0; k < found.size(); ++k) {
@@ -1209,13 +1211,13 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
     left = now.max;
     break;
   }
-  // Told apart (issue 40.4): a set with a fitted radius that brings the whole run within the
-  // tolerance is named as explaining their data only when their data tells that radius from its
+  // Told apart (issue 40.4): a set with a written constant that brings the whole run within the
+  // tolerance is named as explaining their data only when their data tells that constant from its
   // neighbours: the written values next to it (written_values, by value), each with the set's
-  // other radii at the three written values nearest theirs, must leave some sample beyond the
+  // other constants at the three written values nearest theirs, must leave some sample beyond the
   // tolerance. Where one does not, the two fit equally: both are reported (equally_fitting), with
   // how far apart their runs are (a resolution that would tell them apart), and neither explains.
-  // (From their steps, the defects told each slip apart already.)
+  // (From their steps, each slip named replaced by each other one instead: equally_on_steps.)
   // the largest angle between the runs with the slips found and with `other`, at their samples
   const auto apart_from_found = [&](const std::vector<Slip>& other) {
     double apart = 0.0;
@@ -1238,10 +1240,10 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
       v.equally_fitting.push_back(std::move(alt));
     }
   if (!by_steps && left <= v.tolerance_rad) {
-    std::vector<std::size_t> radii;
+    std::vector<std::size_t> constants;
     for (std::size_t k = 0; k < found.size(); ++k)
-      if (is_written(found[k].variant) && found[k].parameter) radii.push_back(k);
-    for (std::size_t k : radii) {
+      if (is_written(found[k].variant) && found[k].parameter) constants.push_back(k);
+    for (std::size_t k : constants) {
       std::vector<std::pair<int, double>> w = written_values(stated_constant(base, found[k].variant));
       std::sort(w.begin(), w.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
       const auto at = std::find_if(w.begin(), w.end(), [&](const auto& x) { return x.second == *found[k].parameter; });
@@ -1250,11 +1252,11 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
       if (at != w.begin()) next.push_back(std::prev(at)->second);
       if (std::next(at) != w.end()) next.push_back(std::next(at)->second);
       for (double x : next) {
-        // the others at each of their three nearest written values (one other radius at most
+        // the others at each of their three nearest written values (one other constant at most
         // in the sets named: three tries)
         std::vector<std::vector<Slip>> tries(1, found);
         tries[0][k].parameter = x;
-        for (std::size_t j : radii) {
+        for (std::size_t j : constants) {
           if (j == k) continue;
           std::vector<std::vector<Slip>> more;
           for (const auto& t : tries)

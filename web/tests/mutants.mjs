@@ -39,13 +39,22 @@ function browserTests(where, only) {
     MARSATT_SHOTS: where }, encoding: 'utf8', maxBuffer: 64 << 20 });
   const failed = (r.stdout.match(/^not ok \d+ - (.*)$/m) || [])[1];
   const ran = (r.stdout.match(/^(?:not )?ok \d+ - .*$/mg) || []).filter((l) => !l.endsWith('# SKIP test name does not match pattern')).length;
-  return { failed: r.status !== 0, first: failed, ran };
+  // (the first failure's TAP block, to say why)
+  const why = (r.stdout.match(/^not ok \d+ - .*\n(?:  .*\n){0,24}/m) || [''])[0];
+  return { failed: r.status !== 0, first: failed, ran, why };
 }
 
-// every killer on record passes alone on the site as built
+// every killer on record passes alone on the site as built. A failure is shown, and the test run
+// once more: one that fails twice cannot run alone; one that passes the second time failed once
+// on a loaded machine (a CI run saw it, where six runs alone after it passed), and is said so.
 if (!record) {
   for (const name of new Set(mutants.map((m) => m.test).filter(Boolean))) {
-    const r = browserTests(site, name);
+    let r = browserTests(site, name);
+    if (r.failed && r.ran > 0) {
+      console.error(`web mutants: the test '${name}' failed alone on the site as built; once more:\n${r.why}`);
+      r = browserTests(site, name);
+      if (!r.failed) console.error(`web mutants: the test '${name}' passed alone the second time`);
+    }
     if (r.failed || r.ran === 0) {
       console.error(`web mutants: the test '${name}' ${r.ran === 0 ? 'is not in the browser tests' : 'fails alone on the site as built'}`);
       process.exit(100);
