@@ -199,8 +199,6 @@ TEST_CASE("each known slip makes its own scenario and prints its parameter", "[v
   CHECK(studies::with_variant(studies::Scenario{}, "lmo-phase", 0.5).lmo.theta0_deg == 60.5);
   CHECK(Slip{"gmo-phase", -6.3e-5, "", false}.detail() == "theta0 -6.3e-05 deg");
   CHECK(Slip{"mu-rates", std::nullopt, "", false}.detail().empty());
-  // the control period (issue 32.9): the torque held over it, RK4 at it where their step does not
-  // divide it (the course's dt = 1 s), their step kept where it does (0.05 s in 0.1 s)
   // each constant as written (issue 40.5) moves that constant and nothing else, and prints as
   // "symbol = value unit"
   const studies::Scenario c;
@@ -240,6 +238,8 @@ TEST_CASE("each known slip makes its own scenario and prints its parameter", "[v
   CHECK(Slip{"gain-k", 0.00556, "", false}.detail() == "K = 0.00556 N m");
   CHECK(Slip{"gain-p", 0.1667, "", false}.detail() == "P = 0.1667 N m s");
   CHECK(Slip{"inertia-33", 7.6, "", false}.detail() == "I33 = 7.6 kg m^2");
+  // the control period (issue 32.9): the torque held over it, RK4 at it where their step does not
+  // divide it (the course's dt = 1 s), their step kept where it does (0.05 s in 0.1 s)
   CHECK(Slip{"control-period", 0.1, "", false}.detail() == "period = 0.1 s");
   const studies::Scenario at_period = studies::with_variant(studies::Scenario{}, "control-period", 0.1);
   CHECK(at_period.control_period_s == 0.1);

@@ -236,6 +236,8 @@ LocalDefects local_defects(const Scenario& course, const Trajectory& theirs, con
                          kRoundoff * std::max(omega_scale, 1e-3);
     s.attitude_beyond = s.attitude_B.norm() > s.attitude_floor_rad;
     s.rate_beyond = s.rate_B.norm() > s.rate_floor_rad_s;
+    d.floors_at_roundoff = d.floors_at_roundoff && s.attitude_floor_rad <= 2.0 * kRoundoff &&
+                           s.rate_floor_rad_s <= 2.0 * kRoundoff * std::max(omega_scale, 1e-3);
     s.kinematic = s.attitude_beyond &&
                   (!s.rate_beyond || own_part(s.attitude_B, s.rate_B, dt) >
                                          std::max(s.attitude_floor_rad, kKinematicShare * s.attitude_B.norm()));

@@ -177,6 +177,13 @@ double stated_constant(const Scenario& base, const std::string& name) { return k
 // Slips that cannot stand together: one finite difference, one set of orbit rates.
 int group_of(const std::string& name) { return kind(name).group; }
 
+// Whether `name` cannot join these slips: it is one of them, or of one's group.
+bool clashes(const std::string& name, const std::vector<Slip>& slips) {
+  return std::any_of(slips.begin(), slips.end(), [&](const Slip& s) {
+    return s.variant == name || (group_of(name) != 0 && group_of(name) == group_of(s.variant));
+  });
+}
+
 }  // namespace
 
 const std::vector<std::string>& variant_names() {
@@ -874,10 +881,7 @@ void add_slips(const Search& search, std::vector<Slip>& found, Score& now, std::
     first.scan_written = round == 0;
     std::vector<std::future<Variant>> jobs;
     for (const std::string& name : variant_names()) {
-      const bool clash = std::any_of(found.begin(), found.end(), [&](const Slip& s) {
-        return s.variant == name || (group_of(name) != 0 && group_of(name) == group_of(s.variant));
-      });
-      if (clash) continue;
+      if (clashes(name, found)) continue;
       jobs.push_back(side_by_side([&first, &found, name] { return first.fit(name, found); }));
     }
     std::vector<Variant> scores;
@@ -990,20 +994,6 @@ Search on_windows(const Search& whole) {
   return steps;
 }
 
-// Their data resolve their steps to roundoff (17 digits): every step's floors within twice their
-// roundoff terms (64 eps, of the rates' size for the rates: defects.cpp). There two sets fit every
-// step alike only where two slips' one-step signatures are one, which no two entries of the table
-// have (the GMO's Omega is left out for that), so equally_on_steps is for data that resolve less
-// (issue 40.4: 8 or 9 decimals, float32, %.5g).
-bool to_roundoff(const Validation& v, const Trajectory& theirs) {
-  constexpr double kRoundoff = 64.0 * std::numeric_limits<double>::epsilon();
-  double omega_scale = 1e-3;
-  for (const Vec3& w : theirs.omega_BN_B) omega_scale = std::max(omega_scale, w.norm());
-  return std::all_of(v.defects.steps.begin(), v.defects.steps.end(), [&](const StepDefect& f) {
-    return f.attitude_floor_rad <= 2.0 * kRoundoff && f.rate_floor_rad_s <= 2.0 * kRoundoff * omega_scale;
-  });
-}
-
 // Told apart on their steps (issue 40.4): the sets that fit their steps as well as the one named
 // from them, with as many slips: each slip named replaced by each other slip, fitted on the
 // windows on top of the rest, checked on every step and over the whole run. (At 17 digits none
@@ -1022,10 +1012,7 @@ std::vector<std::vector<Slip>> equally_on_steps(const Search& whole, const std::
     if (found[k].variant == "rk4-step" || found[k].variant == "no-mrp-switch") continue;
     const std::vector<Slip> others = without(found, k);
     for (const std::string& name : variant_names()) {
-      const bool clash = name == found[k].variant || std::any_of(others.begin(), others.end(), [&](const Slip& s) {
-        return s.variant == name || (group_of(name) != 0 && group_of(name) == group_of(s.variant));
-      });
-      if (clash) continue;
+      if (name == found[k].variant || clashes(name, others)) continue;
       const auto first = std::find_if(alone.begin(), alone.end(), [&](const Variant& a) { return a.name == name; });
       const bool fitted = others.size() == given && first != alone.end();
       jobs.push_back(side_by_side([&whole, &steps, &every, others, name, fitted, first]() -> std::optional<std::vector<Slip>> {
@@ -1229,8 +1216,10 @@ void diagnose(Validation& v, const Scenario& scenario, const Scenario& base, con
     return apart;
   };
   // (From their steps: each slip replaced by another, equally_on_steps, where their data leave
-  // the floors above roundoff.)
-  if (by_steps && !to_roundoff(v, theirs))
+  // the floors above roundoff. At roundoff, two sets fit every step alike only where two slips'
+  // one-step signatures are one, which no two entries of the table have: the GMO's Omega is left
+  // out for that.)
+  if (by_steps && !v.defects.floors_at_roundoff)
     for (std::vector<Slip>& alt : equally_on_steps(search, found, alone_on_steps, given_size)) {
       const double apart = apart_from_found(alt);
       // (a set whose run is the named set's to the bit is that set written another way: P typed

@@ -52,6 +52,9 @@ struct LocalDefects {
   std::vector<StepDefect> steps;
   std::vector<DefectInterval> intervals;  ///< one per validate interval
   std::optional<std::size_t> first_beyond;  ///< the first step beyond its floor (index into steps)
+  /// every step's floors within twice their roundoff terms: their data resolve their steps to
+  /// roundoff (17 digits), not less (8 or 9 decimals, float32, %.5g, noise)
+  bool floors_at_roundoff = true;
   double max_attitude_rad = 0.0, max_rate_rad_s = 0.0;
   /// the modes their step departs in (sun, nadir, gmo, in that order): those of the steps beyond
   /// their floor that lie in one mode (a step across a switch counts only where no other is beyond)
